@@ -11,6 +11,15 @@ Workspace::Workspace(const Model& model, int threads)
     : force(3, model.particle_count()),
       pool(threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr) {
   force.setZero();
+  if (!model.constraints.empty()) {
+    constraints = std::make_unique<constraints::ConstraintSolver>(model.constraints, model.particles.inv_mass);
+  }
+}
+
+Status add_constraint_forces(const Model& model, const VectorXd& y, Workspace& ws) {
+  if (!ws.constraints) return Status::ok();
+  const ConstParticleView p(model.layout, y);
+  return ws.constraints->add_constraint_forces({p.x, p.v}, ws.force);
 }
 
 void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Workspace& ws) {
@@ -33,6 +42,7 @@ void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Work
 Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd& dydt,
                        Workspace& ws) {
   accumulate_forces(model, t, y, ws);
+  if (Status status = add_constraint_forces(model, y, ws); !status.is_ok()) return status;
   const StateLayout& layout = model.layout;
   const Index n = layout.particle_count;
   dydt.segment(layout.position_offset(), 3 * n) = y.segment(layout.velocity_offset(), 3 * n);

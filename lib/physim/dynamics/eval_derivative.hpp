@@ -10,8 +10,13 @@ namespace physim::dynamics {
 /// Runs only the force kinds the model has, one call per kind.
 void accumulate_forces(const Model& model, double t, const VectorXd& y, Workspace& ws);
 
-/// dydt = [v | F/m]. Always returns ok for particle systems: non-finite values
-/// are caught after each step by the simulator, at one chokepoint.
+/// Adds the constraint forces Q_c = J^T lambda for the applied forces in ws.force
+/// (constraints/constraint_solver.hpp); ok and nothing when the model has none.
+Status add_constraint_forces(const Model& model, const VectorXd& y, Workspace& ws);
+
+/// dydt = [v | (F + Q_c)/m], Q_c only when the model has constraints. Returns ok
+/// unless the constraint solve fails (a singular J W J^T): other non-finite
+/// values are caught after each step by the simulator, at one chokepoint.
 Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd& dydt,
                        Workspace& ws);
 

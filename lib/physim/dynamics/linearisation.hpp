@@ -11,6 +11,8 @@
 ///                        against 4 per spring), so it is treated explicitly; an
 ///                        implicit method then resolves its time scales (close
 ///                        encounters) no better than explicit Euler would.
+///   constraint forces    f only (Q_c = J^T lambda for the applied force at y): the
+///                        multipliers are treated explicitly, see README "Constraints".
 /// The Jacobians are symmetric and, with the compression clamp, negative
 /// semidefinite: what conjugate gradients needs.
 #include <vector>
@@ -47,7 +49,7 @@ struct LinearisationScratch {
 };
 
 /// Fills force [N] (resized to 3N) with the total applied force of every kind
-/// (accumulate_forces, so exactly what eval_derivative uses), and dfdq [N/m],
+/// plus the constraint forces (exactly what eval_derivative uses), and dfdq [N/m],
 /// dfdv [N s/m] (3N x 3N, symmetric) with the Jacobians listed above. Fixed
 /// particles get their rows like any other: the integrator masks them through
 /// the inverse mass. Always returns ok; non-finite values are caught after the

@@ -3,6 +3,7 @@
 /// between evaluations (Drake's derivs0_, MuJoCo's mjData scratch).
 #include <memory>
 
+#include "physim/constraints/constraint_solver.hpp"
 #include "physim/core/thread_pool.hpp"
 #include "physim/dynamics/linearisation.hpp"
 #include "physim/forces/pairwise_force.hpp"
@@ -19,6 +20,8 @@ struct Workspace {
   forces::PairwiseScratch coulomb;
   LinearisationScratch linearisation;  ///< Jacobian triplets for implicit methods
   std::unique_ptr<ThreadPool> pool;   ///< null when serial
+  /// Pattern, factorisation and scratch of the constraint solve; null without constraints.
+  std::unique_ptr<constraints::ConstraintSolver> constraints;
 };
 
 }  // namespace physim::dynamics

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "physim/constraints/constraint_set.hpp"
 #include "physim/core/types.hpp"
 #include "physim/state/state.hpp"
 
@@ -45,6 +46,7 @@ struct Model {
   double drag = 0.0;            ///< nu [N s/m]
   std::optional<PairLaw> gravitation;  ///< coupling = -G
   std::optional<PairLaw> coulomb;      ///< coupling = k
+  constraints::ConstraintSet constraints;  ///< empty: no constraint solve
 
   // Cold data.
   std::vector<std::string> particle_names;

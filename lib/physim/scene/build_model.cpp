@@ -2,6 +2,56 @@
 
 namespace physim::scene {
 
+namespace {
+
+/// The constraint sets of the Model, kind by kind, with a label per scene constraint.
+void build_constraints(const SceneDesc& scene, Model& model) {
+  constraints::ConstraintSet& set = model.constraints;
+  set.feedback.stiffness = scene.solver.constraint_stiffness;
+  set.feedback.damping = scene.solver.constraint_damping;
+  set.projection = scene.solver.constraint_projection && !scene.constraints.empty();
+  auto name = [&](int i) { return "'" + model.particle_names[static_cast<size_t>(i)] + "'"; };
+  for (std::size_t k = 0; k < scene.constraints.size(); ++k) {
+    const ConstraintDesc& c = scene.constraints[k];
+    const int source = static_cast<int>(k);
+    std::string what;
+    switch (c.type) {
+      case ConstraintType::kPin:
+        set.pins.particle.push_back(c.particle);
+        set.pins.point.push_back(c.point);
+        set.pins.source.push_back(source);
+        what = "pin " + name(c.particle);
+        break;
+      case ConstraintType::kDistance:
+        set.distances.a.push_back(c.particle);
+        set.distances.b.push_back(c.other);
+        set.distances.anchor.push_back(c.other >= 0 ? Vec3::Zero() : c.point);
+        set.distances.length.push_back(c.length);
+        set.distances.source.push_back(source);
+        what = "distance " + name(c.particle) + "-" + (c.other >= 0 ? name(c.other) : std::string("point"));
+        break;
+      case ConstraintType::kCircle:
+        set.circles.particle.push_back(c.particle);
+        set.circles.center.push_back(c.center);
+        set.circles.axis.push_back(c.direction);
+        set.circles.radius.push_back(c.radius);
+        set.circles.source.push_back(source);
+        what = "circle " + name(c.particle);
+        break;
+      case ConstraintType::kPlane:
+        set.planes.particle.push_back(c.particle);
+        set.planes.point.push_back(c.point);
+        set.planes.normal.push_back(c.direction);
+        set.planes.source.push_back(source);
+        what = "plane " + name(c.particle);
+        break;
+    }
+    set.labels.push_back("constraints[" + std::to_string(k) + "] (" + what + ")");
+  }
+}
+
+}  // namespace
+
 Model build_model(const SceneDesc& scene) {
   Model model;
   const auto n = static_cast<Index>(scene.particles.size());
@@ -35,6 +85,7 @@ Model build_model(const SceneDesc& scene) {
   if (scene.coulomb) {
     model.coulomb = PairLaw{scene.coulomb->k, scene.coulomb->softening};
   }
+  build_constraints(scene, model);
   return model;
 }
 

@@ -31,6 +31,10 @@ struct SolverDesc {
   double dt_min = 1.0e-12;         ///< [s] step-size underflow threshold (> 0)
   double dt_max = std::numeric_limits<double>::infinity();  ///< [s] largest adaptive step (> 0)
   bool extrapolate = false;        ///< doubling: keep the extrapolated result
+  /// Constraint feedback C'' = -k_s C - k_d C' (solver.constraint_feedback).
+  double constraint_stiffness = 100.0;  ///< k_s [1/s^2] >= 0
+  double constraint_damping = 20.0;     ///< k_d [1/s] >= 0
+  bool constraint_projection = false;   ///< project onto C = 0, C' = 0 after each step
 };
 
 /// Output settings (`output:`).
@@ -74,6 +78,22 @@ struct CoulombDesc {
   double softening = 0.0;     ///< eps [m] >= 0
 };
 
+/// The kinds of `constraints[k].type`.
+enum class ConstraintType { kPin, kDistance, kCircle, kPlane };
+
+/// One constraint (`constraints[k]`), see constraints/constraint_set.hpp.
+struct ConstraintDesc {
+  ConstraintType type = ConstraintType::kPin;
+  int particle = 0;             ///< the constrained particle (distance: the first end)
+  int other = -1;               ///< distance: the second particle, or -1 for a fixed point
+  Vec3 point = Vec3::Zero();    ///< [m] pin: where (default: initial position);
+                                ///< distance: the fixed end; plane: a point on it
+  Vec3 center = Vec3::Zero();   ///< [m] circle centre
+  Vec3 direction = Vec3::UnitZ();  ///< unit circle axis or plane normal
+  double length = 0.0;          ///< [m] distance, > 0 (default: initial distance)
+  double radius = 0.0;          ///< [m] circle, > 0
+};
+
 /// A loaded, validated scene.
 struct SceneDesc {
   std::string name;          ///< default: the scene file stem
@@ -86,6 +106,7 @@ struct SceneDesc {
   std::vector<SpringDesc> springs;
   std::optional<GravitationDesc> gravitation;
   std::optional<CoulombDesc> coulomb;
+  std::vector<ConstraintDesc> constraints;
 
   // Provenance, recorded in /parameters of the output.
   std::string source_path;             ///< the file as named on the command line

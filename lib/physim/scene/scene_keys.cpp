@@ -4,7 +4,7 @@ namespace physim::scene {
 
 namespace {
 
-constexpr KeySpec kSolverSpecs[] = {
+const KeySpec kSolverSpecs[] = {
     {"integrator", KeyShape::kValue, nullptr, false, true,
      "a registered integrator name (physim integrators), default dopri5", "integrator: dopri5"},
     {"dt", KeyShape::kValue, nullptr, false, true,
@@ -27,6 +27,68 @@ constexpr KeySpec kSolverSpecs[] = {
     {"extrapolate", KeyShape::kValue, nullptr, false, true,
      "with adaptive: doubling, keep the Richardson-extrapolated result, default false",
      "extrapolate: true"},
+    {"constraint_feedback", KeyShape::kMapping, &kFeedbackKeys, false, true,
+     "a mapping with the constraint feedback gains stiffness [1/s^2] and damping [1/s]",
+     "constraint_feedback: {stiffness: 100.0, damping: 20.0}"},
+    {"constraint_projection", KeyShape::kValue, nullptr, false, true,
+     "true to project the state onto the constraints after every step, default false",
+     "constraint_projection: true"},
+};
+
+constexpr KeySpec kFeedbackSpecs[] = {
+    {"stiffness", KeyShape::kValue, nullptr, false, true,
+     "the feedback stiffness k_s [1/s^2] in C'' = -k_s C - k_d C', >= 0, default 100",
+     "stiffness: 100.0"},
+    {"damping", KeyShape::kValue, nullptr, false, true,
+     "the feedback damping k_d [1/s] in C'' = -k_s C - k_d C', >= 0, default 20", "damping: 20.0"},
+};
+
+constexpr KeySpec kConstraintTypeSpec = {"type", KeyShape::kValue, nullptr, true, true,
+                                         "the constraint type: pin, distance, circle or plane",
+                                         "type: pin"};
+constexpr KeySpec kConstrainedParticleSpec = {"particle", KeyShape::kValue, nullptr, true, true,
+                                              "the constrained particle, a name or a 0-based index",
+                                              "particle: a"};
+constexpr KeySpec kPinPointSpec = {"point", KeyShape::kValue, nullptr, false, true,
+                                   "where the particle is held [m], 3 numbers, default its initial "
+                                   "position (which must be there)",
+                                   "point: [0.0, 0.0, 1.0]"};
+constexpr KeySpec kPinSpecs[] = {kConstraintTypeSpec, kConstrainedParticleSpec, kPinPointSpec};
+constexpr KeySpec kDistanceSpecs[] = {
+    kConstraintTypeSpec,
+    {"between", KeyShape::kValue, nullptr, false, true,
+     "the two particles held at a fixed distance, each a name or a 0-based index",
+     "between: [a, b]"},
+    {"particle", KeyShape::kValue, nullptr, false, true,
+     "with point: the particle held at a fixed distance from point, a name or a 0-based index",
+     "particle: a"},
+    {"point", KeyShape::kValue, nullptr, false, true,
+     "with particle: the fixed end of the rod [m], 3 numbers", "point: [0.0, 0.0, 1.0]"},
+    {"length", KeyShape::kValue, nullptr, false, true,
+     "the distance [m], > 0, default the initial distance (which must then be > 0)",
+     "length: 1.0"},
+};
+constexpr KeySpec kCircleSpecs[] = {
+    kConstraintTypeSpec,
+    kConstrainedParticleSpec,
+    {"center", KeyShape::kValue, nullptr, true, true, "the centre of the wire [m], 3 numbers",
+     "center: [0.0, 0.0, 1.0]"},
+    {"axis", KeyShape::kValue, nullptr, true, true,
+     "the normal of the wire's plane, 3 numbers, not all zero (normalised)", "axis: [0, 1, 0]"},
+    {"radius", KeyShape::kValue, nullptr, true, true, "the radius of the wire [m], > 0",
+     "radius: 1.0"},
+};
+constexpr KeySpec kPlaneSpecs[] = {
+    kConstraintTypeSpec,
+    kConstrainedParticleSpec,
+    {"point", KeyShape::kValue, nullptr, true, true, "a point of the plane [m], 3 numbers",
+     "point: [0.0, 0.0, 0.0]"},
+    {"normal", KeyShape::kValue, nullptr, true, true,
+     "the plane's normal, 3 numbers, not all zero (normalised)", "normal: [0, 0, 1]"},
+};
+constexpr KeySpec kConstraintSpecs[] = {
+    kConstraintTypeSpec, kDistanceSpecs[2], kDistanceSpecs[1], kPinPointSpec, kDistanceSpecs[4],
+    kCircleSpecs[2],     kCircleSpecs[3],   kCircleSpecs[4],   kPlaneSpecs[3],
 };
 
 constexpr KeySpec kOutputSpecs[] = {
@@ -92,6 +154,12 @@ const KeyTable kSpringKeys{"in a spring", kSpringSpecs};
 const KeyTable kGravitationKeys{"in a gravitation interaction", kGravitationSpecs};
 const KeyTable kCoulombKeys{"in a coulomb interaction", kCoulombSpecs};
 const KeyTable kInteractionKeys{"in an interaction", kInteractionSpecs};
+const KeyTable kFeedbackKeys{"in solver.constraint_feedback", kFeedbackSpecs};
+const KeyTable kPinKeys{"in a pin constraint", kPinSpecs};
+const KeyTable kDistanceKeys{"in a distance constraint", kDistanceSpecs};
+const KeyTable kCircleKeys{"in a circle constraint", kCircleSpecs};
+const KeyTable kPlaneKeys{"in a plane constraint", kPlaneSpecs};
+const KeyTable kConstraintKeys{"in a constraint", kConstraintSpecs};
 
 namespace {
 
@@ -116,7 +184,9 @@ const KeySpec kSceneSpecs[] = {
     {"interactions", KeyShape::kList, &kInteractionKeys, false, true,
      "a list of all-pairs interactions", "interactions: [{type: gravitation}]"},
     {"planes", KeyShape::kValue, nullptr, false, false, "", ""},
-    {"constraints", KeyShape::kValue, nullptr, false, false, "", ""},
+    {"constraints", KeyShape::kList, &kConstraintKeys, false, true,
+     "a list of constraints (pin, distance, circle, plane)",
+     "constraints: [{type: pin, particle: a}]"},
     {"rigid_bodies", KeyShape::kValue, nullptr, false, false, "", ""},
     {"collisions", KeyShape::kValue, nullptr, false, false, "", ""},
     {"cloth", KeyShape::kValue, nullptr, false, false, "", ""},
@@ -139,6 +209,14 @@ std::vector<std::string_view> KeyTable::supported_names() const {
     if (spec.supported) names.push_back(spec.name);
   }
   return names;
+}
+
+const KeyTable& constraint_keys(std::string_view type) {
+  if (type == "pin") return kPinKeys;
+  if (type == "distance") return kDistanceKeys;
+  if (type == "circle") return kCircleKeys;
+  if (type == "plane") return kPlaneKeys;
+  return kConstraintKeys;
 }
 
 const KeyTable& interaction_keys(std::string_view type) {

@@ -44,6 +44,20 @@ extern const KeyTable kCoulombKeys;
 /// Every key any interaction type accepts: used when the type is unknown.
 extern const KeyTable kInteractionKeys;
 
+extern const KeyTable kFeedbackKeys;
+extern const KeyTable kPinKeys;
+extern const KeyTable kDistanceKeys;
+extern const KeyTable kCircleKeys;
+extern const KeyTable kPlaneKeys;
+/// Every key any constraint type accepts: used when the type is unknown.
+extern const KeyTable kConstraintKeys;
+
+/// The constraint types, in documented order.
+inline constexpr std::string_view kConstraintTypes[] = {"pin", "distance", "circle", "plane"};
+
+/// The table for constraints of `type`, or kConstraintKeys for an unknown type.
+const KeyTable& constraint_keys(std::string_view type);
+
 /// The interaction types, in documented order.
 inline constexpr std::string_view kInteractionTypes[] = {"gravitation", "coulomb"};
 

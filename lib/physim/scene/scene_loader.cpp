@@ -16,6 +16,7 @@
 
 #include "physim/core/errors.hpp"
 #include "physim/integrators/registry.hpp"
+#include "physim/scene/constraint_reader.hpp"
 #include "physim/scene/did_you_mean.hpp"
 #include "physim/scene/overrides.hpp"
 #include "physim/scene/scene_keys.hpp"
@@ -79,6 +80,16 @@ void SceneValidator::validate(const YAML::Node& root) {
   if (const Field* f = top.find("particles")) read_particles(*f, top.path_of("particles"));
   if (const Field* f = top.find("springs")) read_springs(*f, top.path_of("springs"));
   if (const Field* f = top.find("interactions")) read_interactions(*f, top.path_of("interactions"));
+  if (const Field* f = top.find("constraints")) {
+    std::vector<bool> position_ok;
+    for (const ParticleInfo& info : info_) position_ok.push_back(info.position_ok);
+    read_constraints(
+        sink_, *f, top.path_of("constraints"),
+        [this](const YAML::Node& ref, const YAML::Mark& mark, const std::string& path) {
+          return resolve_end(ref, mark, path);
+        },
+        position_ok, desc_);
+  }
 }
 
 const YAML::Node* SceneValidator::as_list(const Field& field, const std::string& path,
@@ -102,6 +113,7 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
   const bool dt_min_ok = solver.number("dt_min", Bound::kPositive, s.dt_min);
   const bool dt_max_ok = solver.number("dt_max", Bound::kPositive, s.dt_max);
   solver.boolean("extrapolate", s.extrapolate);
+  read_constraint_solver_keys(sink_, solver, s);
   if (dt_min_ok && dt_max_ok && solver.find("dt_max") != nullptr && !(s.dt_min < s.dt_max)) {
     const Field& f = *solver.find("dt_max");
     sink_.error(f.mark(), solver.path_of("dt_max"),

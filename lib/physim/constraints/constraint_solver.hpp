@@ -1,0 +1,150 @@
+#pragma once
+/// Constraint forces by Lagrange multipliers (Witkin & Baraff, "Constrained
+/// dynamics", the course's chapter 7). At every derivative evaluation, with the
+/// applied forces Q, W = M^-1 (0 for fixed particles), and the rows of
+/// constraint_rows.hpp:
+///
+///   (J W J^T) lambda = -J' q' - J W Q - k_s C - k_d C'        Q_c = J^T lambda
+///
+/// so that C'' = -k_s C - k_d C' (Baumgarte-style feedback; C'' = 0 without).
+///
+/// The matrix A = J W J^T is sparse (rows share an entry only when they share a
+/// particle) and symmetric positive semidefinite. It is solved by a sparse
+/// LDL^T (Eigen's SimplicialLDLT) rather than conjugate gradients: a chain's A is
+/// a tridiagonal-like band with condition number growing as n^2, which CG would
+/// pay for in iterations, while the factorisation of a band costs O(n) and is
+/// exact. The pattern, a fill-reducing ordering (AMD) and the symbolic
+/// factorisation are computed once; each evaluation writes the values in place
+/// and refactorises numerically, allocating nothing.
+///
+/// Redundant constraints (rows that are linear combinations of others, e.g. a
+/// triangle of rods whose vertices are also pinned) make A singular. They are
+/// found once, at the first solve (or analyse()), as the rows whose LDL^T pivot
+/// is below kRedundantPivot times their diagonal: such a row depends on rows
+/// eliminated before it. Those rows, and only those, get eps = kRegularisation
+/// times their diagonal added to A. For exactly dependent rows
+/// (J_R = G J_I) this leaves Q_c = J_I^T A_II^-1 b_I whatever eps is: the
+/// result of dropping the redundant rows, without renumbering anything; their
+/// multipliers absorb only the inconsistency of the right-hand side. Rows that
+/// act on fixed particles only (zero diagonal) are treated the same way.
+#include <string>
+#include <vector>
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+
+#include "physim/constraints/constraint_rows.hpp"
+#include "physim/constraints/constraint_set.hpp"
+#include "physim/core/sparse.hpp"
+#include "physim/core/status.hpp"
+
+namespace physim::constraints {
+
+/// A row's pivot below this fraction of its diagonal marks it redundant: its
+/// W-weighted distance to the span of the earlier rows is below sqrt(1e-9),
+/// an angle of 3e-5 rad, far above round-off (1e-16) and far below any
+/// constraint a scene means to be independent.
+inline constexpr double kRedundantPivot = 1.0e-9;
+/// Diagonal regularisation of redundant rows, relative to their diagonal.
+/// It does not change Q_c for exactly redundant rows (above); 1e-6 keeps their
+/// multipliers within 1e6 times the right-hand side's inconsistency.
+inline constexpr double kRegularisation = 1.0e-6;
+
+/// Largest |C| [m] and |C'| [m/s] over all rows.
+struct Violation {
+  double position = 0.0;
+  double velocity = 0.0;
+};
+
+/// A redundant scene constraint found by the rank analysis.
+struct RedundantConstraint {
+  int source = 0;          ///< index in the scene's constraints list
+  bool fixed_only = false; ///< acts on fixed particles only
+};
+
+/// LDL^T with the ordering applied by the caller, so that factorize() neither
+/// permutes nor allocates (Eigen's own factorize() builds a temporary matrix).
+class PreorderedLdlt
+    : public Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>> {
+ public:
+  /// Symbolic factorisation of a matrix with this upper-triangular pattern.
+  void analyse(const SparseMatrix& upper) { analyzePattern_preordered(upper, true); }
+  /// Numeric factorisation; info() != Success on a zero pivot.
+  void factorise(const SparseMatrix& upper) { factorize_preordered<true>(upper); }
+};
+
+class ConstraintSolver {
+ public:
+  /// Builds the rows, the pattern of A (upper triangle, AMD order) and its
+  /// symbolic factorisation. `inv_mass` [1/kg] per particle.
+  ConstraintSolver(const ConstraintSet& set, const std::vector<double>& inv_mass);
+
+  /// Rank analysis at state s: finds the redundant rows and switches their
+  /// regularisation on. Done by the first solve if not called before.
+  void analyse(const KinematicView& s);
+
+  /// Adds Q_c = J^T lambda [N] to `force` (3 x N), which holds the applied
+  /// forces Q on entry. Returns fatal when the factorisation fails (a
+  /// singular configuration the initial analysis did not see) or the
+  /// multipliers are not finite.
+  Status add_constraint_forces(const KinematicView& s, Matrix3Xd& force);
+
+  /// Largest |C| and |C'| at s.
+  Violation violation(const KinematicView& s);
+
+  /// Projects positions onto C = 0 (Gauss-Newton on the mass-weighted
+  /// least-change problem, dx = -W J^T (J W J^T)^-1 C, until max |C| <=
+  /// `tolerance` [m] or `max_iterations`) and then velocities onto C' = 0
+  /// (dv = -W J^T (J W J^T)^-1 J v). Fixed particles do not move.
+  Status project(Points x, Points v, double tolerance, int max_iterations);
+
+  const RowTopology& topology() const { return topology_; }
+  /// The multipliers of the last add_constraint_forces [N per unit C gradient].
+  const VectorXd& multipliers() const { return lambda_; }
+  /// The row values of the last evaluation (C, C', J, J' q').
+  const RowValues& rows() const { return rows_; }
+  /// Redundant scene constraints, in scene order (after analyse()).
+  const std::vector<RedundantConstraint>& redundant() const { return redundant_; }
+  bool analysed() const { return analysed_; }
+  /// Pattern (symbolic) analyses so far: 1 after construction (benchmarks, tests).
+  long symbolic_analyses() const { return symbolic_analyses_; }
+
+ private:
+  /// One term W_p J_(i, side_i) . J_(j, side_j) of the value at `slot`.
+  struct Contribution {
+    Index slot;
+    int row_i, row_j;
+    int particle;
+    bool b_i, b_j;  ///< which block of each row touches the particle
+  };
+
+  void evaluate_rows(const KinematicView& s);
+  /// A from rows_, plus the regularisation, then factorises. False on failure.
+  bool assemble_and_factorise();
+  /// Solves A z = rhs (original row order) into z.
+  void solve(const VectorXd& rhs, VectorXd& z);
+  /// J^T z per particle, scaled by W when `weighted`, into out (3 x N).
+  void accumulate_transpose(const VectorXd& z, Matrix3Xd& out, bool weighted) const;
+
+  const ConstraintSet& set_;
+  std::vector<double> inv_mass_;
+  RowTopology topology_;
+  RowValues rows_;
+  std::vector<Index> order_;     ///< position of each row in the factorisation
+  SparseMatrix upper_;           ///< A's upper triangle in factor order
+  std::vector<Index> diagonal_slot_;  ///< value index of A_ii, per row
+  std::vector<Contribution> contributions_;
+  std::vector<double> regularisation_;  ///< added to A_ii, per row (0 unless redundant)
+  PreorderedLdlt ldlt_;
+  VectorXd rhs_, lambda_, permuted_, solution_;
+  Matrix3Xd delta_;
+  std::vector<RedundantConstraint> redundant_;
+  bool analysed_ = false;
+  long symbolic_analyses_ = 0;
+};
+
+/// "constraints[2] (distance a-b)" style labels, for messages.
+std::string describe_redundancy(const ConstraintSet& set,
+                                const std::vector<RedundantConstraint>& redundant);
+
+}  // namespace physim::constraints

@@ -1,0 +1,314 @@
+#include "physim/scene/constraint_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "physim/core/format.hpp"
+#include "physim/scene/did_you_mean.hpp"
+
+namespace physim::scene {
+
+namespace {
+
+std::string format_vec3(const Vec3& v) {
+  std::string out = "[";
+  for (int i = 0; i < 3; ++i) {
+    if (i > 0) out += ", ";
+    out += format_number(v[i], 9);
+  }
+  out += "]";
+  return out;
+}
+
+/// Reads one constraint item; the checks that need positions run only when
+/// every particle involved has one.
+class ConstraintItemReader {
+ public:
+  ConstraintItemReader(DiagnosticSink& sink, MapReader& r, const ParticleResolver& resolve,
+                       const std::vector<bool>& position_ok, const SceneDesc& desc)
+      : sink_(sink), r_(r), resolve_(resolve), position_ok_(position_ok), desc_(desc) {}
+
+  bool pin(ConstraintDesc& c);
+  bool distance(ConstraintDesc& c);
+  bool circle(ConstraintDesc& c);
+  bool plane(ConstraintDesc& c);
+
+ private:
+  /// The particle named by `key`, or -1 (reported or absent).
+  int particle(std::string_view key) const {
+    const Field* f = r_.find(key);
+    if (f == nullptr) return -1;
+    return resolve_(f->value, f->mark(), r_.path_of(key));
+  }
+  /// A required, nonzero direction, normalised; false after reporting.
+  bool direction(std::string_view key, Vec3& out) {
+    if (r_.find(key) == nullptr || !r_.vec3(key, out)) return false;
+    const double norm = out.norm();
+    if (!(norm > 0.0) || !std::isfinite(norm)) {
+      sink_.error(r_.find(key)->mark(), r_.path_of(key), "must not be the zero vector",
+                  "give the direction, e.g. `" + std::string(key) + ": [0, 0, 1]` (it is normalised)");
+      return false;
+    }
+    out /= norm;
+    return true;
+  }
+  bool placed(int i) const { return i >= 0 && position_ok_[static_cast<size_t>(i)]; }
+  const ParticleDesc& p(int i) const { return desc_.particles[static_cast<size_t>(i)]; }
+  /// Reports a constraint whose particles are all fixed: it could do nothing.
+  bool movable(int a, int b) {
+    if (!p(a).fixed || (b >= 0 && !p(b).fixed)) return true;
+    sink_.error(r_.mark(), r_.path(),
+                std::string(b >= 0 ? "both particles" : "particle '" + p(a).name + "'") +
+                    " of this constraint " + (b >= 0 ? "are" : "is") + " fixed: it constrains nothing",
+                "remove the constraint, or `fixed: true` from the particle");
+    return false;
+  }
+  /// Reports |C'| above tolerance for a row with gradient `grad` and velocity `v`.
+  bool velocity_consistent(const Vec3& grad, const Vec3& v, const std::string& along) {
+    const double rate = grad.dot(v);
+    if (std::abs(rate) <= kStartTolerance * std::max(1.0, v.norm())) return true;
+    sink_.error(r_.mark(), r_.path(),
+                "the initial velocity breaks the constraint: it has a component of " + format_number(rate) +
+                    " m/s " + along,
+                "remove that component from the particle's `velocity`");
+    return false;
+  }
+
+  DiagnosticSink& sink_;
+  MapReader& r_;
+  const ParticleResolver& resolve_;
+  const std::vector<bool>& position_ok_;
+  const SceneDesc& desc_;
+};
+
+bool ConstraintItemReader::pin(ConstraintDesc& c) {
+  c.particle = particle("particle");
+  const bool point_given = r_.find("point") != nullptr;
+  if (!r_.vec3("point", c.point) || c.particle < 0) return false;
+  if (!movable(c.particle, -1)) return false;
+  if (!placed(c.particle)) return false;
+  const Vec3& x = p(c.particle).position;
+  if (!point_given) {
+    c.point = x;
+    return true;
+  }
+  const double gap = (x - c.point).norm();
+  if (gap > kStartTolerance * std::max(1.0, c.point.norm())) {
+    sink_.error(r_.find("point")->mark(), r_.path_of("point"),
+                "particle '" + p(c.particle).name + "' starts " + format_number(gap) + " m away from the pin's point",
+                "omit `point` to pin the particle where it starts, or move the particle to " + format_vec3(c.point));
+    return false;
+  }
+  return true;
+}
+
+bool ConstraintItemReader::distance(ConstraintDesc& c) {
+  const Field* between = r_.find("between");
+  const bool has_particle = r_.find("particle") != nullptr;
+  const bool has_point = r_.find("point") != nullptr;
+  const bool length_given = r_.find("length") != nullptr;
+  bool ok = r_.number("length", Bound::kPositive, c.length);
+  ok = r_.vec3("point", c.point) && ok;
+
+  // The two ends: two particles, or a particle and a point.
+  if (between != nullptr && (has_particle || has_point)) {
+    sink_.error(between->mark(), r_.path_of("between"),
+                "give either `between` (two particles) or `particle` and `point`, not both",
+                "e.g. `{type: distance, between: [a, b]}` or `{type: distance, particle: a, point: [0, 0, 1]}`");
+    return false;
+  }
+  if (between != nullptr) {
+    const std::string between_path = r_.path_of("between");
+    if (!between->value.IsSequence() || between->value.size() != 2) {
+      const std::string got = between->value.IsSequence() ? "a list of " + std::to_string(between->value.size())
+                                                          : describe(between->value);
+      sink_.error(between->mark(), between_path, "expected a list of 2 particles, got " + got,
+                  "e.g. `between: [a, b]` with names, or `between: [0, 1]` with indices");
+      return false;
+    }
+    int ends[2];
+    for (int j = 0; j < 2; ++j) {
+      const YAML::Node end = between->value[j];
+      const YAML::Mark mark = classify(end) == ValueKind::kNull ? between->mark() : end.Mark();
+      ends[j] = resolve_(end, mark, indexed(between_path, static_cast<std::size_t>(j)));
+    }
+    if (ends[0] < 0 || ends[1] < 0) return false;
+    if (ends[0] == ends[1]) {
+      sink_.error(between->mark(), between_path,
+                  "distance constraint joins particle '" + p(ends[0]).name + "' to itself",
+                  "a distance constraint joins two different particles, or a particle and a `point`");
+      return false;
+    }
+    c.particle = ends[0];
+    c.other = ends[1];
+  } else if (has_particle && has_point) {
+    c.particle = particle("particle");
+    c.other = -1;
+    if (c.particle < 0) return false;
+  } else {
+    sink_.error(r_.mark(), r_.path(),
+                has_particle ? "a distance constraint with `particle` needs the fixed end `point`"
+                : has_point  ? "a distance constraint with `point` needs the `particle` it holds"
+                             : "a distance constraint needs `between: [a, b]`, or `particle` and `point`",
+                "e.g. `{type: distance, between: [a, b]}` or `{type: distance, particle: a, point: [0, 0, 1]}`");
+    return false;
+  }
+  if (!ok || !movable(c.particle, c.other)) return false;
+  if (!placed(c.particle) || (c.other >= 0 && !placed(c.other))) return false;
+
+  // Length: the initial distance by default; a given one must be the initial distance.
+  const Vec3 far = c.other >= 0 ? p(c.other).position : c.point;
+  const Vec3 d = p(c.particle).position - far;
+  const double initial = d.norm();
+  const std::string ends = c.other >= 0 ? "'" + p(c.particle).name + "' and '" + p(c.other).name + "'"
+                                        : "'" + p(c.particle).name + "' and the point";
+  if (!length_given) {
+    if (!(initial > 0.0)) {
+      sink_.error(r_.mark(), r_.path(), "the ends " + ends + " start at the same position and no length is given",
+                  "give `length` in m, or move the particle");
+      return false;
+    }
+    c.length = initial;
+  } else if (std::abs(initial - c.length) > kStartTolerance * c.length) {
+    sink_.error(r_.find("length")->mark(), r_.path_of("length"),
+                "the ends " + ends + " start " + format_number(initial, 9) + " m apart, not length = " +
+                    format_number(c.length, 9) + " m",
+                "omit `length` to use the initial distance, or move the particles");
+    return false;
+  }
+  const Vec3 v = p(c.particle).velocity - (c.other >= 0 ? p(c.other).velocity : Vec3::Zero());
+  return velocity_consistent(d / c.length, v, "along the rod (relative velocity of its ends)");
+}
+
+bool ConstraintItemReader::circle(ConstraintDesc& c) {
+  c.particle = particle("particle");
+  bool ok = r_.find("center") != nullptr && r_.vec3("center", c.center);
+  ok = direction("axis", c.direction) && ok;
+  ok = r_.find("radius") != nullptr && r_.number("radius", Bound::kPositive, c.radius) && ok;
+  if (!ok || c.particle < 0 || !movable(c.particle, -1) || !placed(c.particle)) return false;
+
+  // The bead must start on the wire.
+  const Vec3 r = p(c.particle).position - c.center;
+  const double off_plane = c.direction.dot(r);
+  const Vec3 in_plane = r - off_plane * c.direction;
+  const double off_radius = in_plane.norm() - c.radius;
+  if (std::abs(off_plane) > kStartTolerance * c.radius || std::abs(off_radius) > kStartTolerance * c.radius) {
+    const std::string nearest = in_plane.norm() > 0.0
+                                    ? "move it to the nearest point of the wire, " +
+                                          format_vec3(c.center + c.radius * in_plane.normalized())
+                                    : "move it onto the wire (it starts on the axis)";
+    sink_.error(r_.mark(), r_.path(),
+                "particle '" + p(c.particle).name + "' does not start on the circle: it is " +
+                    format_number(off_plane) + " m off the wire's plane and " + format_number(off_radius) +
+                    " m off its radius",
+                nearest);
+    return false;
+  }
+  const Vec3& v = p(c.particle).velocity;
+  return velocity_consistent(c.direction, v, "along the wire's axis") &&
+         velocity_consistent(r / c.radius, v, "towards or away from the wire's centre");
+}
+
+bool ConstraintItemReader::plane(ConstraintDesc& c) {
+  c.particle = particle("particle");
+  bool ok = r_.find("point") != nullptr && r_.vec3("point", c.point);
+  ok = direction("normal", c.direction) && ok;
+  if (!ok || c.particle < 0 || !movable(c.particle, -1) || !placed(c.particle)) return false;
+  const Vec3 r = p(c.particle).position - c.point;
+  const double gap = c.direction.dot(r);
+  if (std::abs(gap) > kStartTolerance * std::max(1.0, r.norm())) {
+    sink_.error(r_.mark(), r_.path(),
+                "particle '" + p(c.particle).name + "' starts " + format_number(gap) + " m off the plane",
+                "move it to " + format_vec3(p(c.particle).position - gap * c.direction) + " on the plane");
+    return false;
+  }
+  return velocity_consistent(c.direction, p(c.particle).velocity, "along the plane's normal");
+}
+
+}  // namespace
+
+void read_constraint_solver_keys(DiagnosticSink& sink, MapReader& solver, SolverDesc& out) {
+  solver.boolean("constraint_projection", out.constraint_projection);
+  const Field* feedback = solver.find("constraint_feedback");
+  if (feedback == nullptr) return;
+  const std::string path = solver.path_of("constraint_feedback");
+  if (!feedback->value.IsMap()) {
+    report_shape(sink, *feedback, path, "a mapping", *kSolverKeys.find("constraint_feedback"));
+    return;
+  }
+  MapReader r(sink, feedback->value, path, kFeedbackKeys);
+  r.number("stiffness", Bound::kNonNegative, out.constraint_stiffness);
+  r.number("damping", Bound::kNonNegative, out.constraint_damping);
+}
+
+void read_constraints(DiagnosticSink& sink, const Field& field, const std::string& path,
+                      const ParticleResolver& resolve, const std::vector<bool>& position_ok,
+                      SceneDesc& desc) {
+  if (!field.value.IsSequence()) {
+    report_shape(sink, field, path, "a list of constraints", *kSceneKeys.find("constraints"));
+    return;
+  }
+  const YAML::Node& list = field.value;
+  const std::vector<std::string_view> types(std::begin(kConstraintTypes), std::end(kConstraintTypes));
+  std::map<int, std::size_t> pin_of_particle;
+
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const YAML::Node item = list[k];
+    const std::string item_path = indexed(path, k);
+    if (!item.IsMap()) {
+      sink.error(item.Mark(), item_path, "expected a constraint mapping, got " + describe(item),
+                 "e.g. `- {type: pin, particle: a}`");
+      continue;
+    }
+
+    // The type chooses the keys; peek at it before reading the mapping.
+    std::string type;
+    for (auto it = item.begin(); it != item.end(); ++it) {
+      if (it->first.IsScalar() && it->first.Scalar() == "type" && it->second.IsScalar()) {
+        type = it->second.Scalar();
+        break;
+      }
+    }
+    MapReader r(sink, item, item_path, constraint_keys(type));
+    type.clear();
+    if (!r.string("type", type) || type.empty()) continue;
+    if (std::find(types.begin(), types.end(), type) == types.end()) {
+      sink.error(r.find("type")->mark(), r.path_of("type"),
+                 "unknown constraint type '" + type + "'" + did_you_mean(type, types),
+                 "constraint types: " + join_names(types));
+      continue;
+    }
+
+    ConstraintItemReader reader(sink, r, resolve, position_ok, desc);
+    ConstraintDesc c;
+    bool ok = false;
+    if (type == "pin") {
+      c.type = ConstraintType::kPin;
+      ok = reader.pin(c);
+      // One pin per particle: a second adds only redundant rows.
+      if (c.particle >= 0 && r.find("particle") != nullptr) {
+        const auto [it, inserted] = pin_of_particle.emplace(c.particle, k);
+        if (!inserted) {
+          sink.error(r.find("particle")->mark(), r.path_of("particle"),
+                     "particle '" + desc.particles[static_cast<size_t>(c.particle)].name +
+                         "' is already pinned by " + indexed(path, it->second),
+                     "remove one of the two pins");
+          ok = false;
+        }
+      }
+    } else if (type == "distance") {
+      c.type = ConstraintType::kDistance;
+      ok = reader.distance(c);
+    } else if (type == "circle") {
+      c.type = ConstraintType::kCircle;
+      ok = reader.circle(c);
+    } else {
+      c.type = ConstraintType::kPlane;
+      ok = reader.plane(c);
+    }
+    if (ok) desc.constraints.push_back(c);
+  }
+}
+
+}  // namespace physim::scene
