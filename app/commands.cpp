@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "json_writer.hpp"
+#include "physim/constraints/constraint_solver.hpp"
 #include "physim/core/errors.hpp"
 #include "physim/core/format.hpp"
 #include "physim/core/sha256.hpp"
@@ -113,6 +114,11 @@ int run_command(const RunOptions& options) {
   const Model model = scene::build_model(scene);
   const sim::SimulationSettings settings = simulation_settings(scene, options.threads);
   sim::Simulator simulator(model, scene::initial_state(scene, model), settings);
+  if (!options.quiet && !model.constraints.empty()) {
+    const ConstParticleView p(model.layout, simulator.state().y);
+    const std::string redundant = constraints::redundancy_warning(model.constraints, model.particles.inv_mass, {p.x, p.v});
+    if (!redundant.empty()) print_warning(redundant);
+  }
 
   const sim::TimeGrid& grid = simulator.grid();
   const bool fixed = settings.control == sim::StepControl::kFixed;
@@ -146,6 +152,7 @@ int run_command(const RunOptions& options) {
   topology.radius = model.particles.radius;
   topology.charge = model.particles.charge;
   for (const double q : model.particles.charge) topology.has_charge = topology.has_charge || q != 0.0;
+  topology.has_constraints = !model.constraints.empty();
   for (Index k = 0; k < model.springs.size(); ++k) {
     topology.springs.push_back({model.springs.i[static_cast<size_t>(k)], model.springs.j[static_cast<size_t>(k)]});
   }

@@ -269,4 +269,16 @@ std::string describe_redundancy(const ConstraintSet& set, const std::vector<Redu
   return out;
 }
 
+std::string redundancy_warning(const ConstraintSet& set, const std::vector<double>& inv_mass,
+                               const KinematicView& s) {
+  if (set.empty()) return "";
+  ConstraintSolver solver(set, inv_mass);
+  solver.analyse(s);
+  if (solver.redundant().empty()) return "";
+  return "redundant constraints: " + describe_redundancy(set, solver.redundant()) +
+         " are linear combinations of the other constraints at t = 0, so J W J^T is singular; physim regularises "
+         "their rows, which leaves the constraint forces those of the other constraints; remove them to "
+         "silence this warning";
+}
+
 }  // namespace physim::constraints

@@ -143,8 +143,13 @@ class ConstraintSolver {
   long symbolic_analyses_ = 0;
 };
 
-/// "constraints[2] (distance a-b)" style labels, for messages.
+/// "constraints[2] (distance 'a'-'b'), ..." for the redundant constraints.
 std::string describe_redundancy(const ConstraintSet& set,
                                 const std::vector<RedundantConstraint>& redundant);
+
+/// The warning to print at the start of a run when the rank analysis at state s
+/// finds redundant constraints, or "" when there are none.
+std::string redundancy_warning(const ConstraintSet& set, const std::vector<double>& inv_mass,
+                               const KinematicView& s);
 
 }  // namespace physim::constraints

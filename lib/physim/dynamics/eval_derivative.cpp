@@ -1,5 +1,7 @@
 #include "physim/dynamics/eval_derivative.hpp"
 
+#include <algorithm>
+
 #include "physim/forces/pairwise_force.hpp"
 #include "physim/forces/spring_force.hpp"
 #include "physim/forces/uniform_forces.hpp"
@@ -37,6 +39,13 @@ void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Work
     forces::accumulate_pairwise(*model.coulomb, model.particles.charge, p.x, f, ws.coulomb,
                                 ws.pool.get());
   }
+}
+
+Status project_constraints(const Model& model, VectorXd& y, Workspace& ws) {
+  if (!ws.constraints) return Status::ok();
+  ParticleView p(model.layout, y);
+  const double scale = std::max(1.0, p.x.cwiseAbs().maxCoeff());
+  return ws.constraints->project(p.x, p.v, kProjectionTolerance * scale, kProjectionIterations);
 }
 
 Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd& dydt,

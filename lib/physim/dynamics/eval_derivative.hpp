@@ -14,6 +14,18 @@ void accumulate_forces(const Model& model, double t, const VectorXd& y, Workspac
 /// (constraints/constraint_solver.hpp); ok and nothing when the model has none.
 Status add_constraint_forces(const Model& model, const VectorXd& y, Workspace& ws);
 
+/// Post-step projection onto the constraint manifold (solver.constraint_projection):
+/// positions onto C = 0 to kProjectionTolerance, then velocities onto C' = 0
+/// (ConstraintSolver::project). ok and nothing without constraints.
+Status project_constraints(const Model& model, VectorXd& y, Workspace& ws);
+
+/// Position tolerance of the projection [m], relative to max(1 m, max |x|):
+/// 1e-12 is about 5000 ulps of a coordinate of order 1, reached by the second
+/// Gauss-Newton iteration from a drift of 1e-6 (the iteration converges
+/// quadratically); kProjectionIterations bounds the work if it cannot be met.
+inline constexpr double kProjectionTolerance = 1.0e-12;
+inline constexpr int kProjectionIterations = 5;
+
 /// dydt = [v | (F + Q_c)/m], Q_c only when the model has constraints. Returns ok
 /// unless the constraint solve fails (a singular J W J^T): other non-finite
 /// values are caught after each step by the simulator, at one chokepoint.

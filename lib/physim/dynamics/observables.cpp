@@ -60,6 +60,10 @@ output::Observables compute_observables(const Model& model, const VectorXd& y, W
   double potential_content = 0.0;
   o.potential_energy = potentials(model, y, ws, potential_content);
   o.total_energy = o.kinetic_energy + o.potential_energy;
+  if (ws.constraints) {
+    const constraints::Violation violation = ws.constraints->violation({p.x, p.v});
+    o.constraint_violation = {violation.position, violation.velocity};
+  }
   energy_content = o.kinetic_energy + potential_content;
   return o;
 }

@@ -146,13 +146,14 @@ struct TrajectoryWriter::Impl {
   std::optional<h5::SeriesDataset> step, time, position, velocity;
   std::optional<h5::SeriesDataset> kinetic_energy, potential_energy, total_energy;
   std::optional<h5::SeriesDataset> linear_momentum, angular_momentum;
+  std::optional<h5::SeriesDataset> constraint_violation;  ///< only with constraints
   std::optional<h5::SeriesDataset> solver_time, solver_dt, solver_error, solver_rejected,
       solver_rhs;
 
   template <typename Visit>
   void for_each_series(Visit&& visit) {
     for (auto* series : {&step, &time, &position, &velocity, &kinetic_energy, &potential_energy,
-                         &total_energy, &linear_momentum, &angular_momentum, &solver_time,
+                         &total_energy, &linear_momentum, &angular_momentum, &constraint_violation, &solver_time,
                          &solver_dt, &solver_error, &solver_rejected, &solver_rhs}) {
       if (series->has_value()) visit(**series);
     }
@@ -161,7 +162,7 @@ struct TrajectoryWriter::Impl {
   void create_file();
   void write_layout(const RunInfo& info, const ParticleTopology& topology);
   void write_particles(const ParticleTopology& topology);
-  void write_observables();
+  void write_observables(bool constraints);
   void write_run_groups(const RunInfo& info);
   void add_element(hid_t parent, const char* name, const std::vector<hsize_t>& row_shape,
                    const char* unit, std::optional<h5::SeriesDataset>& value);
@@ -249,7 +250,7 @@ void TrajectoryWriter::Impl::write_layout(const RunInfo& info, const ParticleTop
     h5::set_fixed_string_attribute(creator, "version", kVersion);
   }
   if (particle_count > 0) write_particles(topology);
-  write_observables();
+  write_observables(topology.has_constraints);
   write_run_groups(info);
 }
 
@@ -297,13 +298,17 @@ void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
   }
 }
 
-void TrajectoryWriter::Impl::write_observables() {
+void TrajectoryWriter::Impl::write_observables(bool constraints) {
   h5::Group observables = h5::create_group(file, "observables");
   add_element(observables, "kinetic_energy", {}, "J", kinetic_energy);
   add_element(observables, "potential_energy", {}, "J", potential_energy);
   add_element(observables, "total_energy", {}, "J", total_energy);
   add_element(observables, "linear_momentum", {3}, "kg m s-1", linear_momentum);
   add_element(observables, "angular_momentum", {3}, "kg m2 s-1", angular_momentum);
+  if (constraints) {
+    // Two columns of different units: max |C| [m], max |C'| [m/s].
+    add_element(observables, "constraint_violation", {2}, "m, m s-1", constraint_violation);
+  }
 }
 
 void TrajectoryWriter::Impl::write_run_groups(const RunInfo& info) {
@@ -413,6 +418,7 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
     impl.total_energy->append(&observables.total_energy);
     impl.linear_momentum->append(observables.linear_momentum.data());
     impl.angular_momentum->append(observables.angular_momentum.data());
+    if (impl.constraint_violation) impl.constraint_violation->append(observables.constraint_violation.data());
   });
 }
 

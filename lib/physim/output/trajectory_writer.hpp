@@ -43,6 +43,7 @@ struct ParticleTopology {
   std::vector<double> charge;  ///< [C]
   std::vector<std::array<std::int32_t, 2>> springs;  ///< particle index pairs
   bool has_charge = false;     ///< write /particles/points/charge only when some charge != 0
+  bool has_constraints = false;  ///< write /observables/constraint_violation
 };
 
 /// Per-sample observables (/observables).
@@ -52,6 +53,8 @@ struct Observables {
   double total_energy = 0.0;      ///< [J]
   Vec3 linear_momentum = Vec3::Zero();   ///< [kg m/s]
   Vec3 angular_momentum = Vec3::Zero();  ///< [kg m^2/s] about the origin
+  /// max |C| [m] and max |C'| [m/s] over the constraint rows (scenes with constraints).
+  std::array<double, 2> constraint_violation{0.0, 0.0};
 };
 
 /// One accepted step (/physim/solver).

@@ -218,6 +218,7 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       state_.t = last_step ? t_end : t;
       ++step;
       ++result.stats.accepted_steps;
+      if (!project_if_asked(result)) return result;
 
       // The one chokepoint for numerical failure.
       if (!state_.y.allFinite()) {
@@ -301,6 +302,7 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
     state_.t = clipped ? limit : t;
     ++step;
     ++result.stats.accepted_steps;
+    if (!project_if_asked(result)) return result;
     if (!state_.y.allFinite()) {
       fail(result, describe_non_finite(state_.t, step));
       return result;
@@ -334,6 +336,13 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
   }
   result.stats.final_time = state_.t;
   return result;
+}
+
+bool Simulator::project_if_asked(RunResult& result) {
+  if (!model_.constraints.projection) return true;
+  const Status status = dynamics::project_constraints(model_, state_.y, workspace_);
+  if (!status.is_ok()) fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
+  return status.is_ok();
 }
 
 std::string Simulator::describe_non_finite(double t, std::int64_t step) const {

@@ -117,6 +117,11 @@ class Simulator {
   /// The reason a fixed-step run would blow up on its stiffest spring, or "".
   std::string predict_instability() const;
   std::string stiffness_hint_subject() const;
+  /// Post-step projection onto the constraints when the scene asks for it
+  /// (after every accepted step, before its end-of-step sample; dense samples
+  /// inside the step come from the unprojected interpolant). False, with
+  /// result failed, when it fails.
+  bool project_if_asked(RunResult& result);
   /// Marks result failed (exit 5) at time t with `reason`.
   void fail(RunResult& result, std::string reason) const;
   std::string describe_non_finite(double t, std::int64_t step) const;

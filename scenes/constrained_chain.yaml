@@ -1,0 +1,212 @@
+# yaml-language-server: $schema=../schemas/scene.schema.json
+# A hanging chain of 100 rigid links of 2 cm (distance constraints), 1 g per bead,
+# hung from a fixed point and released horizontally: it falls and whips
+# around the anchor. Constraint rows: 100 (one per link), J W J^T tridiagonal.
+name: constrained_chain
+duration: 2.0
+solver: {integrator: dopri5, rtol: 1.0e-6, atol: 1.0e-9}
+output: {rate: 60}
+gravity: [0, 0, -9.81]
+particles:
+  - {name: anchor, position: [0, 0, 0], fixed: true}
+  - {name: b1, position: [0.02, 0, 0], mass: 0.001}
+  - {name: b2, position: [0.04, 0, 0], mass: 0.001}
+  - {name: b3, position: [0.06, 0, 0], mass: 0.001}
+  - {name: b4, position: [0.08, 0, 0], mass: 0.001}
+  - {name: b5, position: [0.10, 0, 0], mass: 0.001}
+  - {name: b6, position: [0.12, 0, 0], mass: 0.001}
+  - {name: b7, position: [0.14, 0, 0], mass: 0.001}
+  - {name: b8, position: [0.16, 0, 0], mass: 0.001}
+  - {name: b9, position: [0.18, 0, 0], mass: 0.001}
+  - {name: b10, position: [0.20, 0, 0], mass: 0.001}
+  - {name: b11, position: [0.22, 0, 0], mass: 0.001}
+  - {name: b12, position: [0.24, 0, 0], mass: 0.001}
+  - {name: b13, position: [0.26, 0, 0], mass: 0.001}
+  - {name: b14, position: [0.28, 0, 0], mass: 0.001}
+  - {name: b15, position: [0.30, 0, 0], mass: 0.001}
+  - {name: b16, position: [0.32, 0, 0], mass: 0.001}
+  - {name: b17, position: [0.34, 0, 0], mass: 0.001}
+  - {name: b18, position: [0.36, 0, 0], mass: 0.001}
+  - {name: b19, position: [0.38, 0, 0], mass: 0.001}
+  - {name: b20, position: [0.40, 0, 0], mass: 0.001}
+  - {name: b21, position: [0.42, 0, 0], mass: 0.001}
+  - {name: b22, position: [0.44, 0, 0], mass: 0.001}
+  - {name: b23, position: [0.46, 0, 0], mass: 0.001}
+  - {name: b24, position: [0.48, 0, 0], mass: 0.001}
+  - {name: b25, position: [0.50, 0, 0], mass: 0.001}
+  - {name: b26, position: [0.52, 0, 0], mass: 0.001}
+  - {name: b27, position: [0.54, 0, 0], mass: 0.001}
+  - {name: b28, position: [0.56, 0, 0], mass: 0.001}
+  - {name: b29, position: [0.58, 0, 0], mass: 0.001}
+  - {name: b30, position: [0.60, 0, 0], mass: 0.001}
+  - {name: b31, position: [0.62, 0, 0], mass: 0.001}
+  - {name: b32, position: [0.64, 0, 0], mass: 0.001}
+  - {name: b33, position: [0.66, 0, 0], mass: 0.001}
+  - {name: b34, position: [0.68, 0, 0], mass: 0.001}
+  - {name: b35, position: [0.70, 0, 0], mass: 0.001}
+  - {name: b36, position: [0.72, 0, 0], mass: 0.001}
+  - {name: b37, position: [0.74, 0, 0], mass: 0.001}
+  - {name: b38, position: [0.76, 0, 0], mass: 0.001}
+  - {name: b39, position: [0.78, 0, 0], mass: 0.001}
+  - {name: b40, position: [0.80, 0, 0], mass: 0.001}
+  - {name: b41, position: [0.82, 0, 0], mass: 0.001}
+  - {name: b42, position: [0.84, 0, 0], mass: 0.001}
+  - {name: b43, position: [0.86, 0, 0], mass: 0.001}
+  - {name: b44, position: [0.88, 0, 0], mass: 0.001}
+  - {name: b45, position: [0.90, 0, 0], mass: 0.001}
+  - {name: b46, position: [0.92, 0, 0], mass: 0.001}
+  - {name: b47, position: [0.94, 0, 0], mass: 0.001}
+  - {name: b48, position: [0.96, 0, 0], mass: 0.001}
+  - {name: b49, position: [0.98, 0, 0], mass: 0.001}
+  - {name: b50, position: [1.00, 0, 0], mass: 0.001}
+  - {name: b51, position: [1.02, 0, 0], mass: 0.001}
+  - {name: b52, position: [1.04, 0, 0], mass: 0.001}
+  - {name: b53, position: [1.06, 0, 0], mass: 0.001}
+  - {name: b54, position: [1.08, 0, 0], mass: 0.001}
+  - {name: b55, position: [1.10, 0, 0], mass: 0.001}
+  - {name: b56, position: [1.12, 0, 0], mass: 0.001}
+  - {name: b57, position: [1.14, 0, 0], mass: 0.001}
+  - {name: b58, position: [1.16, 0, 0], mass: 0.001}
+  - {name: b59, position: [1.18, 0, 0], mass: 0.001}
+  - {name: b60, position: [1.20, 0, 0], mass: 0.001}
+  - {name: b61, position: [1.22, 0, 0], mass: 0.001}
+  - {name: b62, position: [1.24, 0, 0], mass: 0.001}
+  - {name: b63, position: [1.26, 0, 0], mass: 0.001}
+  - {name: b64, position: [1.28, 0, 0], mass: 0.001}
+  - {name: b65, position: [1.30, 0, 0], mass: 0.001}
+  - {name: b66, position: [1.32, 0, 0], mass: 0.001}
+  - {name: b67, position: [1.34, 0, 0], mass: 0.001}
+  - {name: b68, position: [1.36, 0, 0], mass: 0.001}
+  - {name: b69, position: [1.38, 0, 0], mass: 0.001}
+  - {name: b70, position: [1.40, 0, 0], mass: 0.001}
+  - {name: b71, position: [1.42, 0, 0], mass: 0.001}
+  - {name: b72, position: [1.44, 0, 0], mass: 0.001}
+  - {name: b73, position: [1.46, 0, 0], mass: 0.001}
+  - {name: b74, position: [1.48, 0, 0], mass: 0.001}
+  - {name: b75, position: [1.50, 0, 0], mass: 0.001}
+  - {name: b76, position: [1.52, 0, 0], mass: 0.001}
+  - {name: b77, position: [1.54, 0, 0], mass: 0.001}
+  - {name: b78, position: [1.56, 0, 0], mass: 0.001}
+  - {name: b79, position: [1.58, 0, 0], mass: 0.001}
+  - {name: b80, position: [1.60, 0, 0], mass: 0.001}
+  - {name: b81, position: [1.62, 0, 0], mass: 0.001}
+  - {name: b82, position: [1.64, 0, 0], mass: 0.001}
+  - {name: b83, position: [1.66, 0, 0], mass: 0.001}
+  - {name: b84, position: [1.68, 0, 0], mass: 0.001}
+  - {name: b85, position: [1.70, 0, 0], mass: 0.001}
+  - {name: b86, position: [1.72, 0, 0], mass: 0.001}
+  - {name: b87, position: [1.74, 0, 0], mass: 0.001}
+  - {name: b88, position: [1.76, 0, 0], mass: 0.001}
+  - {name: b89, position: [1.78, 0, 0], mass: 0.001}
+  - {name: b90, position: [1.80, 0, 0], mass: 0.001}
+  - {name: b91, position: [1.82, 0, 0], mass: 0.001}
+  - {name: b92, position: [1.84, 0, 0], mass: 0.001}
+  - {name: b93, position: [1.86, 0, 0], mass: 0.001}
+  - {name: b94, position: [1.88, 0, 0], mass: 0.001}
+  - {name: b95, position: [1.90, 0, 0], mass: 0.001}
+  - {name: b96, position: [1.92, 0, 0], mass: 0.001}
+  - {name: b97, position: [1.94, 0, 0], mass: 0.001}
+  - {name: b98, position: [1.96, 0, 0], mass: 0.001}
+  - {name: b99, position: [1.98, 0, 0], mass: 0.001}
+  - {name: b100, position: [2.00, 0, 0], mass: 0.001}
+constraints:
+  - {type: distance, between: [anchor, b1]}
+  - {type: distance, between: [b1, b2]}
+  - {type: distance, between: [b2, b3]}
+  - {type: distance, between: [b3, b4]}
+  - {type: distance, between: [b4, b5]}
+  - {type: distance, between: [b5, b6]}
+  - {type: distance, between: [b6, b7]}
+  - {type: distance, between: [b7, b8]}
+  - {type: distance, between: [b8, b9]}
+  - {type: distance, between: [b9, b10]}
+  - {type: distance, between: [b10, b11]}
+  - {type: distance, between: [b11, b12]}
+  - {type: distance, between: [b12, b13]}
+  - {type: distance, between: [b13, b14]}
+  - {type: distance, between: [b14, b15]}
+  - {type: distance, between: [b15, b16]}
+  - {type: distance, between: [b16, b17]}
+  - {type: distance, between: [b17, b18]}
+  - {type: distance, between: [b18, b19]}
+  - {type: distance, between: [b19, b20]}
+  - {type: distance, between: [b20, b21]}
+  - {type: distance, between: [b21, b22]}
+  - {type: distance, between: [b22, b23]}
+  - {type: distance, between: [b23, b24]}
+  - {type: distance, between: [b24, b25]}
+  - {type: distance, between: [b25, b26]}
+  - {type: distance, between: [b26, b27]}
+  - {type: distance, between: [b27, b28]}
+  - {type: distance, between: [b28, b29]}
+  - {type: distance, between: [b29, b30]}
+  - {type: distance, between: [b30, b31]}
+  - {type: distance, between: [b31, b32]}
+  - {type: distance, between: [b32, b33]}
+  - {type: distance, between: [b33, b34]}
+  - {type: distance, between: [b34, b35]}
+  - {type: distance, between: [b35, b36]}
+  - {type: distance, between: [b36, b37]}
+  - {type: distance, between: [b37, b38]}
+  - {type: distance, between: [b38, b39]}
+  - {type: distance, between: [b39, b40]}
+  - {type: distance, between: [b40, b41]}
+  - {type: distance, between: [b41, b42]}
+  - {type: distance, between: [b42, b43]}
+  - {type: distance, between: [b43, b44]}
+  - {type: distance, between: [b44, b45]}
+  - {type: distance, between: [b45, b46]}
+  - {type: distance, between: [b46, b47]}
+  - {type: distance, between: [b47, b48]}
+  - {type: distance, between: [b48, b49]}
+  - {type: distance, between: [b49, b50]}
+  - {type: distance, between: [b50, b51]}
+  - {type: distance, between: [b51, b52]}
+  - {type: distance, between: [b52, b53]}
+  - {type: distance, between: [b53, b54]}
+  - {type: distance, between: [b54, b55]}
+  - {type: distance, between: [b55, b56]}
+  - {type: distance, between: [b56, b57]}
+  - {type: distance, between: [b57, b58]}
+  - {type: distance, between: [b58, b59]}
+  - {type: distance, between: [b59, b60]}
+  - {type: distance, between: [b60, b61]}
+  - {type: distance, between: [b61, b62]}
+  - {type: distance, between: [b62, b63]}
+  - {type: distance, between: [b63, b64]}
+  - {type: distance, between: [b64, b65]}
+  - {type: distance, between: [b65, b66]}
+  - {type: distance, between: [b66, b67]}
+  - {type: distance, between: [b67, b68]}
+  - {type: distance, between: [b68, b69]}
+  - {type: distance, between: [b69, b70]}
+  - {type: distance, between: [b70, b71]}
+  - {type: distance, between: [b71, b72]}
+  - {type: distance, between: [b72, b73]}
+  - {type: distance, between: [b73, b74]}
+  - {type: distance, between: [b74, b75]}
+  - {type: distance, between: [b75, b76]}
+  - {type: distance, between: [b76, b77]}
+  - {type: distance, between: [b77, b78]}
+  - {type: distance, between: [b78, b79]}
+  - {type: distance, between: [b79, b80]}
+  - {type: distance, between: [b80, b81]}
+  - {type: distance, between: [b81, b82]}
+  - {type: distance, between: [b82, b83]}
+  - {type: distance, between: [b83, b84]}
+  - {type: distance, between: [b84, b85]}
+  - {type: distance, between: [b85, b86]}
+  - {type: distance, between: [b86, b87]}
+  - {type: distance, between: [b87, b88]}
+  - {type: distance, between: [b88, b89]}
+  - {type: distance, between: [b89, b90]}
+  - {type: distance, between: [b90, b91]}
+  - {type: distance, between: [b91, b92]}
+  - {type: distance, between: [b92, b93]}
+  - {type: distance, between: [b93, b94]}
+  - {type: distance, between: [b94, b95]}
+  - {type: distance, between: [b95, b96]}
+  - {type: distance, between: [b96, b97]}
+  - {type: distance, between: [b97, b98]}
+  - {type: distance, between: [b98, b99]}
+  - {type: distance, between: [b99, b100]}
