@@ -1,0 +1,86 @@
+#pragma once
+// Scenes with constraints, run through the whole pipeline (loader, build_model,
+// Simulator) and recorded in memory, for the [constraints] tests.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "physim/dynamics/eval_derivative.hpp"
+#include "physim/scene/build_model.hpp"
+#include "physim/scene/scene_loader.hpp"
+#include "physim/sim/simulator.hpp"
+
+namespace physim::constraint_test {
+
+struct Sample {
+  double t = 0.0;
+  VectorXd y;
+  output::Observables observables;
+};
+
+class MemoryRecorder : public sim::Recorder {
+ public:
+  std::vector<Sample> samples;
+  std::int64_t solver_rows = 0;
+  void sample(const Model&, std::int64_t, double t, const VectorXd& y, const output::Observables& o) override {
+    samples.push_back({t, y, o});
+  }
+  void solver_row(const output::SolverRow&) override { ++solver_rows; }
+};
+
+/// A scene from YAML text, its model, and the settings `physim run` would use.
+struct LoadedScene {
+  scene::SceneDesc desc;
+  std::unique_ptr<Model> model;
+  sim::SimulationSettings settings;
+};
+
+inline LoadedScene load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+  LoadedScene s;
+  s.desc = scene::load_scene_text(yaml, "inline.yaml", overrides);
+  s.model = std::make_unique<Model>(scene::build_model(s.desc));
+  const scene::SolverDesc& solver = s.desc.solver;
+  s.settings.integrator = solver.integrator;
+  s.settings.control = solver.adaptive == scene::AdaptiveMode::kEmbedded   ? sim::StepControl::kEmbedded
+                       : solver.adaptive == scene::AdaptiveMode::kDoubling ? sim::StepControl::kDoubling
+                                                                           : sim::StepControl::kFixed;
+  s.settings.dt = solver.dt;
+  s.settings.dt_given = solver.dt_given;
+  s.settings.rtol = solver.rtol;
+  s.settings.atol = solver.atol;
+  s.settings.dt_min = solver.dt_min;
+  s.settings.dt_max = solver.dt_max;
+  s.settings.rate = s.desc.output.rate;
+  s.settings.duration = s.desc.duration;
+  return s;
+}
+
+inline std::string read_scene_file(const std::string& name) {
+  const std::string path = std::string(PHYSIM_SOURCE_DIR) + "/scenes/" + name;
+  return scene::load_scene_file(path).source_text;
+}
+
+struct RunOutput {
+  sim::RunResult result;
+  std::vector<Sample> samples;
+};
+
+inline RunOutput run(const LoadedScene& s) {
+  sim::Simulator simulator(*s.model, scene::initial_state(s.desc, *s.model), s.settings);
+  MemoryRecorder recorder;
+  RunOutput out;
+  out.result = simulator.run(&recorder);
+  out.samples = std::move(recorder.samples);
+  return out;
+}
+
+/// Largest |C| of the samples with t in [t0, t1].
+inline double max_violation(const std::vector<Sample>& samples, double t0, double t1) {
+  double worst = 0.0;
+  for (const Sample& s : samples) {
+    if (s.t >= t0 && s.t <= t1) worst = std::max(worst, s.observables.constraint_violation[0]);
+  }
+  return worst;
+}
+
+}  // namespace physim::constraint_test
