@@ -309,6 +309,16 @@ void read_constraints(DiagnosticSink& sink, const Field& field, const std::strin
     }
     if (ok) desc.constraints.push_back(c);
   }
+
+  // implicit_euler linearises the applied forces only: with the constraint
+  // forces explicit, energy rises (README "Constraints", measured on
+  // scenes/pendulum.yaml: +12.5 % in 10 s at dt = 1 ms, +144 % at 10 ms).
+  if (list.size() > 0 && desc.solver.integrator == "implicit_euler") {
+    sink.error(field.key.Mark(), path,
+               "constraints are not supported by solver.integrator = implicit_euler (its linearisation has no "
+               "constraint Jacobian, and with explicit constraint forces the energy rises)",
+               "use an explicit integrator: dopri5 (the default), dop853 or rk4");
+  }
 }
 
 }  // namespace physim::scene
