@@ -129,18 +129,28 @@ EVERY_KEY = """\
 name: every_key
 duration: 1.0
 solver: {integrator: symplectic_euler, dt: 1.0e-3, adaptive: doubling, rtol: 1.0e-6, atol: 1.0e-9,
-         dt_min: 1.0e-12, dt_max: 0.01, extrapolate: true}
+         dt_min: 1.0e-12, dt_max: 0.01, extrapolate: true,
+         constraint_feedback: {stiffness: 100.0, damping: 20.0}, constraint_projection: true}
 output: {path: every_key.h5, rate: 10}
 gravity: [0, 0, -9.81]
 drag: 0.1
 particles:
   - {name: a, position: [0, 0, 0], velocity: [0, 0, 0], mass: 1.0, radius: 0.1, charge: 1.0e-6, fixed: true}
   - {name: b, position: [1, 0, 0]}
+  - {name: c, position: [2, 0, 0]}
+  - {name: d, position: [3, 0, 0]}
+  - {name: e, position: [4, 0, 0]}
 springs:
   - {between: [a, 1], stiffness: 10.0, damping: 0.1, rest_length: 1.0}
 interactions:
   - {type: gravitation, G: 6.674e-11, softening: 0.01}
   - {type: coulomb, k: 8.9875517923e9, softening: 0.01}
+constraints:
+  - {type: pin, particle: c, point: [2, 0, 0]}
+  - {type: distance, between: [a, b], length: 1.0}
+  - {type: distance, particle: d, point: [3, 0, 1], length: 1.0}
+  - {type: circle, particle: e, center: [4, 0, 1], axis: [0, 1, 0], radius: 1.0}
+  - {type: plane, particle: b, point: [0, 0, 0], normal: [0, 0, 1]}
 """
 
 
