@@ -86,9 +86,15 @@ constexpr KeySpec kPlaneSpecs[] = {
     {"normal", KeyShape::kValue, nullptr, true, true,
      "the plane's normal, 3 numbers, not all zero (normalised)", "normal: [0, 0, 1]"},
 };
+/// `spec`, not required: for the table of a constraint of unknown type.
+constexpr KeySpec optional(KeySpec spec) {
+  spec.required = false;
+  return spec;
+}
 constexpr KeySpec kConstraintSpecs[] = {
-    kConstraintTypeSpec, kDistanceSpecs[2], kDistanceSpecs[1], kPinPointSpec, kDistanceSpecs[4],
-    kCircleSpecs[2],     kCircleSpecs[3],   kCircleSpecs[4],   kPlaneSpecs[3],
+    kConstraintTypeSpec,       kDistanceSpecs[2],          kDistanceSpecs[1],
+    kPinPointSpec,             kDistanceSpecs[4],          optional(kCircleSpecs[2]),
+    optional(kCircleSpecs[3]), optional(kCircleSpecs[4]),  optional(kPlaneSpecs[3]),
 };
 
 constexpr KeySpec kOutputSpecs[] = {
