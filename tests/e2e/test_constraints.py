@@ -1,0 +1,114 @@
+"""End-to-end: constraint scenes through the real binary. The violation
+observable exists exactly when the scene has constraints, redundant constraints
+are named in a warning, the incline matches its closed form, runs are
+byte-identical, and a scene may switch on the projection."""
+import json
+import os
+import pathlib
+import subprocess
+
+import h5py
+import numpy as np
+import pytest
+
+BIN = os.environ.get("PHYSIM_BIN", "physim")
+SRC = pathlib.Path(os.environ.get("PHYSIM_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
+CONSTRAINED = ["bead_on_wire", "pendulum", "double_pendulum", "constrained_chain", "inclined_plane"]
+
+
+def physim(*args, cwd=None):
+    return subprocess.run([BIN, *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=300)
+
+
+def run(scene, tmp_path, *extra, out="out.h5"):
+    proc = physim("run", scene, "-o", tmp_path / out, "--summary-json", "-", *extra, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    return tmp_path / out, json.loads(proc.stdout), proc.stderr
+
+
+@pytest.mark.parametrize("name", CONSTRAINED)
+def test_constraint_scenes_record_their_violation_at_every_sample(name, tmp_path):
+    out, summary, stderr = run(SRC / "scenes" / f"{name}.yaml", tmp_path)
+    assert "warning: redundant" not in stderr
+    with h5py.File(out, "r") as f:
+        element = f["observables/constraint_violation"]
+        t = f["particles/points/position/time"][:]
+        assert element["value"].shape == (len(t), 2)
+        assert element["value"].attrs["unit"] in ("m, m s-1", b"m, m s-1")
+        np.testing.assert_array_equal(element["time"][:], t)
+        value = element["value"][:]
+        assert np.all(np.isfinite(value)) and np.all(value >= 0)
+        # Every shipped scene keeps its constraints to 1e-5 m (their tolerances
+        # are 1e-6 or tighter; rk4 at 1 ms on the incline is exact).
+        assert value[:, 0].max() < 1e-5
+
+
+def test_scenes_without_constraints_have_no_violation_element(tmp_path):
+    out, _, _ = run(SRC / "scenes" / "spring_oscillator.yaml", tmp_path)
+    with h5py.File(out, "r") as f:
+        assert "constraint_violation" not in f["observables"]
+
+
+TRIANGLE = """\
+duration: 0.5
+gravity: [0, 0, -9.81]
+particles:
+  - {name: a, position: [0, 0, 0]}
+  - {name: b, position: [1, 0, 0]}
+  - {name: c, position: [0.5, 0.8, 0]}
+constraints:
+  - {type: pin, particle: a}
+  - {type: pin, particle: b}
+  - {type: pin, particle: c}
+  - {type: distance, between: [a, b]}
+  - {type: distance, between: [b, c]}
+  - {type: distance, between: [c, a]}
+"""
+
+
+def test_redundant_constraints_run_and_are_named_in_a_warning(tmp_path):
+    scene = tmp_path / "triangle.yaml"
+    scene.write_text(TRIANGLE)
+    out, summary, stderr = run(scene, tmp_path)
+    assert summary["status"] == "complete"
+    assert ("physim: warning: redundant constraints: constraints[3] (distance 'a'-'b'), "
+            "constraints[4] (distance 'b'-'c'), constraints[5] (distance 'c'-'a')") in stderr
+    with h5py.File(out, "r") as f:
+        x = f["particles/points/position/value"][:]
+        assert np.all(np.isfinite(x))
+        np.testing.assert_allclose(x[-1], x[0], atol=1e-12)
+    # --quiet silences it.
+    proc = physim("run", scene, "-o", tmp_path / "q.h5", "--quiet", cwd=tmp_path)
+    assert proc.returncode == 0 and proc.stderr == ""
+
+
+def test_inclined_plane_slides_at_g_sin_theta(tmp_path):
+    out, _, _ = run(SRC / "scenes" / "inclined_plane.yaml", tmp_path)
+    with h5py.File(out, "r") as f:
+        t = f["particles/points/position/time"][:]
+        x = f["particles/points/position/value"][:, 0, :]
+    n = np.array([0.5, 0.0, np.sqrt(3) / 2])
+    g = np.array([0.0, 0.0, -9.81])
+    a = g - g.dot(n) * n
+    # rk4 is exact on a constant acceleration: round-off only.
+    np.testing.assert_allclose(x, 0.5 * np.outer(t * t, a), atol=1e-11)
+
+
+def test_constraint_runs_are_byte_identical(tmp_path):
+    scene = SRC / "scenes" / "double_pendulum.yaml"
+    a, _, _ = run(scene, tmp_path, "--set", "duration=2", out="a.h5")
+    b, _, _ = run(scene, tmp_path, "--set", "duration=2", out="b.h5")
+    assert a.read_bytes() == b.read_bytes()
+
+
+def test_projection_holds_the_pendulum_on_its_rod(tmp_path):
+    scene = SRC / "scenes" / "pendulum.yaml"
+    common = ["--set", "solver.integrator=rk4", "--set", "solver.dt=1.0e-2",
+              "--set", "solver.constraint_feedback={stiffness: 0, damping: 0}"]
+    drifting, _, _ = run(scene, tmp_path, *common, out="drift.h5")
+    projected, _, _ = run(scene, tmp_path, *common, "--set", "solver.constraint_projection=true", out="proj.h5")
+    with h5py.File(drifting, "r") as f:
+        drift = f["observables/constraint_violation/value"][:, 0].max()
+    with h5py.File(projected, "r") as f:
+        held = f["observables/constraint_violation/value"][:, 0].max()
+    assert drift > 1e-8 and held <= 1e-12
