@@ -17,3 +17,8 @@ else()
   target_compile_definitions(adaptive_bench PRIVATE PHYSIM_BENCH_HAVE_ODEINT=0)
   message(STATUS "adaptive_bench: boost/numeric/odeint.hpp not found; the Odeint comparison is skipped")
 endif()
+
+# Constraint solve per evaluation on chains of 10/100/1000 links (tools/bench/run).
+add_executable(constraint_bench constraint_bench.cpp)
+target_compile_options(constraint_bench PRIVATE ${PHYSIM_CXX_FLAGS})
+target_link_libraries(constraint_bench PRIVATE physim_lib)

@@ -47,12 +47,20 @@ def pairwise(repeats):
     return [json.loads(line) for line in proc.stdout.splitlines() if line.strip()]
 
 
+def constraint_chains(repeats):
+    proc = subprocess.run([BUILD / "tools" / "bench" / "constraint_bench", str(repeats)], check=True,
+                          capture_output=True, text=True)
+    return [json.loads(line) for line in proc.stdout.splitlines() if line.strip()]
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeats", type=int, default=21)
     args = parser.parse_args()
     print(json.dumps(end_to_end(args.repeats), indent=2))
     for row in pairwise(max(5, args.repeats // 2)):
+        print(json.dumps(row))
+    for row in constraint_chains(max(21, args.repeats)):
         print(json.dumps(row))
 
 
