@@ -1,6 +1,7 @@
 // Constraint solve per derivative evaluation on chains of 10, 100 and 1000 rigid
-// links (distance constraints from a fixed anchor, random link directions,
-// velocities projected onto the constraints), against baselines measured in the
+// links (distance constraints from a fixed anchor; random link directions, or
+// all along x as in scenes/constrained_chain.yaml, where J W J^T is worst
+// conditioned; velocities projected onto the constraints), against baselines measured in the
 // same run on the same matrix:
 //   spring_eval       eval_derivative of the same chain with springs instead of
 //                     rods (the cost of the unconstrained model)
@@ -86,6 +87,7 @@ physim::Model chain_model(Index links, bool rods) {
 
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::atoi(argv[1]) : 51;
+  for (const bool straight : {false, true}) {
   for (const Index links : {10, 100, 1000}) {
     const physim::Model rods = chain_model(links, true);
     const physim::Model springs = chain_model(links, false);
@@ -97,7 +99,9 @@ int main(int argc, char** argv) {
     physim::ParticleView p(rods.layout, y);
     p.x.col(0).setZero();
     for (Index i = 1; i <= links; ++i) {
-      p.x.col(i) = p.x.col(i - 1) + 0.02 * physim::Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+      const physim::Vec3 direction =
+          straight ? physim::Vec3::UnitX() : physim::Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+      p.x.col(i) = p.x.col(i - 1) + 0.02 * direction;
       p.v.col(i) = physim::Vec3(normal(rng), normal(rng), normal(rng));
     }
     p.v.col(0).setZero();
@@ -157,13 +161,14 @@ int main(int argc, char** argv) {
     const double dense_ldlt = median_seconds(std::max(3, repeats / 10), [&] { x = dense.ldlt().solve(rhs); });
 
     std::printf(
-        "{\"benchmark\": \"constraint_chain\", \"links\": %ld, \"repeats\": %d, \"spring_eval_us\": %.4g, "
+        "{\"benchmark\": \"constraint_chain\", \"shape\": \"%s\", \"links\": %ld, \"repeats\": %d, \"spring_eval_us\": %.4g, "
         "\"physim_eval_us\": %.4g, \"physim_solve_us\": %.4g, \"solve_us_per_link\": %.4g, "
         "\"cg_solve_us\": %.4g, \"cg_iterations\": %d, \"cg_relative_error\": %.3g, \"dense_ldlt_us\": %.4g, "
         "\"eval_over_spring_eval\": %.3g, \"cg_over_physim_solve\": %.3g, \"dense_over_physim_solve\": %.3g}\n",
-        static_cast<long>(links), repeats, 1e6 * spring_eval, 1e6 * physim_eval, 1e6 * physim_solve,
+        straight ? "straight" : "random", static_cast<long>(links), repeats, 1e6 * spring_eval, 1e6 * physim_eval, 1e6 * physim_solve,
         1e6 * physim_solve / static_cast<double>(links), 1e6 * cg, cg_iterations, cg_error, 1e6 * dense_ldlt,
         physim_eval / spring_eval, cg / physim_solve, dense_ldlt / physim_solve);
+  }
   }
   return 0;
 }
