@@ -112,3 +112,19 @@ def test_projection_holds_the_pendulum_on_its_rod(tmp_path):
     with h5py.File(projected, "r") as f:
         held = f["observables/constraint_violation/value"][:, 0].max()
     assert drift > 1e-8 and held <= 1e-12
+
+
+def test_constraint_keys_take_overrides_with_did_you_mean(tmp_path):
+    scene = SRC / "scenes" / "bead_on_wire.yaml"
+    proc = physim("validate", scene, "--set", "constraints[0].raduis=2", cwd=tmp_path)
+    assert proc.returncode == 2 and "did you mean 'radius'?" in proc.stderr
+    # A radius the bead does not start on is a scene error with the nearest point.
+    proc = physim("validate", scene, "--set", "constraints[0].radius=2", cwd=tmp_path)
+    assert proc.returncode == 3
+    assert "does not start on the circle" in proc.stderr and "[2, 0, 1]" in proc.stderr
+    out, summary, _ = run(scene, tmp_path, "--set", "solver.constraint_feedback.stiffness=400",
+                          "--set", "solver.constraint_feedback.damping=40", "--set", "duration=1")
+    assert summary["status"] == "complete"
+    with h5py.File(out, "r") as f:
+        overrides = [o.decode() if isinstance(o, bytes) else o for o in f["parameters"].attrs["overrides"]]
+        assert "solver.constraint_feedback.stiffness=400" in overrides

@@ -39,9 +39,11 @@ ConstraintSolver::ConstraintSolver(const ConstraintSet& set, const std::vector<d
   std::vector<std::vector<std::pair<int, bool>>> touching(inv_mass.size());
   for (Index r = 0; r < m; ++r) {
     const auto u = static_cast<size_t>(r);
-    if (inv_mass[static_cast<size_t>(topology_.a[u])] > 0.0) touching[static_cast<size_t>(topology_.a[u])].push_back({static_cast<int>(r), false});
-    if (topology_.b[u] >= 0 && inv_mass[static_cast<size_t>(topology_.b[u])] > 0.0) {
-      touching[static_cast<size_t>(topology_.b[u])].push_back({static_cast<int>(r), true});
+    const int a = topology_.a[u];
+    const int b = topology_.b[u];
+    if (inv_mass[static_cast<size_t>(a)] > 0.0) touching[static_cast<size_t>(a)].push_back({static_cast<int>(r), false});
+    if (b >= 0 && inv_mass[static_cast<size_t>(b)] > 0.0) {
+      touching[static_cast<size_t>(b)].push_back({static_cast<int>(r), true});
     }
   }
 
