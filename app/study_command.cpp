@@ -287,6 +287,14 @@ int study_command(const StudyOptions& options) {
   }
   request.scene_dt = scene.solver.dt;
   request.sample_interval = 1.0 / scene.output.rate;
+  // As `run` does, implicit_euler refuses scenes with constraints (README "Constraints").
+  for (const study::MethodSpec& method : request.methods) {
+    if (method.integrator == "implicit_euler" && !scene.constraints.empty()) {
+      print_error("--integrators: implicit_euler does not take constraints (its linearisation has no constraint "
+                  "Jacobian, and with explicit constraint forces the energy rises); study explicit methods");
+      return to_int(ExitCode::kUsage);
+    }
+  }
   std::vector<study::RunConfig> runs;
   try {
     runs = study::expand_sweep(request);

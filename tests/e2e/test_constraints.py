@@ -128,3 +128,12 @@ def test_constraint_keys_take_overrides_with_did_you_mean(tmp_path):
     with h5py.File(out, "r") as f:
         overrides = [o.decode() if isinstance(o, bytes) else o for o in f["parameters"].attrs["overrides"]]
         assert "solver.constraint_feedback.stiffness=400" in overrides
+
+
+def test_study_refuses_implicit_euler_on_constraints_like_run(tmp_path):
+    scene = SRC / "scenes" / "pendulum.yaml"
+    proc = physim("study", scene, "--integrators", "rk4,implicit_euler", "--dts", "1e-2", "--set", "duration=1",
+                  "--quiet", cwd=tmp_path)
+    assert proc.returncode == 2 and "implicit_euler does not take constraints" in proc.stderr
+    proc = physim("run", scene, "--set", "solver.integrator=implicit_euler", cwd=tmp_path)
+    assert proc.returncode == 3 and "not supported by solver.integrator = implicit_euler" in proc.stderr
