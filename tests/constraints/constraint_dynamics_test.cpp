@@ -155,10 +155,11 @@ TEST_CASE("virtual work: on a frictionless chain the constraint forces do no wor
     constraint_work += weight * power_c;
     gravity_work += weight * std::abs(power_g);
   }
-  // Q_c . v = lambda . C', and C' stays at the tolerance level (1e-6 rtol):
-  // the constraints' work is a 1e-6-sized fraction of gravity's.
+  // Q_c . v = lambda . C', and C' stays at the tolerance level (rtol 1e-6),
+  // so the constraints' work is at most a 1e-6 fraction of gravity's (measured
+  // 3e-8; a wrong J^T lambda, e.g. without J'q', does work of order one).
   INFO("constraint work " << constraint_work << ", |gravity work| " << gravity_work);
-  CHECK(std::abs(constraint_work) < 1e-5 * gravity_work);
+  CHECK(std::abs(constraint_work) < 1e-6 * gravity_work);
 }
 
 TEST_CASE("every fixed-step integrator keeps its order with constraint forces", "[constraints]") {
