@@ -1,6 +1,6 @@
 #pragma once
 /// Constraint forces by Lagrange multipliers (Witkin & Baraff, "Constrained
-/// dynamics", the course's chapter 7). At every derivative evaluation, with the
+/// dynamics" in the course notes). At every derivative evaluation, with the
 /// applied forces Q, W = M^-1 (0 for fixed particles), and the rows of
 /// constraint_rows.hpp:
 ///
