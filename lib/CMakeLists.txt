@@ -27,3 +27,9 @@ file(READ ${PHYSIM_SCHEMA_FILE} PHYSIM_SCHEMA_TEXT)
 configure_file(physim/scene/schema_text.cpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/physim/scene/schema_text.cpp @ONLY)
 target_sources(physim_lib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/physim/scene/schema_text.cpp)
+
+# render/: OSMesa (Mesa's off-screen software GL, no display or GPU) and libpng.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
+target_link_libraries(physim_lib PRIVATE PkgConfig::OSMESA PNG::PNG)

@@ -1,0 +1,139 @@
+#include "physim/render/frame_writer.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "physim/core/errors.hpp"
+#include "physim/core/version.hpp"
+#include "physim/render/png_writer.hpp"
+
+namespace physim::render {
+
+namespace {
+
+/// The near clip plane at this fraction of the eye-target distance.
+constexpr double kNearFraction = 0.01;
+/// An infinite plane is drawn as a square of half side this many times
+/// (eye-target distance + scene radius): it reaches to within a degree or so
+/// of the horizon, where it has faded into the horizon colour.
+constexpr double kPlaneExtentFactor = 20.0;
+
+Bounds initial_bounds(const SceneGeometry& geometry, const Matrix3Xd& x0) {
+  Bounds bounds;
+  for (Index k = 0; k < x0.cols(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    bounds.add(x0.col(k), i < geometry.radius.size() ? geometry.radius[i] : 0.0);
+  }
+  for (const RenderPlane& plane : geometry.planes) {
+    if (!plane.finite) continue;
+    for (const double x : {-1.0, 1.0}) {
+      for (const double y : {-1.0, 1.0}) {
+        bounds.add(plane.point + x * plane.half_u * plane.axis_u + y * plane.half_v * plane.axis_v);
+      }
+    }
+  }
+  return bounds;
+}
+
+CameraDesc choose_camera(const FrameSettings& settings, const Bounds& bounds) {
+  if (settings.camera) return *settings.camera;
+  const double aspect = static_cast<double>(settings.image.width) / settings.image.height;
+  return auto_camera(bounds, settings.fov_deg, settings.up, aspect);
+}
+
+std::string format_time(double t) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", t);
+  return text;
+}
+
+}  // namespace
+
+SceneGeometry scene_geometry(const Model& model) {
+  SceneGeometry geometry;
+  geometry.radius = model.particles.radius;
+  for (Index k = 0; k < model.springs.size(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    geometry.springs.push_back({model.springs.i[i], model.springs.j[i]});
+  }
+  return geometry;
+}
+
+std::string frame_file_name(std::int64_t frame) {
+  char name[40];
+  std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(frame));
+  return name;
+}
+
+FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const FrameSettings& settings,
+                         const Matrix3Xd& x0, std::string scene_sha256)
+    : geometry_(std::move(geometry)),
+      settings_(settings),
+      scene_sha256_(std::move(scene_sha256)),
+      renderer_(context, settings.image),
+      camera_(CameraDesc{}, 1.0, 0.1, 1.0) {
+  // Stage and camera from the first sample's extent.
+  const Bounds bounds = initial_bounds(geometry_, x0);
+  const double radius = bounds.radius();
+  const CameraDesc desc = choose_camera(settings_, bounds);
+  const double distance = (desc.target - desc.eye).norm();
+  stage_.checker_size = std::pow(10.0, std::floor(std::log10(radius)));
+  stage_.plane_extent = kPlaneExtentFactor * (distance + radius);
+  stage_.focus = desc.target;
+  stage_.up = desc.up.normalized();
+  const double aspect = static_cast<double>(settings_.image.width) / settings_.image.height;
+  const double near = kNearFraction * distance;
+  const double far = 3.0 * stage_.plane_extent + distance;
+  camera_ = Camera(desc, aspect, near, far);
+  point_radius_ = kPointRadiusFraction * radius;
+
+  std::error_code ec;
+  std::filesystem::create_directories(settings_.dir, ec);
+  if (ec || !std::filesystem::is_directory(settings_.dir)) {
+    throw IoError("cannot create the frames directory '" + settings_.dir + "'" +
+                  (ec ? ": " + ec.message() : std::string(": a file of that name exists")));
+  }
+}
+
+void FrameWriter::fill_draw_list(const Matrix3Xd& x) {
+  list_.planes = geometry_.planes;
+  const Index n = x.cols();
+  list_.spheres.centers = x;
+  list_.spheres.radius.resize(static_cast<std::size_t>(n));
+  for (Index k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const double r = i < geometry_.radius.size() ? geometry_.radius[i] : 0.0;
+    list_.spheres.radius[i] = r > 0.0 ? r : point_radius_;
+  }
+  list_.lines.ends.resize(3, 2 * static_cast<Index>(geometry_.springs.size()));
+  for (std::size_t s = 0; s < geometry_.springs.size(); ++s) {
+    list_.lines.ends.col(2 * static_cast<Index>(s)) = x.col(geometry_.springs[s][0]);
+    list_.lines.ends.col(2 * static_cast<Index>(s) + 1) = x.col(geometry_.springs[s][1]);
+  }
+  list_.meshes.clear();
+  if (!geometry_.triangles.empty()) list_.meshes.push_back({x, geometry_.triangles});
+}
+
+Image FrameWriter::render(const Matrix3Xd& x) {
+  fill_draw_list(x);
+  return renderer_.render(list_, camera_, stage_);
+}
+
+std::string FrameWriter::frame_path(std::int64_t frame) const {
+  return (std::filesystem::path(settings_.dir) / frame_file_name(frame)).string();
+}
+
+void FrameWriter::write(std::int64_t frame, double t, const Matrix3Xd& x) {
+  const Image image = render(x);
+  const PngText text = {
+      {"Software", std::string("physim ") + kVersion},
+      {"physim:scene_sha256", scene_sha256_},
+      {"physim:frame", std::to_string(frame)},
+      {"physim:time", format_time(t)},
+  };
+  write_png_atomically(frame_path(frame), image, text);
+  ++frames_written_;
+}
+
+}  // namespace physim::render

@@ -1,0 +1,114 @@
+// libpng writes through callbacks into a std::vector; its errors longjmp back
+// to encode_into(), which holds no C++ objects with destructors.
+#include "physim/render/png_writer.hpp"
+
+#include <png.h>
+
+#include <cerrno>
+#include <csetjmp>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "physim/core/errors.hpp"
+
+namespace physim::render {
+
+namespace {
+
+/// zlib's default level: a fixed choice so that the bytes never depend on a library default.
+constexpr int kCompressionLevel = 6;
+
+struct Sink {
+  std::vector<unsigned char>* bytes;
+  char message[256];
+};
+
+void on_write(png_structp png, png_bytep data, png_size_t length) {
+  auto* sink = static_cast<Sink*>(png_get_io_ptr(png));
+  sink->bytes->insert(sink->bytes->end(), data, data + length);
+}
+
+void on_flush(png_structp) {}
+
+void on_error(png_structp png, png_const_charp message) {
+  auto* sink = static_cast<Sink*>(png_get_error_ptr(png));
+  std::snprintf(sink->message, sizeof sink->message, "%s", message);
+  png_longjmp(png, 1);
+}
+
+void on_warning(png_structp, png_const_charp) {}
+
+/// Returns false (with sink->message) when libpng reports an error.
+bool encode_into(Sink* sink, const Image* image, png_text* text, int text_count,
+                 png_bytep* rows) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, sink, on_error, on_warning);
+  if (png == nullptr) {
+    std::snprintf(sink->message, sizeof sink->message, "out of memory");
+    return false;
+  }
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, sink, on_write, on_flush);
+  png_set_compression_level(png, kCompressionLevel);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image->width),
+               static_cast<png_uint_32>(image->height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+  png_set_text(png, info, text, text_count);
+  png_write_info(png, info);
+  png_write_image(png, rows);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+std::vector<unsigned char> encode_png(const Image& image, const PngText& text) {
+  std::vector<unsigned char> bytes;
+  Sink sink{&bytes, {}};
+  std::vector<png_text> chunks(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    chunks[i] = png_text{};
+    chunks[i].compression = PNG_TEXT_COMPRESSION_NONE;
+    chunks[i].key = const_cast<char*>(text[i].first.c_str());
+    chunks[i].text = const_cast<char*>(text[i].second.c_str());
+    chunks[i].text_length = text[i].second.size();
+  }
+  std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
+  for (int y = 0; y < image.height; ++y) {
+    rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(
+        image.rgb.data() + 3 * static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width));
+  }
+  if (!encode_into(&sink, &image, chunks.data(), static_cast<int>(chunks.size()), rows.data())) {
+    throw IoError(std::string("cannot encode a PNG image: ") + sink.message);
+  }
+  return bytes;
+}
+
+void write_png_atomically(const std::string& path, const Image& image, const PngText& text) {
+  const std::vector<unsigned char> bytes = encode_png(image, text);
+  const std::filesystem::path target(path);
+  const std::filesystem::path temporary =
+      target.parent_path() / ("." + target.filename().string() + ".partial");
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError("cannot write '" + temporary.string() + "': " + std::strerror(errno));
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) throw IoError("cannot write '" + temporary.string() + "': write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, target, ec);
+  if (ec) {
+    const std::string reason = ec.message();
+    std::filesystem::remove(temporary, ec);
+    throw IoError("cannot rename '" + temporary.string() + "' to '" + path + "': " + reason);
+  }
+}
+
+}  // namespace physim::render

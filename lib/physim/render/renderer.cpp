@@ -1,0 +1,395 @@
+// The passes, in drawing order: sky (no depth), planes, blob shadows
+// (multiplied into the planes), lines, meshes, spheres; then the read-back
+// and the box filter from the supersampled framebuffer.
+#define GL_GLEXT_PROTOTYPES
+#include "physim/render/renderer.hpp"
+
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "physim/render/shaders.hpp"
+
+namespace physim::render {
+
+namespace {
+
+// Colours (RGB in [0, 1]) and lighting constants: every number that decides
+// a pixel's value, apart from the geometry.
+constexpr float kZenith[3] = {0.30f, 0.50f, 0.82f};
+constexpr float kHorizon[3] = {0.86f, 0.90f, 0.95f};
+constexpr float kNadir[3] = {0.55f, 0.57f, 0.60f};
+constexpr float kLightSquare[3] = {0.82f, 0.82f, 0.80f};
+constexpr float kDarkSquare[3] = {0.50f, 0.51f, 0.52f};
+constexpr float kSphereColor[3] = {0.90f, 0.42f, 0.18f};
+constexpr float kLineColor[3] = {0.12f, 0.12f, 0.14f};
+constexpr float kMeshFront[3] = {0.25f, 0.50f, 0.85f};
+constexpr float kMeshBack[3] = {0.85f, 0.72f, 0.30f};
+constexpr float kAmbient[2] = {0.20f, 0.40f};  // normals facing the ground, the sky
+constexpr float kDiffuse = 0.70f;
+constexpr float kSpecular = 0.25f;
+/// Key light direction in the camera's frame: mostly from above, from the left
+/// and from behind the camera, so that the visible sides are lit.
+constexpr double kLightUp = 0.80, kLightBack = 0.45, kLightLeft = 0.35;
+/// Blob shadows: darkness at the centre of a shadow cast from height 0, and
+/// the penumbra's growth with height (tan of the light's angular radius).
+constexpr double kShadowDarkness = 0.55;
+constexpr double kPenumbraSlope = 0.15;
+/// Shadows need the light this far above the plane (cos of its angle to the normal).
+constexpr double kShadowMinCosine = 0.05;
+/// Infinite planes fade into the horizon colour from this fraction of their extent.
+constexpr double kFogStart = 0.3;
+
+GLuint compile(GLenum kind, const char* source, const char* name) {
+  const GLuint shader = glCreateShader(kind);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {};
+    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+    throw RenderError(std::string("shader '") + name + "' does not compile: " + log);
+  }
+  return shader;
+}
+
+/// A linked program; attribute i of `attributes` is bound to location i.
+struct Program {
+  GLuint id = 0;
+  Program(const char* vertex, const char* fragment, std::initializer_list<const char*> attributes,
+          const char* name) {
+    const GLuint vs = compile(GL_VERTEX_SHADER, vertex, name);
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment, name);
+    id = glCreateProgram();
+    glAttachShader(id, vs);
+    glAttachShader(id, fs);
+    GLuint location = 0;
+    for (const char* a : attributes) glBindAttribLocation(id, location++, a);
+    glLinkProgram(id);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(id, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      glGetProgramInfoLog(id, sizeof log, nullptr, log);
+      throw RenderError(std::string("shader program '") + name + "' does not link: " + log);
+    }
+  }
+  GLint at(const char* uniform) const { return glGetUniformLocation(id, uniform); }
+  void set(const char* uniform, const float (&v)[3]) const { glUniform3fv(at(uniform), 1, v); }
+  void set(const char* uniform, const Vec3& v) const {
+    glUniform3f(at(uniform), static_cast<float>(v.x()), static_cast<float>(v.y()),
+                static_cast<float>(v.z()));
+  }
+  void set(const char* uniform, double v) const { glUniform1f(at(uniform), static_cast<float>(v)); }
+  void set(const char* uniform, double a, double b) const {
+    glUniform2f(at(uniform), static_cast<float>(a), static_cast<float>(b));
+  }
+  void set(const char* uniform, const Eigen::Matrix4d& m) const {
+    const Eigen::Matrix4f f = m.cast<float>();  // column-major, as GL wants
+    glUniformMatrix4fv(at(uniform), 1, GL_FALSE, f.data());
+  }
+  void set_lighting(const Vec3& light, const Vec3& up) const {
+    set("u_light", light);
+    set("u_up", up);
+    set("u_ambient", kAmbient[0], kAmbient[1]);
+    set("u_diffuse", kDiffuse);
+  }
+};
+
+void push(std::vector<float>& out, const Vec3& v) {
+  out.push_back(static_cast<float>(v.x()));
+  out.push_back(static_cast<float>(v.y()));
+  out.push_back(static_cast<float>(v.z()));
+}
+
+/// Indices of two triangles per quad for `quads` quads of 4 vertices each.
+void quad_indices(std::size_t quads, std::vector<unsigned>& out) {
+  out.clear();
+  for (std::size_t q = 0; q < quads; ++q) {
+    const auto b = static_cast<unsigned>(4 * q);
+    for (const unsigned k : {0u, 1u, 2u, 0u, 2u, 3u}) out.push_back(b + k);
+  }
+}
+
+/// In-plane unit axes (u, v) with u x v = n, fixed by n alone.
+std::pair<Vec3, Vec3> plane_axes(const RenderPlane& plane) {
+  if (plane.finite) return {plane.axis_u, plane.axis_v};
+  const Vec3& n = plane.normal;
+  const Vec3 e = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 u = (e - e.dot(n) * n).normalized();
+  return {u, n.cross(u)};
+}
+
+}  // namespace
+
+struct Renderer::Programs {
+  Program sky{shaders::kSkyVertex, shaders::kSkyFragment, {"a_corner", "a_ray"}, "sky"};
+  Program plane{shaders::kPlaneVertex, shaders::kPlaneFragment, {"a_position"}, "plane"};
+  Program shadow{shaders::kShadowVertex, shaders::kShadowFragment, {"a_position", "a_local"}, "shadow"};
+  Program line{shaders::kLineVertex, shaders::kLineFragment, {"a_position"}, "line"};
+  Program mesh{shaders::kMeshVertex, shaders::kMeshFragment, {"a_position", "a_normal"}, "mesh"};
+  Program sphere{shaders::kSphereVertex, shaders::kSphereFragment, {"a_center", "a_corner"}, "sphere"};
+};
+
+Renderer::Renderer(GlContext& context, const RenderSettings& settings)
+    : context_(context), settings_(settings) {
+  context_.bind(settings_.samples * settings_.width, settings_.samples * settings_.height);
+  programs_ = std::make_unique<Programs>();
+}
+
+Renderer::~Renderer() = default;
+
+Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& stage) {
+  const int s = settings_.samples;
+  const int width = s * settings_.width;
+  const int height = s * settings_.height;
+  context_.bind(width, height);
+  glViewport(0, 0, width, height);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_DITHER);  // dithering would make colours depend on pixel position
+  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+  glClearDepth(1.0);
+  glDepthMask(GL_TRUE);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  const Eigen::Matrix4d view = camera.view();
+  const Eigen::Matrix4d projection = camera.projection();
+  const Eigen::Matrix4d view_projection = projection * view;
+  const Eigen::Matrix3d to_eye = view.topLeftCorner<3, 3>();
+  const Vec3 up = stage.up;
+  const Vec3 eye = camera.eye();
+
+  // Key light, from the camera's frame; "back" is horizontal, towards the camera.
+  Vec3 back = -(camera.forward() - camera.forward().dot(up) * up);
+  back = back.norm() > 1.0e-6 ? back.normalized() : Vec3(camera.up());
+  const Vec3 light = (kLightUp * up + kLightBack * back - kLightLeft * camera.right()).normalized();
+
+  std::vector<float>& a = scratch_;
+  std::vector<float>& b = scratch2_;
+
+  // Sky: one full-screen quad; each corner carries its view ray.
+  {
+    const Program& p = programs_->sky;
+    glUseProgram(p.id);
+    glDisable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    p.set("u_up", up);
+    p.set("u_zenith", kZenith);
+    p.set("u_horizon", kHorizon);
+    p.set("u_nadir", kNadir);
+    const double ty = std::tan(0.5 * camera.fov_deg() * M_PI / 180.0);
+    const double tx = ty * camera.aspect();
+    a.clear();
+    b.clear();
+    for (const auto& [x, y] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+      a.push_back(static_cast<float>(x));
+      a.push_back(static_cast<float>(y));
+      push(b, camera.forward() + x * tx * camera.right() + y * ty * camera.up());
+    }
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, a.data());
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, b.data());
+    quad_indices(1, indices_);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices_.size()), GL_UNSIGNED_INT, indices_.data());
+    glDisableVertexAttribArray(1);
+  }
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+
+  // Planes, each followed by the shadows the spheres cast on it.
+  for (const RenderPlane& plane : list.planes) {
+    const auto [u, v] = plane_axes(plane);
+    Vec3 center = plane.point;
+    double hu = plane.half_u, hv = plane.half_v;
+    if (!plane.finite) {
+      center = stage.focus - (stage.focus - plane.point).dot(plane.normal) * plane.normal;
+      hu = hv = stage.plane_extent;
+    }
+    {
+      const Program& p = programs_->plane;
+      glUseProgram(p.id);
+      p.set("u_view_projection", view_projection);
+      p.set_lighting(light, up);
+      p.set("u_point", plane.point);
+      p.set("u_normal", plane.normal);
+      p.set("u_axis_u", u);
+      p.set("u_axis_v", v);
+      p.set("u_checker", stage.checker_size);
+      p.set("u_light_square", kLightSquare);
+      p.set("u_dark_square", kDarkSquare);
+      p.set("u_eye", eye);
+      p.set("u_horizon", kHorizon);
+      const double fog_end = plane.finite ? 1.0e30 : stage.plane_extent;
+      p.set("u_fog", kFogStart * fog_end, fog_end);
+      a.clear();
+      for (const auto& [x, y] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+        push(a, center + x * hu * u + y * hv * v);
+      }
+      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, a.data());
+      quad_indices(1, indices_);
+      glDrawElements(GL_TRIANGLES, 6, GL_UNSIGNED_INT, indices_.data());
+    }
+
+    // Blob shadows: each sphere's centre projected along the light onto the
+    // plane, a disc that widens and fades with height (a penumbra of slope
+    // kPenumbraSlope, the darkness spread over the wider disc).
+    const double cos_light = plane.normal.dot(light);
+    if (list.spheres.radius.empty() || cos_light < kShadowMinCosine) continue;
+    a.clear();
+    b.clear();
+    std::size_t blobs = 0;
+    for (Index k = 0; k < list.spheres.centers.cols(); ++k) {
+      const Vec3 c = list.spheres.centers.col(k);
+      const double r = list.spheres.radius[static_cast<std::size_t>(k)];
+      const double height = plane.normal.dot(c - plane.point);
+      if (height < 0.0) continue;  // behind the plane
+      const Vec3 foot = c - (height / cos_light) * light;
+      const double rb = r + kPenumbraSlope * std::max(height - r, 0.0);
+      const double darkness = kShadowDarkness * (r / rb) * (r / rb);
+      for (const auto& [x, y] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+        push(a, foot + x * rb * u + y * rb * v);
+        b.push_back(static_cast<float>(x));
+        b.push_back(static_cast<float>(y));
+        b.push_back(static_cast<float>(darkness));
+      }
+      ++blobs;
+    }
+    if (blobs == 0) continue;
+    const Program& p = programs_->shadow;
+    glUseProgram(p.id);
+    p.set("u_view_projection", view_projection);
+    p.set("u_point", plane.point);
+    p.set("u_axis_u", u);
+    p.set("u_axis_v", v);
+    p.set("u_half", plane.finite ? plane.half_u : -1.0, plane.finite ? plane.half_v : -1.0);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(-1.0f, -1.0f);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ZERO, GL_ONE_MINUS_SRC_ALPHA);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, a.data());
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, b.data());
+    quad_indices(blobs, indices_);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices_.size()), GL_UNSIGNED_INT, indices_.data());
+    glDisableVertexAttribArray(1);
+    glDisable(GL_BLEND);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glDepthMask(GL_TRUE);
+  }
+
+  // Lines, about one output pixel wide.
+  if (list.lines.ends.cols() > 0) {
+    const Program& p = programs_->line;
+    glUseProgram(p.id);
+    p.set("u_view_projection", view_projection);
+    p.set("u_color", kLineColor);
+    glLineWidth(static_cast<float>(s));
+    a.clear();
+    for (Index k = 0; k < list.lines.ends.cols(); ++k) push(a, list.lines.ends.col(k));
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, a.data());
+    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(list.lines.ends.cols()));
+  }
+
+  // Meshes, with area-weighted vertex normals of this frame's positions.
+  for (const TriangleMesh& mesh : list.meshes) {
+    if (mesh.triangles.empty()) continue;
+    Matrix3Xd normals = Matrix3Xd::Zero(3, mesh.vertices.cols());
+    for (const auto& t : mesh.triangles) {
+      const Vec3 p0 = mesh.vertices.col(t[0]);
+      const Vec3 n = (Vec3(mesh.vertices.col(t[1])) - p0).cross(Vec3(mesh.vertices.col(t[2])) - p0);
+      for (const int i : t) normals.col(i) += n;
+    }
+    const Program& p = programs_->mesh;
+    glUseProgram(p.id);
+    p.set("u_view_projection", view_projection);
+    p.set_lighting(light, up);
+    p.set("u_eye", eye);
+    p.set("u_front", kMeshFront);
+    p.set("u_back", kMeshBack);
+    a.clear();
+    b.clear();
+    for (Index k = 0; k < mesh.vertices.cols(); ++k) {
+      push(a, mesh.vertices.col(k));
+      const Vec3 n = normals.col(k);
+      push(b, n.norm() > 0.0 ? Vec3(n.normalized()) : up);
+    }
+    indices_.clear();
+    for (const auto& t : mesh.triangles) {
+      for (const int i : t) indices_.push_back(static_cast<unsigned>(i));
+    }
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, a.data());
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, b.data());
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices_.size()), GL_UNSIGNED_INT, indices_.data());
+    glDisableVertexAttribArray(1);
+  }
+
+  // Spheres: four corners each, lit in eye space.
+  if (!list.spheres.radius.empty()) {
+    const Program& p = programs_->sphere;
+    glUseProgram(p.id);
+    p.set("u_view", view);
+    p.set("u_projection", projection);
+    p.set_lighting(to_eye * light, to_eye * up);
+    p.set("u_color", kSphereColor);
+    p.set("u_specular", kSpecular);
+    a.clear();
+    b.clear();
+    for (Index k = 0; k < list.spheres.centers.cols(); ++k) {
+      const float r = static_cast<float>(list.spheres.radius[static_cast<std::size_t>(k)]);
+      for (const auto& [x, y] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+        push(a, list.spheres.centers.col(k));
+        b.push_back(static_cast<float>(x));
+        b.push_back(static_cast<float>(y));
+        b.push_back(r);
+      }
+    }
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, a.data());
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, b.data());
+    quad_indices(static_cast<std::size_t>(list.spheres.centers.cols()), indices_);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices_.size()), GL_UNSIGNED_INT, indices_.data());
+    glDisableVertexAttribArray(1);
+  }
+  glUseProgram(0);
+
+  const GLenum error = glGetError();
+  if (error != GL_NO_ERROR) {
+    throw RenderError("OpenGL error " + std::to_string(error) + " while drawing a frame");
+  }
+
+  // Read back and box-filter samples x samples blocks, rounding to nearest.
+  context_.read_rgba(rgba_);
+  Image image;
+  image.width = settings_.width;
+  image.height = settings_.height;
+  image.rgb.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3);
+  const unsigned count = static_cast<unsigned>(s * s);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      unsigned sum[3] = {0, 0, 0};
+      for (int j = 0; j < s; ++j) {
+        const std::uint8_t* row = rgba_.data() + 4 * (static_cast<std::size_t>(y * s + j) * width +
+                                                      static_cast<std::size_t>(x * s));
+        for (int i = 0; i < s; ++i) {
+          for (int c = 0; c < 3; ++c) sum[c] += row[4 * i + c];
+        }
+      }
+      std::uint8_t* out = image.rgb.data() + 3 * (static_cast<std::size_t>(y) * image.width + x);
+      for (int c = 0; c < 3; ++c) out[c] = static_cast<std::uint8_t>((sum[c] + count / 2) / count);
+    }
+  }
+  return image;
+}
+
+}  // namespace physim::render

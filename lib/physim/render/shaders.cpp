@@ -1,0 +1,203 @@
+// The shader sources. Colours and lighting constants are uniforms set by
+// renderer.cpp, so every number that decides a pixel is in one place there.
+#include "physim/render/shaders.hpp"
+
+namespace physim::render::shaders {
+
+// Lighting shared by planes, meshes and spheres: a hemisphere ambient term
+// (brighter for normals towards the sky) plus one directional key light.
+#define PHYSIM_LIGHTING                                                        \
+  "uniform vec3 u_light;\n"       /* unit, towards the light */                \
+  "uniform vec3 u_up;\n"          /* unit, towards the sky */                  \
+  "uniform vec2 u_ambient;\n"     /* ambient for normals down, up */           \
+  "uniform float u_diffuse;\n"                                                 \
+  "vec3 lit(vec3 base, vec3 n) {\n"                                            \
+  "  float sky = 0.5 + 0.5 * dot(n, u_up);\n"                                  \
+  "  float ambient = mix(u_ambient.x, u_ambient.y, sky);\n"                    \
+  "  return base * (ambient + u_diffuse * max(dot(n, u_light), 0.0));\n"       \
+  "}\n"
+
+const char* const kSkyVertex = R"(#version 130
+in vec2 a_corner;
+in vec3 a_ray;
+out vec3 v_ray;
+void main() {
+  v_ray = a_ray;
+  gl_Position = vec4(a_corner, 0.0, 1.0);
+}
+)";
+
+const char* const kSkyFragment = R"(#version 130
+in vec3 v_ray;
+uniform vec3 u_up;
+uniform vec3 u_zenith;
+uniform vec3 u_horizon;
+uniform vec3 u_nadir;
+void main() {
+  float e = dot(normalize(v_ray), u_up);
+  vec3 c = e >= 0.0 ? mix(u_horizon, u_zenith, sqrt(e)) : mix(u_horizon, u_nadir, sqrt(-e));
+  gl_FragColor = vec4(c, 1.0);
+}
+)";
+
+const char* const kPlaneVertex = R"(#version 130
+in vec3 a_position;
+uniform mat4 u_view_projection;
+out vec3 v_world;
+void main() {
+  v_world = a_position;
+  gl_Position = u_view_projection * vec4(a_position, 1.0);
+}
+)";
+
+const char* const kPlaneFragment = "#version 130\n" PHYSIM_LIGHTING R"(
+in vec3 v_world;
+uniform vec3 u_point;
+uniform vec3 u_normal;
+uniform vec3 u_axis_u;
+uniform vec3 u_axis_v;
+uniform float u_checker;
+uniform vec3 u_light_square;
+uniform vec3 u_dark_square;
+uniform vec3 u_eye;
+uniform vec3 u_horizon;
+uniform vec2 u_fog;   // distances where the fade to the horizon colour starts and ends
+void main() {
+  vec3 d = v_world - u_point;
+  float a = floor(dot(d, u_axis_u) / u_checker);
+  float b = floor(dot(d, u_axis_v) / u_checker);
+  vec3 base = mod(a + b, 2.0) < 0.5 ? u_light_square : u_dark_square;
+  vec3 n = dot(u_normal, u_eye - v_world) >= 0.0 ? u_normal : -u_normal;
+  vec3 c = lit(base, n);
+  float fog = smoothstep(u_fog.x, u_fog.y, length(v_world - u_eye));
+  gl_FragColor = vec4(mix(c, u_horizon, fog), 1.0);
+}
+)";
+
+const char* const kShadowVertex = R"(#version 130
+in vec3 a_position;
+in vec3 a_local;   // xy: position in the blob, -1..1; z: darkness at its centre
+uniform mat4 u_view_projection;
+out vec3 v_local;
+out vec3 v_world;
+void main() {
+  v_local = a_local;
+  v_world = a_position;
+  gl_Position = u_view_projection * vec4(a_position, 1.0);
+}
+)";
+
+const char* const kShadowFragment = R"(#version 130
+in vec3 v_local;
+in vec3 v_world;
+uniform vec3 u_point;
+uniform vec3 u_axis_u;
+uniform vec3 u_axis_v;
+uniform vec2 u_half;    // finite planes: half extents; infinite: negative
+void main() {
+  vec3 d = v_world - u_point;
+  if (u_half.x > 0.0 && (abs(dot(d, u_axis_u)) > u_half.x || abs(dot(d, u_axis_v)) > u_half.y)) discard;
+  float r = length(v_local.xy);
+  float alpha = v_local.z * (1.0 - smoothstep(0.0, 1.0, r));
+  gl_FragColor = vec4(0.0, 0.0, 0.0, alpha);
+}
+)";
+
+const char* const kLineVertex = R"(#version 130
+in vec3 a_position;
+uniform mat4 u_view_projection;
+void main() {
+  gl_Position = u_view_projection * vec4(a_position, 1.0);
+}
+)";
+
+const char* const kLineFragment = R"(#version 130
+uniform vec3 u_color;
+void main() {
+  gl_FragColor = vec4(u_color, 1.0);
+}
+)";
+
+const char* const kMeshVertex = R"(#version 130
+in vec3 a_position;
+in vec3 a_normal;
+uniform mat4 u_view_projection;
+out vec3 v_world;
+out vec3 v_normal;
+void main() {
+  v_world = a_position;
+  v_normal = a_normal;
+  gl_Position = u_view_projection * vec4(a_position, 1.0);
+}
+)";
+
+const char* const kMeshFragment = "#version 130\n" PHYSIM_LIGHTING R"(
+in vec3 v_world;
+in vec3 v_normal;
+uniform vec3 u_eye;
+uniform vec3 u_front;
+uniform vec3 u_back;
+void main() {
+  // Two-sided: the normal turned towards the viewer, the colour by side.
+  vec3 n = normalize(v_normal);
+  vec3 base = gl_FrontFacing ? u_front : u_back;
+  if (dot(n, u_eye - v_world) < 0.0) n = -n;
+  gl_FragColor = vec4(lit(base, n), 1.0);
+}
+)";
+
+// The quad is perpendicular to the ray from the eye to the sphere's centre, at
+// the centre, with half side r d / sqrt(d^2 - r^2): exactly the radius of the
+// cone of rays that touch the sphere, at that distance, so the quad covers the
+// silhouette for any perspective. Each fragment intersects its ray with the
+// sphere (eye space, eye at the origin) and writes the hit's depth.
+const char* const kSphereVertex = R"(#version 130
+in vec3 a_center;
+in vec3 a_corner;   // xy: -1 or 1; z: radius
+uniform mat4 u_view;
+uniform mat4 u_projection;
+out vec3 v_position;
+out vec3 v_center;
+out float v_radius;
+void main() {
+  vec3 c = (u_view * vec4(a_center, 1.0)).xyz;
+  float r = a_corner.z;
+  float d = length(c);
+  vec3 w = c / d;
+  vec3 helper = abs(w.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  vec3 u = normalize(cross(w, helper));
+  vec3 v = cross(u, w);
+  // A camera inside the sphere sees nothing of it: collapse the quad.
+  float s = d > 1.0001 * r ? 1.01 * r * d / sqrt(d * d - r * r) : 0.0;
+  vec3 p = c + s * (a_corner.x * u + a_corner.y * v);
+  v_position = p;
+  v_center = c;
+  v_radius = r;
+  gl_Position = u_projection * vec4(p, 1.0);
+}
+)";
+
+const char* const kSphereFragment = "#version 130\n" PHYSIM_LIGHTING R"(
+in vec3 v_position;
+in vec3 v_center;
+in float v_radius;
+uniform mat4 u_projection;
+uniform vec3 u_color;
+uniform float u_specular;
+void main() {
+  vec3 dir = normalize(v_position);
+  float b = dot(dir, v_center);
+  float disc = b * b - dot(v_center, v_center) + v_radius * v_radius;
+  if (disc < 0.0) discard;
+  float t = b - sqrt(disc);
+  vec3 hit = t * dir;
+  vec3 n = (hit - v_center) / v_radius;
+  vec4 clip = u_projection * vec4(hit, 1.0);
+  gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;
+  vec3 h = normalize(u_light - dir);
+  float spec = u_specular * pow(max(dot(n, h), 0.0), 48.0);
+  gl_FragColor = vec4(lit(u_color, n) + vec3(spec), 1.0);
+}
+)";
+
+}  // namespace physim::render::shaders
