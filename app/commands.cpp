@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "frames_pipeline.hpp"
 #include "json_writer.hpp"
 #include "physim/core/errors.hpp"
 #include "physim/core/format.hpp"
@@ -17,6 +18,8 @@
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
 #include "physim/scene/schema_text.hpp"
+#include "physim/render/gl_context.hpp"
+#include "physim/sim/frames_recorder.hpp"
 #include "physim/sim/simulator.hpp"
 
 namespace physim::app {
@@ -152,16 +155,32 @@ int run_command(const RunOptions& options) {
 
   sim::RunResult result;
   std::string final_file;
+  std::optional<FramePipeline> frames;
   try {
+    // Frames, when the scene or --frames asks: made from the samples as they come.
+    if (scene.output.frames || !options.frames_dir.empty()) {
+      const render::FrameSettings frame_options = frame_settings(scene, options.frames_dir);
+      const Matrix3Xd x0 = ConstParticleView(model.layout, simulator.state().y).x;
+      frames.emplace(model, frame_options, x0, info.scene_sha256, render::FrameRange{},
+                     render::last_frame_at_or_before(settings.duration, frame_options.fps) + 1,
+                     show_progress(options.quiet));
+    }
     output::WriterOptions writer_options;
     writer_options.flush_interval_seconds = options.flush_interval;
     output::TrajectoryWriter writer(output_path, info, topology, writer_options);
     sim::WriterRecorder recorder(writer);
-    result = simulator.run(&recorder);
+    std::optional<sim::FramesRecorder> framed;
+    if (frames) framed.emplace(&recorder, frames->sequencer());
+    result = simulator.run(framed ? static_cast<sim::Recorder*>(&*framed) : &recorder);
+    if (frames) frames->finish();
     writer.finish(result.status, result.exit_code, result.reason, result.stats);
     final_file = result.status == output::RunStatus::kComplete ? writer.final_path() : writer.partial_path();
   } catch (const IoError& e) {
+    if (frames) frames->finish();
     print_error(e.what());
+    return to_int(ExitCode::kIo);
+  } catch (const render::RenderError& e) {
+    print_error(std::string("cannot render frames: ") + e.what());
     return to_int(ExitCode::kIo);
   }
 
@@ -190,6 +209,7 @@ int run_command(const RunOptions& options) {
       .key("final_energy").value(result.final_energy)
       .key("relative_energy_drift").value(relative_drift(result.initial_energy, result.final_energy));
   if (!result.reason.empty()) json.key("failure_reason").value(result.reason);
+  if (frames) json.key("frames").value(frames->frames_written()).key("render_seconds").value(frames->render_seconds());
   json.end_object();
   try {
     write_summary(options.summary_json, json.str());

@@ -4,6 +4,9 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "physim/render/frame_clock.hpp"
 #include "physim/scene/scene_desc.hpp"
 #include "physim/sim/simulator.hpp"
 
@@ -16,6 +19,15 @@ struct RunOptions {
   std::string summary_json;               ///< --summary-json PATH or "-" for stdout
   int threads = 0;                        ///< 0: one per hardware thread
   double flush_interval = 1.0;            ///< [s] of wall time
+  std::string frames_dir;                 ///< --frames DIR: write PNG frames there (enables output.frames)
+  bool quiet = false;
+};
+
+/// `physim render`: PNG frames from a saved trajectory.
+struct RenderOptions {
+  std::string trajectory;                 ///< OUT.h5 (or .partial)
+  std::string frames_dir;                 ///< --frames DIR (required)
+  std::string range;                      ///< --range A-B or A; empty: every frame
   bool quiet = false;
 };
 
@@ -37,6 +49,7 @@ struct StudyOptions {
 
 int run_command(const RunOptions& options);
 int study_command(const StudyOptions& options);
+int render_command(const RenderOptions& options);
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
                      bool quiet);
 int info_command(const std::string& path, bool json);
@@ -52,6 +65,9 @@ sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int t
 /// Returns the exit code: 0, or 3 (invalid scene), 2 (bad override), 4 (unreadable).
 int load_scene_or_report(const std::string& path, const std::vector<std::string>& overrides,
                          scene::SceneDesc& out);
+
+/// "A-B" (inclusive, A <= B) or "A" as a frame range; nullopt with `error` set otherwise.
+std::optional<render::FrameRange> parse_frame_range(const std::string& text, std::string& error);
 
 /// Prints "physim: error: MESSAGE" to stderr.
 void print_error(const std::string& message);

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--flush-interval", run.flush_interval, "seconds of wall time between output flushes (0: every sample)")
       ->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--frames", run.frames_dir, "write PNG frames into DIR (overrides output.frames.dir, enables frames)");
   run_cmd->add_flag("-q,--quiet", run.quiet, "no warnings or progress on stderr (errors still print)");
 
   std::vector<std::string> validate_scenes;
@@ -58,6 +59,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   study_cmd->add_flag("-q,--quiet", study.quiet, "no notes, warnings or progress on stderr (errors still print)");
 
+  RenderOptions render;
+  auto* render_cmd = app.add_subcommand("render", "PNG frames from a saved trajectory");
+  render_cmd->add_option("trajectory", render.trajectory, "trajectory written by physim run (.h5 or .h5.partial)")->required();
+  render_cmd->add_option("--frames", render.frames_dir, "directory for the PNG frames")->required();
+  render_cmd->add_option("--range", render.range, "frames A-B (inclusive) or A; default: every frame");
+  render_cmd->add_flag("-q,--quiet", render.quiet, "no progress or notes on stderr (errors still print)");
+
   auto* schema_cmd = app.add_subcommand("schema", "print the JSON Schema of the scene format");
 
   bool integrators_json = false;
@@ -74,6 +82,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run_command(run);
     if (*study_cmd) return study_command(study);
+    if (*render_cmd) return render_command(render);
     if (*validate_cmd) return validate_command(validate_scenes, validate_overrides, validate_quiet);
     if (*info_cmd) return info_command(info_path, info_json);
     if (*schema_cmd) return schema_command();

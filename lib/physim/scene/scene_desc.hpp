@@ -33,10 +33,31 @@ struct SolverDesc {
   bool extrapolate = false;        ///< doubling: keep the extrapolated result
 };
 
+/// The camera of `output.frames.camera`; without eye and target, the
+/// automatic camera (render::auto_camera) with this fov and up.
+struct FramesCameraDesc {
+  bool placed = false;          ///< eye and target given
+  Vec3 eye = Vec3::Zero();      ///< [m]
+  Vec3 target = Vec3::Zero();   ///< [m], != eye
+  Vec3 up = Vec3::UnitZ();      ///< not parallel to target - eye
+  double fov = 40.0;            ///< vertical field of view [deg], in (0, 180)
+};
+
+/// PNG frames (`output.frames:`, or `physim run --frames DIR`).
+struct FramesDesc {
+  std::string dir = "frames";  ///< relative to the working directory
+  double fps = 30.0;           ///< [Hz] frames per simulated second, in (0, 1000]
+  int width = 640;             ///< [px] in [16, 8192]
+  int height = 480;            ///< [px] in [16, 8192]
+  int samples = 2;             ///< supersampling per axis, 1 to 4
+  FramesCameraDesc camera;
+};
+
 /// Output settings (`output:`).
 struct OutputDesc {
   std::string path;    ///< as written in the scene; empty means "<scene stem>.h5"
   double rate = 60.0;  ///< [Hz] samples per simulated second (> 0)
+  std::optional<FramesDesc> frames;  ///< PNG frames, when the scene asks for them
 };
 
 /// One particle (`particles[i]`).

@@ -34,7 +34,35 @@ constexpr KeySpec kOutputSpecs[] = {
      "the HDF5 file to write, a non-empty string, default <scene stem>.h5", "path: out.h5"},
     {"rate", KeyShape::kValue, nullptr, false, true,
      "samples per simulated second [Hz], > 0, default 60", "rate: 60"},
-    {"frames", KeyShape::kValue, nullptr, false, false, "", ""},
+    {"frames", KeyShape::kMapping, &kFramesKeys, false, true,
+     "a mapping with dir, fps, size, samples and camera", "frames: {dir: frames, fps: 30}"},
+};
+
+constexpr KeySpec kFramesSpecs[] = {
+    {"dir", KeyShape::kValue, nullptr, false, true,
+     "the directory of the PNG frames, a non-empty string, default frames", "dir: frames"},
+    {"fps", KeyShape::kValue, nullptr, false, true,
+     "frames per simulated second [Hz], > 0 and <= 1000, default 30", "fps: 30"},
+    {"size", KeyShape::kValue, nullptr, false, true,
+     "the image width and height [px], 2 integers from 16 to 8192, default [640, 480]",
+     "size: [640, 480]"},
+    {"samples", KeyShape::kValue, nullptr, false, true,
+     "supersampling per axis for anti-aliasing, an integer from 1 to 4, default 2", "samples: 2"},
+    {"camera", KeyShape::kMapping, &kCameraKeys, false, true,
+     "a mapping with eye, target, up and fov", "camera: {eye: [4, -6, 3], target: [0, 0, 0.5]}"},
+};
+
+constexpr KeySpec kCameraSpecs[] = {
+    {"eye", KeyShape::kValue, nullptr, false, true,
+     "the camera position [m], 3 numbers (with target; both absent: automatic camera)",
+     "eye: [4.0, -6.0, 3.0]"},
+    {"target", KeyShape::kValue, nullptr, false, true,
+     "the point at the image centre [m], 3 numbers, != eye", "target: [0.0, 0.0, 0.5]"},
+    {"up", KeyShape::kValue, nullptr, false, true,
+     "the image's up direction, 3 numbers, not parallel to target - eye, default [0, 0, 1]",
+     "up: [0.0, 0.0, 1.0]"},
+    {"fov", KeyShape::kValue, nullptr, false, true,
+     "the vertical field of view [deg], > 0 and < 180, default 40", "fov: 40"},
 };
 
 constexpr KeySpec kParticleSpecs[] = {
@@ -87,6 +115,8 @@ constexpr KeySpec kInteractionSpecs[] = {kTypeSpec, kGSpec, kKSpec, kSofteningSp
 
 const KeyTable kSolverKeys{"in solver", kSolverSpecs};
 const KeyTable kOutputKeys{"in output", kOutputSpecs};
+const KeyTable kFramesKeys{"in output.frames", kFramesSpecs};
+const KeyTable kCameraKeys{"in output.frames.camera", kCameraSpecs};
 const KeyTable kParticleKeys{"in a particle", kParticleSpecs};
 const KeyTable kSpringKeys{"in a spring", kSpringSpecs};
 const KeyTable kGravitationKeys{"in a gravitation interaction", kGravitationSpecs};

@@ -37,6 +37,8 @@ struct KeyTable {
 extern const KeyTable kSceneKeys;
 extern const KeyTable kSolverKeys;
 extern const KeyTable kOutputKeys;
+extern const KeyTable kFramesKeys;
+extern const KeyTable kCameraKeys;
 extern const KeyTable kParticleKeys;
 extern const KeyTable kSpringKeys;
 extern const KeyTable kGravitationKeys;

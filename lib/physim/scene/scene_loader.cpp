@@ -17,6 +17,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/scene/did_you_mean.hpp"
+#include "physim/scene/frames_reader.hpp"
 #include "physim/scene/overrides.hpp"
 #include "physim/scene/scene_keys.hpp"
 #include "physim/scene/yaml_reader.hpp"
@@ -188,6 +189,9 @@ void SceneValidator::read_output(const Field& field, const std::string& path) {
   MapReader output(sink_, field.value, path, kOutputKeys);
   output.string("path", desc_.output.path);
   output.number("rate", Bound::kPositive, desc_.output.rate);
+  if (const Field* f = output.find("frames")) {
+    desc_.output.frames = read_frames(sink_, *f, output.path_of("frames"));
+  }
 }
 
 void SceneValidator::read_particles(const Field& field, const std::string& path) {

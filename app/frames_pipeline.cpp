@@ -1,0 +1,62 @@
+#include "frames_pipeline.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+namespace physim::app {
+
+render::FrameSettings frame_settings(const scene::SceneDesc& scene, const std::string& dir) {
+  const scene::FramesDesc frames = scene.output.frames.value_or(scene::FramesDesc{});
+  render::FrameSettings settings;
+  settings.dir = dir.empty() ? frames.dir : dir;
+  settings.fps = frames.fps;
+  settings.image.width = frames.width;
+  settings.image.height = frames.height;
+  settings.image.samples = frames.samples;
+  settings.fov_deg = frames.camera.fov;
+  settings.up = frames.camera.up;
+  if (frames.camera.placed) {
+    render::CameraDesc camera;
+    camera.eye = frames.camera.eye;
+    camera.target = frames.camera.target;
+    camera.up = frames.camera.up;
+    camera.fov_deg = frames.camera.fov;
+    settings.camera = camera;
+  }
+  return settings;
+}
+
+bool show_progress(bool quiet) { return !quiet && isatty(STDERR_FILENO) == 1; }
+
+FramePipeline::FramePipeline(const Model& model, const render::FrameSettings& settings,
+                             const Matrix3Xd& x0, const std::string& scene_sha256,
+                             render::FrameRange range, std::int64_t frame_count, bool progress)
+    : context_(render::make_osmesa_context()),
+      writer_(*context_, render::scene_geometry(model), settings, x0, scene_sha256),
+      sequencer_(settings.fps, range,
+                 [this](std::int64_t frame, double t, const Matrix3Xd& x) { emit(frame, t, x); }),
+      frame_count_(frame_count),
+      progress_(progress) {}
+
+FramePipeline::~FramePipeline() = default;
+
+void FramePipeline::emit(std::int64_t frame, double t, const Matrix3Xd& x) {
+  const auto start = std::chrono::steady_clock::now();
+  writer_.write(frame, t, x);
+  render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (progress_) {
+    std::fprintf(stderr, "\rphysim: frame %lld (%lld of %lld)", static_cast<long long>(frame),
+                 static_cast<long long>(writer_.frames_written()), static_cast<long long>(frame_count_));
+    std::fflush(stderr);
+    progress_shown_ = true;
+  }
+}
+
+void FramePipeline::finish() {
+  if (progress_shown_) std::fputc('\n', stderr);
+  progress_shown_ = false;
+}
+
+}  // namespace physim::app

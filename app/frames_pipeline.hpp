@@ -1,0 +1,54 @@
+#pragma once
+/// The frames of `physim run` and `physim render`: one setup for both, so
+/// that the same samples give the same PNG files.
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "physim/model/model.hpp"
+#include "physim/render/frame_clock.hpp"
+#include "physim/render/frame_writer.hpp"
+#include "physim/scene/scene_desc.hpp"
+
+namespace physim::app {
+
+/// The scene's `output.frames` (defaults when it has none), with the
+/// directory replaced by `dir` when that is not empty.
+render::FrameSettings frame_settings(const scene::SceneDesc& scene, const std::string& dir);
+
+/// An OSMesa context, a FrameWriter and the FrameSequencer that feeds it,
+/// with progress on stderr when asked.
+class FramePipeline {
+ public:
+  /// `x0`: the first sample's positions; `range`: the frames to write, of
+  /// which there are `frame_count` (for progress).
+  /// @throws render::RenderError, IoError.
+  FramePipeline(const Model& model, const render::FrameSettings& settings, const Matrix3Xd& x0,
+                const std::string& scene_sha256, render::FrameRange range, std::int64_t frame_count,
+                bool progress);
+  ~FramePipeline();
+
+  render::FrameSequencer& sequencer() { return sequencer_; }
+  std::int64_t frames_written() const { return writer_.frames_written(); }
+  /// Wall time spent rendering and writing frames [s].
+  double render_seconds() const { return render_seconds_; }
+  /// Ends the progress line.
+  void finish();
+
+ private:
+  void emit(std::int64_t frame, double t, const Matrix3Xd& x);
+
+  std::unique_ptr<render::GlContext> context_;
+  render::FrameWriter writer_;
+  render::FrameSequencer sequencer_;
+  std::int64_t frame_count_;
+  bool progress_;
+  bool progress_shown_ = false;
+  double render_seconds_ = 0.0;
+};
+
+/// True when progress should be shown: not quiet and stderr is a terminal.
+bool show_progress(bool quiet);
+
+}  // namespace physim::app

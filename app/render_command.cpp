@@ -1,0 +1,126 @@
+// physim render OUT.h5 --frames DIR [--range A-B]: the frames of a saved
+// trajectory, made by the same code as the frames of `physim run`.
+#include <algorithm>
+#include <charconv>
+#include <iostream>
+
+#include "commands.hpp"
+#include "frames_pipeline.hpp"
+#include "physim/core/errors.hpp"
+#include "physim/core/format.hpp"
+#include "physim/core/status.hpp"
+#include "physim/output/trajectory_reader.hpp"
+#include "physim/render/gl_context.hpp"
+#include "physim/scene/build_model.hpp"
+#include "physim/scene/scene_loader.hpp"
+
+namespace physim::app {
+
+namespace {
+
+bool parse_frame_number(std::string_view text, std::int64_t& out) {
+  if (text.empty() || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return false;
+  }
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return error == std::errc() && end == text.data() + text.size();
+}
+
+}  // namespace
+
+std::optional<render::FrameRange> parse_frame_range(const std::string& text, std::string& error) {
+  const std::size_t dash = text.find('-');
+  std::int64_t first = 0, last = 0;
+  const bool ok = dash == std::string::npos
+                      ? parse_frame_number(text, first) && parse_frame_number(text, last)
+                      : parse_frame_number(std::string_view(text).substr(0, dash), first) &&
+                            parse_frame_number(std::string_view(text).substr(dash + 1), last);
+  if (!ok) {
+    error = "--range '" + text + "': expected FIRST-LAST, two frame numbers such as 0-99, or one frame number";
+    return std::nullopt;
+  }
+  if (first > last) {
+    error = "--range " + text + ": the first frame (" + std::to_string(first) + ") is after the last (" +
+            std::to_string(last) + ")";
+    return std::nullopt;
+  }
+  return render::FrameRange{first, last};
+}
+
+int render_command(const RenderOptions& options) {
+  // The range's syntax first: a usage error needs no file.
+  render::FrameRange range;
+  if (!options.range.empty()) {
+    std::string error;
+    const auto parsed = parse_frame_range(options.range, error);
+    if (!parsed) {
+      print_error(error);
+      return to_int(ExitCode::kUsage);
+    }
+    range = *parsed;
+  }
+
+  try {
+    const output::TrajectoryReader trajectory(options.trajectory);
+    const std::vector<double>& times = trajectory.times();
+    if (times.empty()) {
+      print_error("'" + options.trajectory + "' holds no samples yet: nothing to render");
+      return to_int(ExitCode::kIo);
+    }
+
+    // The scene as the run saw it, for its frames settings, radii and springs.
+    scene::SceneDesc scene;
+    try {
+      scene = scene::load_scene_text(trajectory.scene_yaml(), trajectory.scene_path(), trajectory.overrides());
+    } catch (const SceneError& e) {
+      for (const Diagnostic& d : e.diagnostics()) std::cerr << d.format() << '\n';
+      print_error("the scene saved in '" + options.trajectory + "' does not load in this version of physim");
+      return to_int(ExitCode::kInvalidScene);
+    }
+    const Model model = scene::build_model(scene);
+    if (model.particle_count() != trajectory.particle_count()) {
+      print_error("'" + options.trajectory + "' holds " + std::to_string(trajectory.particle_count()) +
+                  " particles but its scene has " + std::to_string(model.particle_count()));
+      return to_int(ExitCode::kIo);
+    }
+    const render::FrameSettings settings = frame_settings(scene, options.frames_dir);
+
+    // The frames the samples cover, and the requested ones among them.
+    const std::int64_t last_frame = render::last_frame_at_or_before(times.back(), settings.fps);
+    if (options.range.empty()) range = {0, last_frame};
+    if (range.last > last_frame) {
+      print_error("--range " + options.range + ": the trajectory has frames 0 to " + std::to_string(last_frame) +
+                  " (t = " + format_number(times.front()) + " to " + format_number(times.back()) + " s at " +
+                  format_number(settings.fps) + " fps)");
+      return to_int(ExitCode::kUsage);
+    }
+
+    // Start from the last sample at or before the first frame.
+    const double t_first = render::frame_time(range.first, settings.fps);
+    const auto after = std::upper_bound(times.begin(), times.end(), t_first);
+    const std::size_t start = after == times.begin() ? 0 : static_cast<std::size_t>(after - times.begin() - 1);
+
+    Matrix3Xd x, v;
+    trajectory.read_sample(0, x, v);
+    FramePipeline frames(model, settings, x, trajectory.scene_sha256(), range, range.last - range.first + 1,
+                         show_progress(options.quiet));
+    for (std::size_t i = start; i < times.size() && !frames.sequencer().done(); ++i) {
+      trajectory.read_sample(i, x, v);
+      frames.sequencer().add_sample(times[i], x, v);
+    }
+    frames.finish();
+    if (!options.quiet) {
+      std::cerr << "physim: wrote " << frames.frames_written() << " frame" << (frames.frames_written() == 1 ? "" : "s")
+                << " to '" << settings.dir << "'\n";
+    }
+  } catch (const IoError& e) {
+    print_error(e.what());
+    return to_int(ExitCode::kIo);
+  } catch (const render::RenderError& e) {
+    print_error(std::string("cannot render: ") + e.what());
+    return to_int(ExitCode::kIo);
+  }
+  return 0;
+}
+
+}  // namespace physim::app

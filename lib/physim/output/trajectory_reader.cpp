@@ -1,0 +1,83 @@
+#include "physim/output/trajectory_reader.hpp"
+
+#include "physim/core/errors.hpp"
+#include "physim/output/h5_handles.hpp"
+
+namespace physim::output {
+
+namespace {
+
+constexpr const char* kPositionValue = "/particles/points/position/value";
+constexpr const char* kVelocityValue = "/particles/points/velocity/value";
+constexpr const char* kPositionTime = "/particles/points/position/time";
+constexpr const char* kObservableTime = "/observables/kinetic_energy/time";
+
+/// Reads sample `i` (a [1][N][3] slab) of the [T][N][3] dataset `path` into `out`.
+void read_slab(hid_t file, const char* path, std::size_t i, Index n, Matrix3Xd& out) {
+  out.resize(3, n);
+  if (n == 0) return;
+  h5::Dataset dataset(h5::check_id(H5Dopen2(file, path, H5P_DEFAULT), "H5Dopen2", path));
+  h5::Dataspace space(h5::check_id(H5Dget_space(dataset), "H5Dget_space", path));
+  const hsize_t start[3] = {i, 0, 0};
+  const hsize_t count[3] = {1, static_cast<hsize_t>(n), 3};
+  h5::check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr),
+            "H5Sselect_hyperslab", path);
+  h5::Dataspace memory(h5::check_id(H5Screate_simple(3, count, nullptr), "H5Screate_simple", path));
+  // Row-major [N][3] is exactly the column-major 3 x N layout of out.
+  h5::check(H5Dread(dataset, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, out.data()), "H5Dread", path);
+}
+
+}  // namespace
+
+struct TrajectoryReader::Impl {
+  h5::File file;
+};
+
+TrajectoryReader::TrajectoryReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
+  h5::silence_hdf5_errors();
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw IoError("cannot open '" + path + "': " + h5::take_error_detail());
+  impl_->file = h5::File(id);
+  const hid_t file = impl_->file;
+  try {
+    if (!h5::has_link(file, "/physim") || !h5::has_link(file, "/parameters")) {
+      throw IoError("cannot read '" + path + "': not a physim trajectory (no /physim or /parameters group)");
+    }
+    h5::Group parameters(h5::check_id(H5Gopen2(file, "/parameters", H5P_DEFAULT), "H5Gopen2", "/parameters"));
+    scene_yaml_ = h5::read_string_attribute(parameters, "scene_yaml");
+    scene_path_ = h5::read_string_attribute(parameters, "scene_path");
+    scene_sha256_ = h5::read_string_attribute(parameters, "scene_sha256");
+    overrides_ = h5::read_string_array_attribute(parameters, "overrides");
+
+    // The clock, and N from the positions' shape.
+    if (h5::has_link(file, kPositionValue)) {
+      const std::vector<hsize_t> dims = h5::dataset_dims(file, kPositionValue);
+      if (dims.size() != 3 || dims[2] != 3 || !h5::has_link(file, kVelocityValue)) {
+        throw IoError("cannot read '" + path + "': " + kPositionValue + " is not a [T][N][3] dataset with velocities");
+      }
+      particle_count_ = static_cast<Index>(dims[1]);
+      times_ = h5::read_doubles(file, kPositionTime);
+      // A .partial file may have the clock one flush ahead of the values.
+      if (times_.size() > dims[0]) times_.resize(static_cast<std::size_t>(dims[0]));
+    } else if (h5::has_link(file, kObservableTime)) {
+      times_ = h5::read_doubles(file, kObservableTime);
+    } else {
+      throw IoError("cannot read '" + path + "': it holds no samples (no " + std::string(kPositionTime) + ")");
+    }
+  } catch (const h5::H5CallError& error) {
+    throw IoError("cannot read '" + path + "': " + error.what());
+  }
+}
+
+TrajectoryReader::~TrajectoryReader() = default;
+
+void TrajectoryReader::read_sample(std::size_t i, Matrix3Xd& x, Matrix3Xd& v) const {
+  try {
+    read_slab(impl_->file, kPositionValue, i, particle_count_, x);
+    read_slab(impl_->file, kVelocityValue, i, particle_count_, v);
+  } catch (const h5::H5CallError& error) {
+    throw IoError("cannot read sample " + std::to_string(i) + " of '" + path_ + "': " + error.what());
+  }
+}
+
+}  // namespace physim::output

@@ -1,0 +1,149 @@
+#include "physim/scene/frames_reader.hpp"
+
+#include <algorithm>
+
+#include "physim/core/format.hpp"
+#include "physim/scene/scene_keys.hpp"
+
+namespace physim::scene {
+
+namespace {
+
+std::string vec_text(const Vec3& v) {
+  std::string text(1, '[');
+  for (int i = 0; i < 3; ++i) {
+    text += format_number(v[i]);
+    text += i < 2 ? ", " : "]";
+  }
+  return text;
+}
+
+/// An integer in [low, high] at `node`; nullopt after reporting.
+std::optional<int> read_int(DiagnosticSink& sink, const YAML::Node& node, const YAML::Mark& mark,
+                            const std::string& path, int low, int high, std::string_view unit,
+                            std::string_view example) {
+  const std::optional<double> value = parse_number(node);
+  if (classify(node) != ValueKind::kInteger || !value) {
+    sink.error(mark, path, "expected an integer" + std::string(unit) + ", got " + describe(node),
+               "e.g. `" + std::string(example) + "`");
+    return std::nullopt;
+  }
+  if (*value < low || *value > high) {
+    sink.error(mark, path,
+               "must be from " + std::to_string(low) + " to " + std::to_string(high) + " (got " +
+                   node.Scalar() + ")",
+               "e.g. `" + std::string(example) + "`");
+    return std::nullopt;
+  }
+  return static_cast<int>(*value);
+}
+
+void read_size(DiagnosticSink& sink, const Field& field, const std::string& path, FramesDesc& frames) {
+  if (!field.value.IsSequence() || field.value.size() != 2) {
+    const std::string got = field.value.IsSequence()
+                                ? "a list of " + std::to_string(field.value.size())
+                                : describe(field.value);
+    sink.error(field.mark(), path, "expected a list of 2 integers (width, height), got " + got,
+               "e.g. `size: [640, 480]`");
+    return;
+  }
+  int* sides[2] = {&frames.width, &frames.height};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const YAML::Node item = field.value[i];
+    const YAML::Mark mark = classify(item) == ValueKind::kNull ? field.mark() : item.Mark();
+    if (const auto side = read_int(sink, item, mark, indexed(path, i), kMinFrameSide, kMaxFrameSide,
+                                   " number of pixels", "size: [640, 480]")) {
+      *sides[i] = *side;
+    }
+  }
+}
+
+void read_camera(DiagnosticSink& sink, const Field& field, const std::string& path,
+                 FramesCameraDesc& camera) {
+  if (!field.value.IsMap()) {
+    report_shape(sink, field, path, "a mapping", *kFramesKeys.find("camera"));
+    return;
+  }
+  MapReader r(sink, field.value, path, kCameraKeys);
+  const bool eye_ok = r.vec3("eye", camera.eye);
+  const bool target_ok = r.vec3("target", camera.target);
+  const bool up_ok = r.vec3("up", camera.up);
+  if (r.number("fov", Bound::kPositive, camera.fov) && !(camera.fov < 180.0)) {
+    sink.error(r.find("fov")->mark(), r.path_of("fov"),
+               "must be < 180 (got " + r.find("fov")->value.Scalar() + ")",
+               "a vertical field of view in degrees, e.g. `fov: 40`");
+    camera.fov = 40.0;
+  }
+
+  // Eye and target come together, or not at all (the automatic camera).
+  const bool eye_given = r.find("eye") != nullptr;
+  const bool target_given = r.find("target") != nullptr;
+  if (eye_given != target_given) {
+    sink.error(r.mark(), path,
+               std::string(eye_given ? "eye is given without target" : "target is given without eye"),
+               "give both eye and target, or neither for the automatic camera that frames the scene");
+  }
+  camera.placed = eye_given && target_given;
+
+  if (up_ok && r.find("up") != nullptr && camera.up.norm() == 0.0) {
+    sink.error(r.find("up")->mark(), r.path_of("up"), "must not be zero",
+               "the image's up direction, e.g. `up: [0, 0, 1]`");
+    return;
+  }
+  if (!camera.placed || !eye_ok || !target_ok || !up_ok) return;
+  const Vec3 sight = camera.target - camera.eye;
+  if (sight.norm() == 0.0) {
+    sink.error(r.find("target")->mark(), r.path_of("target"),
+               "equals eye (" + vec_text(camera.eye) + ")",
+               "the camera looks from eye towards target: move one of them");
+    return;
+  }
+  if (sight.normalized().cross(camera.up.normalized()).norm() < kMinUpSine) {
+    const bool up_given = r.find("up") != nullptr;
+    const std::string where = up_given ? r.path_of("up") : r.path_of("target");
+    sink.error(up_given ? r.find("up")->mark() : r.find("target")->mark(), where,
+               "up " + vec_text(camera.up) + (up_given ? "" : " (the default)") +
+                   " is parallel to the line of sight target - eye = " + vec_text(sight),
+               "give an `up` across the line of sight, e.g. `up: [0, 1, 0]` for a camera looking down");
+  }
+}
+
+}  // namespace
+
+FramesDesc read_frames(DiagnosticSink& sink, const Field& field, const std::string& path) {
+  FramesDesc frames;
+  if (!field.value.IsMap()) {
+    report_shape(sink, field, path, "a mapping", *kOutputKeys.find("frames"));
+    return frames;
+  }
+  MapReader r(sink, field.value, path, kFramesKeys);
+  r.string("dir", frames.dir);
+  if (r.number("fps", Bound::kPositive, frames.fps) && frames.fps > kMaxFps) {
+    sink.error(r.find("fps")->mark(), r.path_of("fps"),
+               "must be <= " + format_number(kMaxFps) + " (got " + r.find("fps")->value.Scalar() + ")",
+               "frames per simulated second, e.g. `fps: 30`");
+    frames.fps = 30.0;
+  }
+  if (const Field* size = r.find("size")) read_size(sink, *size, r.path_of("size"), frames);
+  if (const Field* samples = r.find("samples")) {
+    if (const auto n = read_int(sink, samples->value, samples->mark(), r.path_of("samples"), 1,
+                                kMaxSamples, "", "samples: 2")) {
+      frames.samples = *n;
+    }
+  }
+
+  // The framebuffer is samples times the image on each side.
+  const int largest = std::max(frames.width, frames.height);
+  if (largest * frames.samples > kMaxFrameSide) {
+    const char* key = r.find("samples") != nullptr ? "samples" : "size";
+    sink.error(r.find(key)->mark(), r.path_of(key),
+               "the supersampled framebuffer would be " + std::to_string(largest * frames.samples) +
+                   " px wide (" + std::to_string(largest) + " px x " + std::to_string(frames.samples) +
+                   " samples), more than " + std::to_string(kMaxFrameSide),
+               "lower samples or size so that the larger side x samples <= " + std::to_string(kMaxFrameSide));
+  }
+  if (const Field* camera = r.find("camera")) read_camera(sink, *camera, r.path_of("camera"), frames.camera);
+  return frames;
+}
+
+}  // namespace physim::scene
