@@ -130,7 +130,11 @@ name: every_key
 duration: 1.0
 solver: {integrator: symplectic_euler, dt: 1.0e-3, adaptive: doubling, rtol: 1.0e-6, atol: 1.0e-9,
          dt_min: 1.0e-12, dt_max: 0.01, extrapolate: true}
-output: {path: every_key.h5, rate: 10}
+output:
+  path: every_key.h5
+  rate: 10
+  frames: {dir: frames, fps: 30, size: [64, 48], samples: 2,
+           camera: {eye: [4, -6, 3], target: [0, 0, 0.5], up: [0, 0, 1], fov: 40}}
 gravity: [0, 0, -9.81]
 drag: 0.1
 particles:

@@ -148,8 +148,7 @@ TEST_CASE("malformed overrides are usage errors", "[scene]") {
         "--set particles[bb].mass=1: no item named 'bb' in 'particles' (did you mean 'b'?)");
   CHECK_THAT(usage_error({"springs[s].stiffness=1"}), Catch::Contains("have no names"));
   CHECK(usage_error({"gravity[0]=1"}) == "--set gravity[0]=1: 'gravity' is not in the scene");
-  CHECK(usage_error({"output.frames=1"}) ==
-        "--set output.frames=1: 'frames' is not supported by this version of physim");
+  CHECK_THAT(usage_error({"output.frames.fsp=1"}), Catch::Contains("did you mean 'fps'?"));
   CHECK_THAT(usage_error({"gravity=[0, 0"}), Catch::Contains("the value is not valid YAML"));
   CHECK_THAT(usage_error({"duration=2", "bogus=1"}), Catch::StartsWith("--set bogus=1: unknown key"));
 }

@@ -94,7 +94,7 @@ void write_png_atomically(const std::string& path, const Image& image, const Png
   const std::vector<unsigned char> bytes = encode_png(image, text);
   const std::filesystem::path target(path);
   const std::filesystem::path temporary =
-      target.parent_path() / ("." + target.filename().string() + ".partial");
+      target.parent_path() / std::filesystem::path(target.filename()).replace_extension(".png.partial");
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw IoError("cannot write '" + temporary.string() + "': " + std::strerror(errno));

@@ -18,7 +18,7 @@ using PngText = std::vector<std::pair<std::string, std::string>>;
 std::vector<unsigned char> encode_png(const Image& image, const PngText& text);
 
 /// Writes encode_png() to `path` through a temporary file in the same
-/// directory (".NAME.partial"), renamed over `path` once complete: a reader
+/// directory ("NAME.png.partial"), renamed over `path` once complete: a reader
 /// never sees a truncated PNG, and writing the same frame again is harmless.
 /// @throws IoError naming the path.
 void write_png_atomically(const std::string& path, const Image& image, const PngText& text);

@@ -11,37 +11,14 @@
 #include <cmath>
 #include <string>
 
+#include "physim/render/palette.hpp"
 #include "physim/render/shaders.hpp"
 
 namespace physim::render {
 
 namespace {
 
-// Colours (RGB in [0, 1]) and lighting constants: every number that decides
-// a pixel's value, apart from the geometry.
-constexpr float kZenith[3] = {0.30f, 0.50f, 0.82f};
-constexpr float kHorizon[3] = {0.86f, 0.90f, 0.95f};
-constexpr float kNadir[3] = {0.55f, 0.57f, 0.60f};
-constexpr float kLightSquare[3] = {0.82f, 0.82f, 0.80f};
-constexpr float kDarkSquare[3] = {0.50f, 0.51f, 0.52f};
-constexpr float kSphereColor[3] = {0.90f, 0.42f, 0.18f};
-constexpr float kLineColor[3] = {0.12f, 0.12f, 0.14f};
-constexpr float kMeshFront[3] = {0.25f, 0.50f, 0.85f};
-constexpr float kMeshBack[3] = {0.85f, 0.72f, 0.30f};
-constexpr float kAmbient[2] = {0.20f, 0.40f};  // normals facing the ground, the sky
-constexpr float kDiffuse = 0.70f;
-constexpr float kSpecular = 0.25f;
-/// Key light direction in the camera's frame: mostly from above, from the left
-/// and from behind the camera, so that the visible sides are lit.
-constexpr double kLightUp = 0.80, kLightBack = 0.45, kLightLeft = 0.35;
-/// Blob shadows: darkness at the centre of a shadow cast from height 0, and
-/// the penumbra's growth with height (tan of the light's angular radius).
-constexpr double kShadowDarkness = 0.55;
-constexpr double kPenumbraSlope = 0.15;
-/// Shadows need the light this far above the plane (cos of its angle to the normal).
-constexpr double kShadowMinCosine = 0.05;
-/// Infinite planes fade into the horizon colour from this fraction of their extent.
-constexpr double kFogStart = 0.3;
+using namespace palette;
 
 GLuint compile(GLenum kind, const char* source, const char* name) {
   const GLuint shader = glCreateShader(kind);
@@ -128,6 +105,13 @@ std::pair<Vec3, Vec3> plane_axes(const RenderPlane& plane) {
 
 }  // namespace
 
+Vec3 key_light(const Camera& camera, const Vec3& up) {
+  // "Back" is horizontal, towards the camera; straight down, the camera's up.
+  Vec3 back = -(camera.forward() - camera.forward().dot(up) * up);
+  back = back.norm() > 1.0e-6 ? back.normalized() : Vec3(camera.up());
+  return (kLightUp * up + kLightBack * back - kLightLeft * camera.right()).normalized();
+}
+
 struct Renderer::Programs {
   Program sky{shaders::kSkyVertex, shaders::kSkyFragment, {"a_corner", "a_ray"}, "sky"};
   Program plane{shaders::kPlaneVertex, shaders::kPlaneFragment, {"a_position"}, "plane"};
@@ -165,10 +149,7 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
   const Vec3 up = stage.up;
   const Vec3 eye = camera.eye();
 
-  // Key light, from the camera's frame; "back" is horizontal, towards the camera.
-  Vec3 back = -(camera.forward() - camera.forward().dot(up) * up);
-  back = back.norm() > 1.0e-6 ? back.normalized() : Vec3(camera.up());
-  const Vec3 light = (kLightUp * up + kLightBack * back - kLightLeft * camera.right()).normalized();
+  const Vec3 light = key_light(camera, up);
 
   std::vector<float>& a = scratch_;
   std::vector<float>& b = scratch2_;

@@ -44,6 +44,11 @@ struct Stage {
   Vec3 up = Vec3::UnitZ();       ///< unit, towards the sky (sky gradient, ambient, key light)
 };
 
+/// The key light's direction (unit, towards the light) for a camera and the
+/// sky direction `up`: palette::kLightUp up + kLightBack back - kLightLeft right,
+/// normalised, where back is the horizontal direction towards the camera.
+Vec3 key_light(const Camera& camera, const Vec3& up);
+
 class Renderer {
  public:
   /// Binds `context` at the supersampled size and compiles the shaders.

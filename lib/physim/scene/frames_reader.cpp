@@ -137,8 +137,9 @@ FramesDesc read_frames(DiagnosticSink& sink, const Field& field, const std::stri
   if (largest * frames.samples > kMaxFrameSide) {
     const char* key = r.find("samples") != nullptr ? "samples" : "size";
     sink.error(r.find(key)->mark(), r.path_of(key),
-               "the supersampled framebuffer would be " + std::to_string(largest * frames.samples) +
-                   " px wide (" + std::to_string(largest) + " px x " + std::to_string(frames.samples) +
+               "the supersampled framebuffer's larger side would be " +
+                   std::to_string(largest * frames.samples) + " px (" + std::to_string(largest) +
+                   " px x " + std::to_string(frames.samples) +
                    " samples), more than " + std::to_string(kMaxFrameSide),
                "lower samples or size so that the larger side x samples <= " + std::to_string(kMaxFrameSide));
   }
