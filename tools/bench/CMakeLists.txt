@@ -17,3 +17,8 @@ else()
   target_compile_definitions(adaptive_bench PRIVATE PHYSIM_BENCH_HAVE_ODEINT=0)
   message(STATUS "adaptive_bench: boost/numeric/odeint.hpp not found; the Odeint comparison is skipped")
 endif()
+
+# Render benchmark (tools/bench/run_render): ms per 1280 x 720 frame.
+add_executable(render_bench render_bench.cpp)
+target_compile_options(render_bench PRIVATE ${PHYSIM_CXX_FLAGS})
+target_link_libraries(render_bench PRIVATE physim_lib)

@@ -4,6 +4,7 @@
 /// Model and positions into a DrawList. New kinds of objects (rigid bodies,
 /// issue #6) add a primitive here and a pass in renderer.cpp.
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "physim/core/types.hpp"
@@ -27,6 +28,8 @@ struct RenderPlane {
 struct SphereBatch {
   Matrix3Xd centers;
   std::vector<double> radius;
+  /// shadow[k] != 0: sphere k casts a blob shadow; empty: every sphere does.
+  std::vector<std::uint8_t> shadow;
 };
 
 /// Line segments: columns 2k and 2k+1 of `ends`.

@@ -101,10 +101,13 @@ void FrameWriter::fill_draw_list(const Matrix3Xd& x) {
   const Index n = x.cols();
   list_.spheres.centers = x;
   list_.spheres.radius.resize(static_cast<std::size_t>(n));
+  list_.spheres.shadow.resize(static_cast<std::size_t>(n));
   for (Index k = 0; k < n; ++k) {
+    // Radius-less particles are markers: they cast no shadow.
     const auto i = static_cast<std::size_t>(k);
     const double r = i < geometry_.radius.size() ? geometry_.radius[i] : 0.0;
     list_.spheres.radius[i] = r > 0.0 ? r : point_radius_;
+    list_.spheres.shadow[i] = r > 0.0 ? 1 : 0;
   }
   list_.lines.ends.resize(3, 2 * static_cast<Index>(geometry_.springs.size()));
   for (std::size_t s = 0; s < geometry_.springs.size(); ++s) {

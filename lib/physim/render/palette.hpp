@@ -25,6 +25,10 @@ inline constexpr double kLightUp = 0.80, kLightBack = 0.45, kLightLeft = 0.35;
 /// the penumbra's growth with height (tan of the light's angular radius).
 inline constexpr double kShadowDarkness = 0.55;
 inline constexpr double kPenumbraSlope = 0.15;
+/// A sphere so high that its blob would exceed this many radii casts none: its
+/// darkness would be below kShadowDarkness / 9 = 6 %, and such wide blobs are
+/// what makes shadows costly (overdraw).
+inline constexpr double kMaxBlobGrowth = 3.0;
 /// Shadows need the light this far above the plane (cos of its angle to the normal).
 inline constexpr double kShadowMinCosine = 0.05;
 /// Infinite planes fade into the horizon colour from this fraction of their extent.

@@ -235,6 +235,8 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
       if (height < 0.0) continue;  // behind the plane
       const Vec3 foot = c - (height / cos_light) * light;
       const double rb = r + kPenumbraSlope * std::max(height - r, 0.0);
+      if (rb > kMaxBlobGrowth * r) continue;
+      if (!list.spheres.shadow.empty() && list.spheres.shadow[static_cast<std::size_t>(k)] == 0) continue;
       const double darkness = kShadowDarkness * (r / rb) * (r / rb);
       for (const auto& [x, y] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
         push(a, foot + x * rb * u + y * rb * v);

@@ -1,0 +1,100 @@
+// Render benchmark (tools/bench/run_render): milliseconds per 1280 x 720
+// frame for a 64 x 64 particle/spring grid (a cloth stand-in, drawn as lines,
+// and again as a two-sided mesh) and for a pile of 100 spheres on a ground
+// plane, against the fixed cost of a frame measured in the same run (an empty
+// scene: clear, sky, read-back, box filter). Medians; JSON on stdout.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "physim/render/frame_writer.hpp"
+#include "physim/render/png_writer.hpp"
+
+using namespace physim;
+using namespace physim::render;
+
+namespace {
+
+constexpr int kWarmup = 2;
+constexpr int kRepeats = 15;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Case {
+  std::string name;
+  SceneGeometry geometry;
+  Matrix3Xd x;
+};
+
+Case grid(bool mesh) {
+  // 64 x 64 particles 1 cm apart in a vertical sheet, structural springs.
+  const int n = 64;
+  Case c{mesh ? "grid_64x64_mesh" : "grid_64x64_springs", {}, Matrix3Xd(3, n * n)};
+  c.geometry.radius.assign(n * n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const int k = i * n + j;
+      c.x.col(k) = Vec3(0.01 * j, 0.002 * std::sin(0.3 * i), 1.0 - 0.01 * i);
+      if (j + 1 < n) c.geometry.springs.push_back({k, k + 1});
+      if (i + 1 < n) c.geometry.springs.push_back({k, k + n});
+      if (mesh && i + 1 < n && j + 1 < n) {
+        c.geometry.triangles.push_back({k, k + n, k + 1});
+        c.geometry.triangles.push_back({k + 1, k + n, k + n + 1});
+      }
+    }
+  }
+  c.geometry.planes.push_back(RenderPlane{});
+  return c;
+}
+
+Case pile() {
+  // 100 spheres of 5 cm in a loose 5 x 5 x 4 stack on the ground.
+  Case c{"pile_100_spheres", {}, Matrix3Xd(3, 100)};
+  for (int k = 0; k < 100; ++k) {
+    c.x.col(k) = Vec3(0.11 * (k % 5) + 0.02 * (k / 25), 0.11 * ((k / 5) % 5), 0.05 + 0.1 * (k / 25));
+    c.geometry.radius.push_back(0.05);
+  }
+  c.geometry.planes.push_back(RenderPlane{});
+  return c;
+}
+
+Case empty() { return Case{"empty_frame", {}, Matrix3Xd(3, 0)}; }
+
+}  // namespace
+
+int main() {
+  const auto context = make_osmesa_context();
+  FrameSettings settings;
+  settings.dir = "/tmp";
+  settings.image = {1280, 720, 2};
+  std::printf("{\n  \"size\": [1280, 720], \"samples\": 2, \"repeats\": %d,\n", kRepeats);
+  double baseline = 0.0;
+  const std::vector<Case> cases = {empty(), grid(false), grid(true), pile()};
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    FrameWriter writer(*context, c.geometry, settings, c.x, "bench");
+    std::vector<double> render_ms, png_ms;
+    for (int r = 0; r < kWarmup + kRepeats; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Image image = writer.render(c.x);
+      const auto t1 = std::chrono::steady_clock::now();
+      const std::vector<unsigned char> png = encode_png(image, {{"physim:frame", "0"}});
+      const auto t2 = std::chrono::steady_clock::now();
+      if (r < kWarmup) continue;
+      render_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      png_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    }
+    const double render = median(render_ms), encode = median(png_ms);
+    if (i == 0) baseline = render;
+    std::printf("  \"%s\": {\"render_ms\": %.2f, \"png_ms\": %.2f, \"frame_ms\": %.2f, \"render_vs_empty\": %.2f}%s\n",
+                c.name.c_str(), render, encode, render + encode, render / baseline,
+                ",");
+  }
+  std::printf("  \"renderer\": \"%s\"\n}\n", context->describe().c_str());
+  return 0;
+}
