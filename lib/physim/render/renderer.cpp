@@ -1,6 +1,6 @@
-// The passes, in drawing order: sky (no depth), planes, blob shadows
-// (multiplied into the planes), lines, meshes, spheres; then the read-back
-// and the box filter from the supersampled framebuffer.
+// The passes, in drawing order: planes, blob shadows (multiplied into the
+// planes), lines, meshes, spheres, and the sky behind everything; then the
+// read-back and the box filter from the supersampled framebuffer.
 #define GL_GLEXT_PROTOTYPES
 #include "physim/render/renderer.hpp"
 
@@ -154,37 +154,10 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
   std::vector<float>& a = scratch_;
   std::vector<float>& b = scratch2_;
 
-  // Sky: one full-screen quad; each corner carries its view ray.
-  {
-    const Program& p = programs_->sky;
-    glUseProgram(p.id);
-    glDisable(GL_DEPTH_TEST);
-    glDepthMask(GL_FALSE);
-    p.set("u_up", up);
-    p.set("u_zenith", kZenith);
-    p.set("u_horizon", kHorizon);
-    p.set("u_nadir", kNadir);
-    const double ty = std::tan(0.5 * camera.fov_deg() * M_PI / 180.0);
-    const double tx = ty * camera.aspect();
-    a.clear();
-    b.clear();
-    for (const auto& [x, y] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
-      a.push_back(static_cast<float>(x));
-      a.push_back(static_cast<float>(y));
-      push(b, camera.forward() + x * tx * camera.right() + y * ty * camera.up());
-    }
-    glEnableVertexAttribArray(0);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, a.data());
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, b.data());
-    quad_indices(1, indices_);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices_.size()), GL_UNSIGNED_INT, indices_.data());
-    glDisableVertexAttribArray(1);
-  }
-
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_TRUE);
+  glEnableVertexAttribArray(0);
 
   // Planes, each followed by the shadows the spheres cast on it.
   for (const RenderPlane& plane : list.planes) {
@@ -344,6 +317,36 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices_.size()), GL_UNSIGNED_INT, indices_.data());
     glDisableVertexAttribArray(1);
   }
+  // Sky last, at the far plane (depth 1, which passes LEQUAL only where the
+  // clear value is left): only the pixels no object covers are shaded.
+  // One full-screen quad; each corner carries its view ray.
+  {
+    const Program& p = programs_->sky;
+    glUseProgram(p.id);
+    glDepthMask(GL_FALSE);
+    p.set("u_up", up);
+    p.set("u_zenith", kZenith);
+    p.set("u_horizon", kHorizon);
+    p.set("u_nadir", kNadir);
+    const double ty = std::tan(0.5 * camera.fov_deg() * M_PI / 180.0);
+    const double tx = ty * camera.aspect();
+    a.clear();
+    b.clear();
+    for (const auto& [x, y] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+      a.push_back(static_cast<float>(x));
+      a.push_back(static_cast<float>(y));
+      push(b, camera.forward() + x * tx * camera.right() + y * ty * camera.up());
+    }
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, a.data());
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, b.data());
+    quad_indices(1, indices_);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices_.size()), GL_UNSIGNED_INT, indices_.data());
+    glDisableVertexAttribArray(1);
+    glDepthMask(GL_TRUE);
+  }
+
   glUseProgram(0);
 
   const GLenum error = glGetError();

@@ -23,7 +23,7 @@ in vec3 a_ray;
 out vec3 v_ray;
 void main() {
   v_ray = a_ray;
-  gl_Position = vec4(a_corner, 0.0, 1.0);
+  gl_Position = vec4(a_corner, 1.0, 1.0);  // z = w: the far plane
 }
 )";
 
