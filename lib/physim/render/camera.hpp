@@ -36,8 +36,10 @@ struct Bounds {
 /// up), from the distance at which the box's bounding sphere just fits the
 /// narrower of the two fields of view, plus kAutoMargin.
 CameraDesc auto_camera(const Bounds& bounds, double fov_deg, const Vec3& up, double aspect);
-/// From the target towards the eye, for up = +z: azimuth -60 deg, elevation ~ 25 deg.
-inline const Vec3 kAutoViewDirection = Vec3(0.5, -0.866, 0.6).normalized();
+/// From the target towards the eye, for up = +z: azimuth -60 deg (front
+/// right), elevation 15 deg (tan 15 deg = 0.268), so that a 40 deg view shows
+/// a band of sky above the horizon and a ground below it.
+inline const Vec3 kAutoViewDirection = Vec3(0.5, -0.866, 0.268).normalized();
 /// The auto camera leaves this fraction of the field of view around the bounding sphere.
 constexpr double kAutoMargin = 0.1;
 
