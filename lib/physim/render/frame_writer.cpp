@@ -57,6 +57,9 @@ SceneGeometry scene_geometry(const Model& model) {
     const auto i = static_cast<std::size_t>(k);
     geometry.springs.push_back({model.springs.i[i], model.springs.j[i]});
   }
+  // TODO(#4): one RenderPlane per Model plane (point, unit normal; finite ones
+  // with their in-plane axes and half sizes) once the Model has planes.
+  // TODO(#7): the cloth's triangles (/connectivity/triangles) into geometry.triangles.
   return geometry;
 }
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "physim/render/palette.hpp"
@@ -119,6 +120,9 @@ struct Renderer::Programs {
   Program line{shaders::kLineVertex, shaders::kLineFragment, {"a_position"}, "line"};
   Program mesh{shaders::kMeshVertex, shaders::kMeshFragment, {"a_position", "a_normal"}, "mesh"};
   Program sphere{shaders::kSphereVertex, shaders::kSphereFragment, {"a_center", "a_corner"}, "sphere"};
+  ~Programs() {
+    for (const Program* p : {&sky, &plane, &shadow, &line, &mesh, &sphere}) glDeleteProgram(p->id);
+  }
 };
 
 Renderer::Renderer(GlContext& context, const RenderSettings& settings)
@@ -328,7 +332,7 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
     p.set("u_zenith", kZenith);
     p.set("u_horizon", kHorizon);
     p.set("u_nadir", kNadir);
-    const double ty = std::tan(0.5 * camera.fov_deg() * M_PI / 180.0);
+    const double ty = std::tan(0.5 * camera.fov_deg() * std::numbers::pi / 180.0);
     const double tx = ty * camera.aspect();
     a.clear();
     b.clear();
