@@ -309,3 +309,29 @@ TEST_CASE("frame files are named by number and written whole", "[render]") {
   CHECK(frame_file_name(123) == "frame_000123.png");
   CHECK(frame_file_name(12345678) == "frame_12345678.png");
 }
+
+TEST_CASE("a finite plane is drawn only within its rectangle", "[render]") {
+  // A 2 m x 1 m wall at y = 2 facing the camera, seen straight on.
+  const int w = 41, h = 31;
+  const Camera camera = front_camera(w, h);
+  RenderPlane wall;
+  wall.point = Vec3(0.0, 2.0, 0.0);
+  wall.normal = -Vec3::UnitY();
+  wall.finite = true;
+  wall.axis_u = Vec3::UnitX();
+  wall.axis_v = Vec3::UnitZ();  // (-y) x x = +z: u x v = n
+  wall.half_u = 1.0;
+  wall.half_v = 0.5;
+  DrawList list;
+  list.planes.push_back(wall);
+  const Image empty = render_list(DrawList{}, camera, w, h);
+  const Image image = render_list(list, camera, w, h);
+  // Inside: (0.5, 2, 0.25) and (-0.5, 2, 0.25) lie in squares of opposite colour.
+  const Eigen::Vector2d a = camera.to_pixel(Vec3(0.5, 2.0, 0.25), w, h);
+  const Eigen::Vector2d b = camera.to_pixel(Vec3(-0.5, 2.0, 0.25), w, h);
+  const Eigen::Vector2d outside = camera.to_pixel(Vec3(1.5, 2.0, 0.0), w, h);
+  const auto pa = image.at(int(a.x()), int(a.y())), pb = image.at(int(b.x()), int(b.y()));
+  CHECK(differs(image, empty, int(a.x()), int(a.y())));
+  CHECK(std::abs(int(pa[0]) - int(pb[0])) > kObjectContrast);  // a checker, not a flat colour
+  CHECK(image.at(int(outside.x()), int(outside.y())) == empty.at(int(outside.x()), int(outside.y())));
+}

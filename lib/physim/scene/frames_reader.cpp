@@ -79,8 +79,9 @@ void read_camera(DiagnosticSink& sink, const Field& field, const std::string& pa
   const bool eye_given = r.find("eye") != nullptr;
   const bool target_given = r.find("target") != nullptr;
   if (eye_given != target_given) {
-    sink.error(r.mark(), path,
-               std::string(eye_given ? "eye is given without target" : "target is given without eye"),
+    const char* given = eye_given ? "eye" : "target";
+    sink.error(r.find(given)->mark(), r.path_of(given),
+               std::string(eye_given ? "given without target" : "given without eye"),
                "give both eye and target, or neither for the automatic camera that frames the scene");
   }
   camera.placed = eye_given && target_given;

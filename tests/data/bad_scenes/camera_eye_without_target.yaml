@@ -1,4 +1,4 @@
-# expect: 9:13 output.frames.camera: eye is given without target
+# expect: 9:19 output.frames.camera.eye: given without target
 # schema: reject
 # an eye without a target
 duration: 1.0
