@@ -184,3 +184,28 @@ def test_a_failed_run_keeps_its_frames_and_render_reads_the_partial_file(tmp_pat
     assert partial.exists()
     physim("render", partial, "--frames", "b", "--quiet", cwd=tmp_path, code=0)
     assert digests(tmp_path / "a") == digests(tmp_path / "b")
+
+
+def test_a_scene_without_particles_renders_its_sky_through_both_paths(tmp_path):
+    # No /particles group: render takes the observables' clock.
+    (tmp_path / "empty.yaml").write_text(
+        "duration: 0.2\noutput: {frames: {fps: 10, size: [32, 24]}}\n")
+    physim("run", "empty.yaml", "-o", "empty.h5", "--quiet", cwd=tmp_path, code=0)
+    with h5py.File(tmp_path / "empty.h5") as f:
+        assert "particles" not in f
+    physim("render", "empty.h5", "--frames", "again", "--quiet", cwd=tmp_path, code=0)
+    first = digests(tmp_path / "frames")
+    assert sorted(first) == [f"frame_{k:06d}.png" for k in range(3)]
+    assert first == digests(tmp_path / "again")
+    assert len(Image.open(tmp_path / "frames" / "frame_000000.png").getcolors(maxcolors=32 * 24)) > 3
+
+
+def test_a_trajectory_without_a_clock_is_an_io_error(trajectory, tmp_path):
+    _, out, _ = trajectory
+    broken = tmp_path / "broken.h5"
+    broken.write_bytes(out.read_bytes())
+    with h5py.File(broken, "a") as f:
+        del f["particles"]
+        del f["observables"]
+    proc = physim("render", broken, "--frames", tmp_path / "f", cwd=tmp_path, code=EXIT_IO)
+    assert "holds no samples" in proc.stderr

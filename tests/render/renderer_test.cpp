@@ -23,6 +23,13 @@ constexpr int kLevelTolerance = 1;
 /// frame by more than this (well above the 1-level rounding, well below any
 /// object's contrast against the sky).
 constexpr int kObjectContrast = 30;
+/// A value rounded to 8 bits twice (rendered, then scaled by the test): two levels.
+constexpr int kTwoRoundings = 2;
+/// The ratio of two 8-bit values of ~100-200 levels, each off by one: 2%.
+constexpr double kShadeRatioTolerance = 0.02;
+/// Pixel centres inside a disc of radius 2.2 px: between ~12 and ~19 for a disc
+/// of area 15.2 px^2, depending on where its centre falls (Gauss's circle problem).
+constexpr double kCoverageTolerance = 0.35;
 
 GlContext& context() {
   static const std::unique_ptr<GlContext> shared = make_osmesa_context();
@@ -89,7 +96,7 @@ TEST_CASE("a sphere appears at the pixel the camera math predicts", "[render]") 
   }
   // Projected radius r f / d * h/2 = 0.25 * 2.747 / 10 * 32 = 2.2 px: ~15 pixels.
   const double radius_px = 0.25 * f / 10.0 * 0.5 * h;
-  CHECK(count == Approx(std::numbers::pi * radius_px * radius_px).epsilon(0.35));
+  CHECK(count == Approx(std::numbers::pi * radius_px * radius_px).epsilon(kCoverageTolerance));
   REQUIRE(count > 0);
   CHECK(sx / count == Approx(px).margin(kCentroidTolerance));
   CHECK(sy / count == Approx(py).margin(kCentroidTolerance));
@@ -121,9 +128,9 @@ TEST_CASE("the sky runs from the horizon colour to the zenith and the nadir", "[
   }
   const auto top = image.at(w / 2, 0), middle = image.at(w / 2, h / 2);
   CHECK(top[2] - top[0] > middle[2] - middle[0]);  // bluer upwards
-  // The sky does not depend on the column (a level camera, rays at equal elevation along a row
-  // differ only through their horizontal angle, which the gradient ignores) up to rounding.
-  for (int c = 0; c < 3; ++c) CHECK(std::abs(int(image.at(0, h / 2)[c]) - level(palette::kHorizon[c])) <= 2);
+  // Along the middle row every ray is horizontal (forward + x right, both
+  // perpendicular to up): the horizon colour at the edge too.
+  for (int c = 0; c < 3; ++c) CHECK(std::abs(int(image.at(0, h / 2)[c]) - level(palette::kHorizon[c])) <= kLevelTolerance);
 }
 
 TEST_CASE("a frame of an empty scene is not blank", "[render]") {
@@ -208,7 +215,7 @@ TEST_CASE("a sphere above the ground casts a soft shadow on it", "[render]") {
   const double falloff = 1.0 - rho * rho * (3.0 - 2.0 * rho);
   const double keep = 1.0 - palette::kShadowDarkness * (0.5 / rb) * (0.5 / rb) * falloff;
   for (int c = 0; c < 3; ++c) {
-    CHECK(std::abs(int(after[c]) - int(std::lround(before[c] * keep))) <= 2);  // two roundings
+    CHECK(std::abs(int(after[c]) - int(std::lround(before[c] * keep))) <= kTwoRoundings);
   }
 }
 
@@ -241,7 +248,7 @@ TEST_CASE("springs draw as lines and meshes show their two sides", "[render]") {
   CHECK(b[0] > b[2]);  // kMeshBack is yellow
   // Both lit through the normal turned towards the viewer: the same shade factor.
   CHECK(double(f[2]) / (255.0 * palette::kMeshFront[2]) ==
-        Approx(double(b[0]) / (255.0 * palette::kMeshBack[0])).epsilon(0.02));
+        Approx(double(b[0]) / (255.0 * palette::kMeshBack[0])).epsilon(kShadeRatioTolerance));
 }
 
 TEST_CASE("supersampling is the box filter of the image drawn at the larger size", "[render]") {
@@ -267,7 +274,7 @@ TEST_CASE("supersampling is the box filter of the image drawn at the larger size
       for (int j = 0; j < s; ++j) {
         for (int i = 0; i < s; ++i) block.insert(large.at(s * x + i, s * y + j));
       }
-      edge_pixels += block.size() > 1 && differs(large, small, 0, 0) == differs(large, small, 0, 0);
+      edge_pixels += block.size() > 1 ? 1 : 0;
     }
   }
   CHECK(edge_pixels > 0);  // some output pixels do average different samples
