@@ -22,3 +22,8 @@ endif()
 add_executable(constraint_bench constraint_bench.cpp)
 target_compile_options(constraint_bench PRIVATE ${PHYSIM_CXX_FLAGS})
 target_link_libraries(constraint_bench PRIVATE physim_lib)
+
+# Render benchmark (tools/bench/run_render): ms per 1280 x 720 frame.
+add_executable(render_bench render_bench.cpp)
+target_compile_options(render_bench PRIVATE ${PHYSIM_CXX_FLAGS})
+target_link_libraries(render_bench PRIVATE physim_lib)
