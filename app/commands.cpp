@@ -80,6 +80,8 @@ sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int t
   settings.dt_min = solver.dt_min;
   settings.dt_max = solver.dt_max;
   settings.extrapolate = solver.extrapolate;
+  settings.substeps = solver.substeps;
+  settings.iterations = solver.iterations;
   settings.rate = scene.output.rate;
   settings.duration = scene.duration;
   settings.threads = resolve_thread_count(threads);
@@ -149,6 +151,7 @@ int run_command(const RunOptions& options) {
   for (Index k = 0; k < model.springs.size(); ++k) {
     topology.springs.push_back({model.springs.i[static_cast<size_t>(k)], model.springs.j[static_cast<size_t>(k)]});
   }
+  for (const auto& tri : model.triangles) topology.triangles.push_back({tri[0], tri[1], tri[2]});
 
   sim::RunResult result;
   std::string final_file;

@@ -143,6 +143,26 @@ interactions:
   - {type: coulomb, k: 8.9875517923e9, softening: 0.01}
 """
 
+# The keys that need a position-based integrator (which refuses step doubling),
+# with every generator key: together with EVERY_KEY, every key the schema knows.
+EVERY_PBD_KEY = """\
+duration: 0.1
+solver: {integrator: xpbd, dt: 1.0e-3, substeps: 2, iterations: 4}
+particles:
+  - {name: anchor, position: [0, 0, 3]}
+springs:
+  - {between: [anchor, "sheet[0,0]"], stiffness: 10.0}
+cloth:
+  - {name: sheet, corner: [0, 0, 2], size: [1, 1], resolution: [3, 3], axes: [[1, 0, 0], [0, 0, 1]],
+     mass: 1.0, stiffness: {stretch: 1.0e3, shear: 1.0e2, bend: 1.0}, damping: 0.1, pin: [top_corners, [1, 2]]}
+rope:
+  - {name: rope, start: [0, 1, 2], end: [1, 1, 2], segments: 4, mass: 0.5, stiffness: 1.0e3, bend: 1.0,
+     damping: 0.1, pin: [start, 4]}
+soft_body:
+  - {name: jelly, corner: [0, 2, 1], size: [0.2, 0.2, 0.2], resolution: [2, 2, 3], mass: 1.0,
+     stiffness: {structural: 1.0e3, shear: 1.0e2}, damping: 0.1, pin: [[0, 0, 0]]}
+"""
+
 
 def schema_keys(schema):
     """Dotted paths of every property the schema defines."""
@@ -179,13 +199,16 @@ def document_keys(value, prefix=""):
 
 
 def test_a_scene_with_every_schema_key_passes_schema_and_loader(physim_bin, schema, validator, tmp_path):
-    scene = tmp_path / "every_key.yaml"
-    scene.write_text(EVERY_KEY)
-    document = yaml.load(EVERY_KEY, Loader=Yaml12Loader)
-    assert document_keys(document) == schema_keys(schema)
-    assert list(validator.iter_errors(document)) == []
-    proc = physim(physim_bin, "validate", scene, cwd=tmp_path)
-    assert proc.returncode == 0, proc.stderr
+    keys = set()
+    for text in (EVERY_KEY, EVERY_PBD_KEY):
+        scene = tmp_path / "every_key.yaml"
+        scene.write_text(text)
+        document = yaml.load(text, Loader=Yaml12Loader)
+        keys |= document_keys(document)
+        assert list(validator.iter_errors(document)) == []
+        proc = physim(physim_bin, "validate", scene, cwd=tmp_path)
+        assert proc.returncode == 0, proc.stderr
+    assert keys == schema_keys(schema)
 
 
 def test_integrator_enum_is_the_registry(physim_bin, schema):

@@ -35,8 +35,9 @@ const IntegratorInfo& any_registered() {
 }
 
 // Implicit entries need OdeSystem::linearisation, which these test systems lack:
-// they run their own suite (tests/implicit/).
-bool needs_linearisation(const IntegratorInfo& info) { return info.implicit; }
+// they run their own suite (tests/implicit/). Position-based entries need the
+// second-order split and a Model's constraints: tests/pbd/.
+bool needs_linearisation(const IntegratorInfo& info) { return info.implicit || info.position_based; }
 
 // Error control so loose that an adaptive method accepts every step of the fixed
 // sizes used here: their error estimates are below ~1 (|y| <= ~1 and h <= 0.5), so

@@ -300,8 +300,8 @@ const ErrorCase kErrorCases[] = {
      40, "interactions[1].type", "duplicate interaction type 'coulomb' (first in interactions[0])"},
     {"unknown integrator", "duration: 1\nsolver: {integrator: Euler}\n", 2, 22, "solver.integrator",
      "unknown integrator 'Euler' (did you mean 'euler'?)"},
-    {"planned integrator", "duration: 1\nsolver: {integrator: xpbd}\n", 2, 22, "solver.integrator",
-     "integrator 'xpbd' is not supported by this version of physim"},
+    {"substeps without pbd", "duration: 1\nsolver: {integrator: rk4, substeps: 4}\n", 2, 27, "solver.substeps",
+     "'substeps' applies only to the position-based integrators, not 'rk4'"},
 };
 }  // namespace
 

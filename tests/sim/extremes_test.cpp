@@ -55,6 +55,7 @@ TEST_CASE("every integrator is accurate or fails cleanly at the extremes", "[sim
   const double period = 2.0 * M_PI / omega;
 
   for (const integrators::IntegratorInfo& info : integrators::registry()) {
+    if (info.position_based) continue;  // springs are constraints there: tests/pbd/
     const bool adaptive = info.embedded;
     const double duration = std::min({1.0, kMaxSteps * dt, adaptive ? kMaxPeriods * period : 1.0});
     scene::SceneDesc s;

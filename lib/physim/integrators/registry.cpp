@@ -11,6 +11,7 @@
 #include "physim/integrators/heun_euler_integrator.hpp"
 #include "physim/integrators/implicit_euler_integrator.hpp"
 #include "physim/integrators/midpoint_integrator.hpp"
+#include "physim/integrators/position_based_integrator.hpp"
 #include "physim/integrators/rk4_integrator.hpp"
 #include "physim/integrators/symplectic_euler_integrator.hpp"
 #include "physim/integrators/velocity_verlet_integrator.hpp"
@@ -22,6 +23,9 @@ template <class T>
 std::unique_ptr<Integrator> make() {
   return std::make_unique<T>();
 }
+
+std::unique_ptr<Integrator> make_pbd() { return std::make_unique<PositionBasedIntegrator>("pbd"); }
+std::unique_ptr<Integrator> make_xpbd() { return std::make_unique<PositionBasedIntegrator>("xpbd"); }
 
 // The table, in documented order: general explicit Runge-Kutta methods by order,
 // then the symplectic methods for [q | v] systems.
@@ -66,6 +70,15 @@ constexpr std::array kRegistry{
                    "linearised backward Euler (Baraff-Witkin): 1 linearisation + 1 CG solve/step, "
                    "order 1, stable for any stiffness, damps oscillations",
                    &make<ImplicitEulerIntegrator>, false, 0, false, true},
+    // Position-based: springs become distance constraints (pbd/).
+    IntegratorInfo{"pbd", 1, false,
+                   "position-based dynamics (Mueller 2007): springs projected as distance constraints; "
+                   "stiffness depends on substeps and iterations",
+                   &make_pbd, false, 0, false, false, true},
+    IntegratorInfo{"xpbd", 1, false,
+                   "extended position-based dynamics (Macklin 2016): springs as compliant constraints, "
+                   "compliance 1/k; stiffness independent of substeps and iterations",
+                   &make_xpbd, false, 0, false, false, true},
 };
 
 }  // namespace

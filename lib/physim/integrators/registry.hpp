@@ -20,6 +20,9 @@ struct IntegratorInfo {
                              ///< embedded solution's order; 7 for dop853's combined estimator
   bool dense_output = false; ///< samples come from an interpolant, steps are not clipped
   bool implicit = false;     ///< needs OdeSystem::linearisation
+  /// Position-based (pbd, xpbd): springs become constraints projected by pbd/,
+  /// bound by the Simulator; not a method for general ODEs (tests and study skip it).
+  bool position_based = false;
 };
 
 /// Every registered integrator, in a fixed documented order.

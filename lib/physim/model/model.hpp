@@ -1,6 +1,7 @@
 #pragma once
 /// Model: what the scene fixed. Built once by scene::build_model(); const afterwards.
 /// Hot arrays (structure-of-arrays) are kept apart from cold data (names).
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +49,7 @@ struct Model {
 
   // Cold data.
   std::vector<std::string> particle_names;
+  std::vector<std::array<int, 3>> triangles;  ///< surface of generated cloth, for output
 
   Index particle_count() const { return layout.particle_count; }
 };

@@ -287,13 +287,21 @@ void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
     h5::set_attribute(charge, "unit", std::string_view("C"));
   }
 
-  // Springs as H5MD tuples, referring to the particle group.
-  if (!topology.springs.empty()) {
+  // Springs and triangles as H5MD tuples, referring to the particle group.
+  if (!topology.springs.empty() || !topology.triangles.empty()) {
     h5::Group connectivity = h5::create_group(file, "connectivity");
-    h5::Dataset springs = h5::write_fixed_dataset(
-        connectivity, "springs", H5T_STD_I32LE, H5T_NATIVE_INT32,
-        {static_cast<hsize_t>(topology.springs.size()), 2}, topology.springs.data());
-    h5::set_reference_attribute(springs, "particles_group", "/particles/points");
+    if (!topology.springs.empty()) {
+      h5::Dataset springs = h5::write_fixed_dataset(
+          connectivity, "springs", H5T_STD_I32LE, H5T_NATIVE_INT32,
+          {static_cast<hsize_t>(topology.springs.size()), 2}, topology.springs.data());
+      h5::set_reference_attribute(springs, "particles_group", "/particles/points");
+    }
+    if (!topology.triangles.empty()) {
+      h5::Dataset triangles = h5::write_fixed_dataset(
+          connectivity, "triangles", H5T_STD_I32LE, H5T_NATIVE_INT32,
+          {static_cast<hsize_t>(topology.triangles.size()), 3}, topology.triangles.data());
+      h5::set_reference_attribute(triangles, "particles_group", "/particles/points");
+    }
   }
 }
 

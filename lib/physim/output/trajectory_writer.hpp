@@ -42,6 +42,7 @@ struct ParticleTopology {
   std::vector<double> radius;  ///< [m]
   std::vector<double> charge;  ///< [C]
   std::vector<std::array<std::int32_t, 2>> springs;  ///< particle index pairs
+  std::vector<std::array<std::int32_t, 3>> triangles;  ///< surface triangles (counter-clockwise)
   bool has_charge = false;     ///< write /particles/points/charge only when some charge != 0
 };
 

@@ -24,6 +24,8 @@ Model build_model(const SceneDesc& scene) {
     model.springs.damping.push_back(s.damping);
   }
 
+  model.triangles = scene.triangles;
+
   // Unary forces only when they do something.
   model.gravity = scene.gravity;
   model.has_gravity = !scene.gravity.isZero(0.0);

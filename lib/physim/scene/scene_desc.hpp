@@ -2,6 +2,7 @@
 /// SceneDesc: the validated content of a scene file as plain structs, with every
 /// documented default filled in. Produced by load_scene(); consumed by
 /// build_model() and by the output writer's provenance. No yaml-cpp types here.
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -31,6 +32,8 @@ struct SolverDesc {
   double dt_min = 1.0e-12;         ///< [s] step-size underflow threshold (> 0)
   double dt_max = std::numeric_limits<double>::infinity();  ///< [s] largest adaptive step (> 0)
   bool extrapolate = false;        ///< doubling: keep the extrapolated result
+  int substeps = 1;                ///< pbd/xpbd: substeps per step (>= 1)
+  int iterations = 10;             ///< pbd/xpbd: projection sweeps per substep (>= 1)
 };
 
 /// Output settings (`output:`).
@@ -86,6 +89,8 @@ struct SceneDesc {
   std::vector<SpringDesc> springs;
   std::optional<GravitationDesc> gravitation;
   std::optional<CoulombDesc> coulomb;
+  /// Surface triangles of generated cloth (particle indices, counter-clockwise).
+  std::vector<std::array<int, 3>> triangles;
 
   // Provenance, recorded in /parameters of the output.
   std::string source_path;             ///< the file as named on the command line

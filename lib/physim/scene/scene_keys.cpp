@@ -27,6 +27,13 @@ constexpr KeySpec kSolverSpecs[] = {
     {"extrapolate", KeyShape::kValue, nullptr, false, true,
      "with adaptive: doubling, keep the Richardson-extrapolated result, default false",
      "extrapolate: true"},
+    {"substeps", KeyShape::kValue, nullptr, false, true,
+     "pbd and xpbd only: substeps per step of dt, an integer from 1 to 10000, default 1",
+     "substeps: 10"},
+    {"iterations", KeyShape::kValue, nullptr, false, true,
+     "pbd and xpbd only: constraint projection sweeps per substep, an integer from 1 to 10000, "
+     "default 10",
+     "iterations: 10"},
 };
 
 constexpr KeySpec kOutputSpecs[] = {
@@ -119,7 +126,14 @@ const KeySpec kSceneSpecs[] = {
     {"constraints", KeyShape::kValue, nullptr, false, false, "", ""},
     {"rigid_bodies", KeyShape::kValue, nullptr, false, false, "", ""},
     {"collisions", KeyShape::kValue, nullptr, false, false, "", ""},
-    {"cloth", KeyShape::kValue, nullptr, false, false, "", ""},
+    {"cloth", KeyShape::kList, &kClothKeys, false, true, "a list of cloth generators",
+     "cloth: [{name: sheet, corner: [0, 0, 1], size: [1, 1], resolution: [8, 8], "
+     "stiffness: {stretch: 1.0e4}}]"},
+    {"rope", KeyShape::kList, &kRopeKeys, false, true, "a list of rope generators",
+     "rope: [{name: rope, start: [0, 0, 1], end: [1, 0, 1], segments: 10, stiffness: 1.0e4}]"},
+    {"soft_body", KeyShape::kList, &kSoftBodyKeys, false, true, "a list of soft_body generators",
+     "soft_body: [{name: jelly, corner: [0, 0, 1], size: [0.5, 0.5, 0.5], resolution: [4, 4, 4], "
+     "stiffness: {structural: 1.0e3}}]"},
 };
 
 }  // namespace

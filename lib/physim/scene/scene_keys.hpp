@@ -41,6 +41,12 @@ extern const KeyTable kParticleKeys;
 extern const KeyTable kSpringKeys;
 extern const KeyTable kGravitationKeys;
 extern const KeyTable kCoulombKeys;
+// Generators (generator_keys.cpp).
+extern const KeyTable kClothKeys;
+extern const KeyTable kClothStiffnessKeys;
+extern const KeyTable kRopeKeys;
+extern const KeyTable kSoftBodyKeys;
+extern const KeyTable kSoftBodyStiffnessKeys;
 /// Every key any interaction type accepts: used when the type is unknown.
 extern const KeyTable kInteractionKeys;
 

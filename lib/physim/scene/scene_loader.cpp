@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/scene/did_you_mean.hpp"
+#include "physim/scene/generator_reader.hpp"
 #include "physim/scene/overrides.hpp"
 #include "physim/scene/scene_keys.hpp"
 #include "physim/scene/yaml_reader.hpp"
@@ -25,8 +27,9 @@ namespace physim::scene {
 
 namespace {
 
-/// Integrators that DESIGN.md §3 names but this build may not register yet.
-constexpr std::string_view kPlannedIntegrators[] = {"pbd", "xpbd"};
+/// Integrators that DESIGN.md §3 names but this build may not register yet
+/// (none: pbd and xpbd were the last).
+constexpr std::array<std::string_view, 0> kPlannedIntegrators{};
 
 /// What the validator learnt about one particle, for springs and name checks.
 struct ParticleInfo {
@@ -77,7 +80,13 @@ void SceneValidator::validate(const YAML::Node& root) {
   resolve_default_adaptive();
   if (const Field* f = top.find("output")) read_output(*f, top.path_of("output"));
   if (const Field* f = top.find("particles")) read_particles(*f, top.path_of("particles"));
+  // Generators after the particles and before the springs, which may name what they make;
+  // their springs follow the scene's own.
+  GeneratorReader generators(sink_, desc_, index_of_name_);
+  generators.read(top);
+  info_.resize(desc_.particles.size(), ParticleInfo{true});
   if (const Field* f = top.find("springs")) read_springs(*f, top.path_of("springs"));
+  desc_.springs.insert(desc_.springs.end(), generators.springs().begin(), generators.springs().end());
   if (const Field* f = top.find("interactions")) read_interactions(*f, top.path_of("interactions"));
 }
 
@@ -102,6 +111,8 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
   const bool dt_min_ok = solver.number("dt_min", Bound::kPositive, s.dt_min);
   const bool dt_max_ok = solver.number("dt_max", Bound::kPositive, s.dt_max);
   solver.boolean("extrapolate", s.extrapolate);
+  solver.integers("substeps", 1, 1, 10000, &s.substeps);
+  solver.integers("iterations", 1, 1, 10000, &s.iterations);
   if (dt_min_ok && dt_max_ok && solver.find("dt_max") != nullptr && !(s.dt_min < s.dt_max)) {
     const Field& f = *solver.find("dt_max");
     sink_.error(f.mark(), solver.path_of("dt_max"),
@@ -119,6 +130,15 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
     report_unknown_integrator(*integrator, solver.path_of("integrator"), name);
   }
   if (info != nullptr) s.integrator = name;
+  if (info != nullptr && !info->position_based) {
+    for (const std::string_view key : {"substeps", "iterations"}) {
+      if (const Field* f = solver.find(key)) {
+        sink_.error(f->key.Mark(), solver.path_of(key),
+                    "'" + std::string(key) + "' applies only to the position-based integrators, not '" + name + "'",
+                    "use integrator: xpbd or pbd with it, or remove it");
+      }
+    }
+  }
 
   // Step-size control: defaults from the method, and only what it supports.
   std::string mode;
@@ -149,7 +169,7 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
                 "integrator '" + name + "' has no embedded error estimate",
                 "use adaptive: doubling with it, or an embedded pair: " +
                     join_names(embedded_names, embedded_names.size()));
-  } else if (s.adaptive == AdaptiveMode::kDoubling && (info->embedded || info->implicit)) {
+  } else if (s.adaptive == AdaptiveMode::kDoubling && (info->embedded || info->implicit || info->position_based)) {
     sink_.error(mode_field->mark(), solver.path_of("adaptive"),
                 "step doubling wraps fixed-step explicit methods, not '" + name + "'",
                 info->embedded ? "use adaptive: embedded with " + name

@@ -359,6 +359,72 @@ bool MapReader::vec3(std::string_view key, Vec3& out) {
   return ok;
 }
 
+bool MapReader::numbers(std::string_view key, int count, Bound bound, double* out) {
+  const Field* field = find(key);
+  if (field == nullptr) return true;
+  const std::string path = path_of(key);
+  const KeySpec& key_spec = spec(key);
+  if (!field->value.IsSequence() || field->value.size() != static_cast<std::size_t>(count)) {
+    const std::string got = field->value.IsSequence() ? "a list of " + std::to_string(field->value.size())
+                                                      : describe(field->value);
+    sink_.error(field->mark(), path, "expected a list of " + std::to_string(count) + " numbers, got " + got,
+                value_hint(key_spec));
+    return false;
+  }
+  bool ok = true;
+  std::vector<double> values(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const YAML::Node item = field->value[i];
+    const YAML::Mark mark = classify(item) == ValueKind::kNull ? field->value.Mark() : item.Mark();
+    const auto component =
+        check_number(sink_, item, mark, indexed(path, static_cast<std::size_t>(i)), bound, key_spec);
+    if (component) values[static_cast<std::size_t>(i)] = *component;
+    ok = ok && component.has_value();
+  }
+  if (ok) std::copy(values.begin(), values.end(), out);
+  return ok;
+}
+
+bool MapReader::integers(std::string_view key, int count, long min, long max, int* out) {
+  const Field* field = find(key);
+  if (field == nullptr) return true;
+  const std::string path = path_of(key);
+  const KeySpec& key_spec = spec(key);
+  const bool scalar = count == 1 && !field->value.IsSequence();
+  if (!scalar && (!field->value.IsSequence() || field->value.size() != static_cast<std::size_t>(count))) {
+    const std::string got = field->value.IsSequence() ? "a list of " + std::to_string(field->value.size())
+                                                      : describe(field->value);
+    sink_.error(field->mark(), path, "expected a list of " + std::to_string(count) + " integers, got " + got,
+                value_hint(key_spec));
+    return false;
+  }
+  bool ok = true;
+  std::vector<int> values(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const YAML::Node item = scalar ? field->value : field->value[i];
+    const YAML::Mark mark = scalar ? field->mark()
+                            : classify(item) == ValueKind::kNull ? field->value.Mark() : item.Mark();
+    const std::string item_path = scalar ? path : indexed(path, static_cast<std::size_t>(i));
+    if (classify(item) != ValueKind::kInteger) {
+      sink_.error(mark, item_path, "expected an integer, got " + describe(item), value_hint(key_spec));
+      ok = false;
+      continue;
+    }
+    const double value = *parse_number(item);
+    if (value < static_cast<double>(min) || value > static_cast<double>(max)) {
+      sink_.error(mark, item_path,
+                  "must be between " + std::to_string(min) + " and " + std::to_string(max) + " (got " +
+                      item.Scalar() + ")",
+                  value_hint(key_spec));
+      ok = false;
+      continue;
+    }
+    values[static_cast<std::size_t>(i)] = static_cast<int>(value);
+  }
+  if (ok) std::copy(values.begin(), values.end(), out);
+  return ok;
+}
+
 bool MapReader::boolean(std::string_view key, bool& out) {
   const Field* field = find(key);
   if (field == nullptr) return true;

@@ -86,6 +86,10 @@ class MapReader {
 
   bool number(std::string_view key, Bound bound, double& out);
   bool vec3(std::string_view key, Vec3& out);
+  /// A list of `count` finite numbers, each within `bound`.
+  bool numbers(std::string_view key, int count, Bound bound, double* out);
+  /// `count` integers in [min, max] as a list (a plain integer when count is 1).
+  bool integers(std::string_view key, int count, long min, long max, int* out);
   /// true or false (also the YAML 1.1 spellings yes/no/on/off).
   bool boolean(std::string_view key, bool& out);
   /// A string that is not empty (YAML strings only: numbers and booleans are refused).

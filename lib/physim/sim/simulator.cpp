@@ -9,7 +9,9 @@
 #include "physim/dynamics/observables.hpp"
 #include "physim/core/assert.hpp"
 #include "physim/core/format.hpp"
+#include "physim/integrators/position_based_integrator.hpp"
 #include "physim/integrators/registry.hpp"
+#include "physim/pbd/position_based_system.hpp"
 #include "physim/integrators/step_doubling_integrator.hpp"
 #include "physim/sim/stability.hpp"
 
@@ -98,7 +100,23 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
     return dynamics::eval_linearisation(model_, t, y, force, dfdq, dfdv, workspace_);
   };
   system_.inverse_mass = dynamics::coordinate_inverse_mass(model);
+
+  // Position-based methods: springs become constraints, the rest drives the prediction.
+  const integrators::IntegratorInfo* info = integrators::find_integrator(settings.integrator);
+  if (info != nullptr && info->position_based) {
+    position_based_ = std::make_unique<pbd::PositionBasedSystem>(
+        model, settings.integrator == "xpbd" ? pbd::Method::kXpbd : pbd::Method::kPbd, settings.iterations,
+        settings.threads);
+    auto& stepper = static_cast<integrators::PositionBasedIntegrator&>(*integrator_);
+    stepper.set_substeps(settings.substeps);
+    stepper.set_projector(&position_based_->projector());
+    system_.derivative = [this](double t, const VectorXd& y, VectorXd& dydt) {
+      return position_based_->external_derivative(t, y, dydt);
+    };
+  }
 }
+
+Simulator::~Simulator() = default;
 
 bool Simulator::record_sample(Recorder* recorder, std::int64_t step, double t, const VectorXd& y,
                               RunResult& result) {
@@ -154,7 +172,9 @@ RunResult Simulator::run(Recorder* recorder) {
   RunResult result;
   record_sample(recorder, 0, state_.t, state_.y, result);
   if (settings_.control == StepControl::kFixed) {
-    if (const std::string unstable = predict_instability(); !unstable.empty()) {
+    // Position-based steps have no explicit spring mode to blow up.
+    const std::string unstable = position_based_ ? std::string() : predict_instability();
+    if (!unstable.empty()) {
       fail(result, unstable);
       return result;
     }

@@ -14,6 +14,10 @@
 #include "physim/output/trajectory_writer.hpp"
 #include "physim/state/state.hpp"
 
+namespace physim::pbd {
+class PositionBasedSystem;
+}
+
 namespace physim::sim {
 
 /// How the step size is chosen (the scene's solver.adaptive).
@@ -36,6 +40,8 @@ struct SimulationSettings {
   double dt_min = 1.0e-12;  ///< [s] adaptive: a step below this is a numerical failure
   double dt_max = std::numeric_limits<double>::infinity();  ///< [s] adaptive: largest step
   bool extrapolate = false; ///< doubling: local extrapolation
+  int substeps = 1;         ///< pbd/xpbd: substeps per step
+  int iterations = 10;      ///< pbd/xpbd: projection sweeps per substep
   /// adaptive: consecutive rejections before the run fails.
   int max_consecutive_rejections = 100;
 };
@@ -98,6 +104,7 @@ class Simulator {
   /// @throws std::invalid_argument for an unknown integrator (the loader
   /// prevents this for scenes).
   Simulator(const Model& model, State initial, const SimulationSettings& settings);
+  ~Simulator();
 
   /// Integrates to settings.duration, reporting to `recorder` (may be null).
   /// Stops at the first non-finite state with status failed and exit code 5.
@@ -135,6 +142,8 @@ class Simulator {
   VectorXd dense_;  ///< scratch for dense-output samples
   double initial_energy_content_ = 0.0;  ///< KE + sum |U| at t = 0, for the energy watch
   bool watch_energy_ = true;             ///< off when kinematic fixed particles can feed energy
+  /// pbd/xpbd: external forces and the spring constraints (pbd/), bound to the integrator.
+  std::unique_ptr<pbd::PositionBasedSystem> position_based_;
 };
 
 }  // namespace physim::sim

@@ -1,0 +1,53 @@
+#include "physim/integrators/position_based_integrator.hpp"
+
+#include "physim/integrators/second_order_split.hpp"
+
+namespace physim::integrators {
+
+StepResult PositionBasedIntegrator::step(const OdeSystem& system, double& t, double h, VectorXd& y) {
+  StepResult result;
+  result.h_next = h;
+  result.status = check_second_order_split(name(), system, y);
+  if (!result.status.is_ok()) {
+    result.accepted = false;
+    return result;
+  }
+  const Index n = system.position_size;
+  if (dydt_.size() != y.size()) dydt_.resize(y.size());
+  if (x_start_.size() != n) x_start_.resize(n);
+  const bool kinematic_known = system.inverse_mass.size() == n;
+
+  // CAUTION: a derivative failure after the first substep leaves y part-way
+  // through the step; the Simulator ends the run on any failure.
+  const double hs = h / substeps_;
+  double time = t;
+  for (int s = 0; s < substeps_; ++s) {
+    // Predict: kick with the non-constraint forces, drift.
+    result.status = system.derivative(time, y, dydt_);
+    ++result.rhs_evaluations;
+    if (!result.status.is_ok()) {
+      result.accepted = false;
+      return result;
+    }
+    y.tail(n) += hs * dydt_.tail(n);
+    if (projector_ == nullptr) {
+      y.head(n) += hs * y.tail(n);
+    } else {
+      x_start_ = y.head(n);
+      y.head(n) += hs * y.tail(n);
+      // Project, then take the velocity the projection implies.
+      projector_->project(hs, x_start_.data(), y.data());
+      const double inv_hs = 1.0 / hs;
+      for (Index c = 0; c < n; ++c) {
+        if (kinematic_known && system.inverse_mass[c] == 0.0) continue;
+        y[n + c] = (y[c] - x_start_[c]) * inv_hs;
+      }
+    }
+    time = s + 1 == substeps_ ? t + h : time + hs;
+  }
+  t = time;
+  result.h_taken = h;
+  return result;
+}
+
+}  // namespace physim::integrators

@@ -1,0 +1,129 @@
+#include "physim/pbd/distance_projector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace physim::pbd {
+
+namespace {
+
+/// A colour with fewer constraints than this is swept on the calling thread:
+/// waking the pool costs about as much as projecting a few thousand constraints.
+/// Which path runs changes no bit of the result.
+constexpr int kParallelMinimum = 4096;
+
+}  // namespace
+
+DistanceProjector::DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool)
+    : method_(method), iterations_(iterations), pool_(pool), inv_mass_(model.particles.inv_mass) {
+  // Constraints: the springs with stiffness > 0, in spring order, then coloured.
+  std::vector<int> spring_of, a, b;
+  for (Index k = 0; k < model.springs.size(); ++k) {
+    const auto s = static_cast<std::size_t>(k);
+    if (!(model.springs.stiffness[s] > 0.0)) continue;
+    spring_of.push_back(static_cast<int>(k));
+    a.push_back(model.springs.i[s]);
+    b.push_back(model.springs.j[s]);
+  }
+  const Colouring colouring = colour_pairs(a, b, static_cast<int>(model.particle_count()));
+  colouring_offsets_ = colouring.offsets;
+  for (const int c : colouring.order) {
+    const auto s = static_cast<std::size_t>(spring_of[static_cast<std::size_t>(c)]);
+    a_.push_back(model.springs.i[s]);
+    b_.push_back(model.springs.j[s]);
+    rest_.push_back(model.springs.rest_length[s]);
+    compliance_.push_back(1.0 / model.springs.stiffness[s]);
+    damping_.push_back(model.springs.damping[s]);
+  }
+  const std::size_t count = a_.size();
+  lambda_.assign(count, 0.0);
+  alpha_tilde_.assign(count, 0.0);
+  gamma_.assign(count, 0.0);
+}
+
+void DistanceProjector::sweep(int begin, int end, const double* x_start, double* p) {
+  const bool xpbd = method_ == Method::kXpbd;
+  for (int k = begin; k < end; ++k) {
+    const auto s = static_cast<std::size_t>(k);
+    const int a = a_[s], b = b_[s];
+    const double wa = inv_mass_[static_cast<std::size_t>(a)];
+    const double wb = inv_mass_[static_cast<std::size_t>(b)];
+    const double w = wa + wb;
+    if (w == 0.0) continue;
+    double* pa = p + 3 * a;
+    double* pb = p + 3 * b;
+    const double d0 = pa[0] - pb[0], d1 = pa[1] - pb[1], d2 = pa[2] - pb[2];
+    const double length = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+    if (!(length > 0.0)) continue;  // no direction: leave it to the other constraints
+    const double inv_length = 1.0 / length;
+    const double n0 = d0 * inv_length, n1 = d1 * inv_length, n2 = d2 * inv_length;
+    const double c = length - rest_[s];
+
+    // Damping: the constraint's rate over the substep, n.(dp_a - dp_b).
+    const double gamma = gamma_[s];
+    double rate_term = 0.0;
+    if (gamma != 0.0) {
+      const double* xa = x_start + 3 * a;
+      const double* xb = x_start + 3 * b;
+      rate_term = gamma * (n0 * ((pa[0] - xa[0]) - (pb[0] - xb[0])) + n1 * ((pa[1] - xa[1]) - (pb[1] - xb[1])) +
+                           n2 * ((pa[2] - xa[2]) - (pb[2] - xb[2])));
+    }
+    const double alpha_tilde = alpha_tilde_[s];
+    const double memory = xpbd ? alpha_tilde * lambda_[s] : 0.0;
+    const double dlambda = (-c - memory - rate_term) / ((1.0 + gamma) * w + alpha_tilde);
+    lambda_[s] += dlambda;
+
+    const double sa = wa * dlambda, sb = wb * dlambda;
+    pa[0] += sa * n0;
+    pa[1] += sa * n1;
+    pa[2] += sa * n2;
+    pb[0] -= sb * n0;
+    pb[1] -= sb * n1;
+    pb[2] -= sb * n2;
+  }
+}
+
+void DistanceProjector::project(double h, const double* x_start, double* p) {
+  const std::size_t count = a_.size();
+  if (count == 0) return;
+
+  // Per-substep constants, recomputed only when the substep changes.
+  if (h != cached_h_) {
+    const double inv_h2 = 1.0 / (h * h);
+    for (std::size_t k = 0; k < count; ++k) {
+      alpha_tilde_[k] = compliance_[k] * inv_h2;
+      gamma_[k] = compliance_[k] * damping_[k] / h;
+    }
+    cached_h_ = h;
+  }
+  std::fill(lambda_.begin(), lambda_.end(), 0.0);
+
+  const int colours = colour_count();
+  const int tasks = pool_ != nullptr ? pool_->thread_count() : 1;
+  for (int iteration = 0; iteration < iterations_; ++iteration) {
+    for (int c = 0; c < colours; ++c) {
+      const int begin = colouring_offsets_[static_cast<std::size_t>(c)];
+      const int end = colouring_offsets_[static_cast<std::size_t>(c) + 1];
+      if (tasks == 1 || end - begin < kParallelMinimum) {
+        sweep(begin, end, x_start, p);
+        continue;
+      }
+      // Disjoint particles within a colour: any split gives the same bits. The
+      // lambda captures one reference, so std::function stores it without allocating.
+      struct Job {
+        DistanceProjector* self;
+        int begin, size, tasks;
+        const double* x_start;
+        double* p;
+      } job{this, begin, end - begin, tasks, x_start, p};
+      pool_->run(tasks, [&job](int task) {
+        const long size = job.size;
+        const int lo = job.begin + static_cast<int>(size * task / job.tasks);
+        const int hi = job.begin + static_cast<int>(size * (task + 1) / job.tasks);
+        job.self->sweep(lo, hi, job.x_start, job.p);
+      });
+    }
+  }
+}
+
+}  // namespace physim::pbd

@@ -1,0 +1,73 @@
+#pragma once
+/// Springs as distance constraints C = |x_a - x_b| - r, projected by PBD or XPBD.
+///
+/// XPBD (Macklin, Müller & Chentanez 2016, eqs. 17-18 and 26): a spring of
+/// stiffness k and damping kd is a constraint of compliance alpha = 1/k and
+/// damping beta = kd. Per substep h, with alpha~ = alpha / h^2 and
+/// gamma = alpha beta / h = kd / (k h), each sweep updates the constraint's
+/// multiplier lambda (zero at the start of the substep) by
+///
+///   dlambda = (-C - alpha~ lambda - gamma n.((p_a - x_a) - (p_b - x_b)))
+///             / ((1 + gamma)(w_a + w_b) + alpha~),
+///   p_a += w_a dlambda n,  p_b -= w_b dlambda n,  lambda += dlambda,
+///
+/// n = (p_a - p_b)/|p_a - p_b|, w the inverse masses, x the substep's start. As the
+/// iterations converge this solves the implicit (backward Euler) step of the
+/// spring, so the result approaches the same limit whatever the iteration count.
+///
+/// PBD (Müller et al. 2007) is the same update without the multiplier's memory
+/// (alpha~ lambda dropped): each sweep moves the constraint by the fraction
+/// (w_a + w_b)/((w_a + w_b) + alpha~) of its error, Müller's stiffness factor, so
+/// the effective stiffness grows with the iteration count and with the number
+/// of substeps (Macklin 2016, section 3), which the tests measure.
+///
+/// Sweeps are Gauss-Seidel over colours (constraint_colouring.hpp) in a fixed
+/// order; within a colour no two constraints share a particle, so the colour is
+/// split across threads with bit-identical results for any thread count.
+/// Springs with stiffness 0 are not constraints here (their dampers are dropped).
+/// Particles with inverse mass 0 (fixed, pinned) are not moved.
+///
+/// TODO(#4): planes and particle spheres as inequality constraints
+/// C = n.(p - q) - radius >= 0 (projected only when violated, lambda >= 0) go into
+/// project() after the distance sweep of each iteration, once Model has planes.
+#include <vector>
+
+#include "physim/core/thread_pool.hpp"
+#include "physim/integrators/position_based_integrator.hpp"
+#include "physim/model/model.hpp"
+#include "physim/pbd/constraint_colouring.hpp"
+
+namespace physim::pbd {
+
+enum class Method { kPbd, kXpbd };
+
+class DistanceProjector final : public integrators::PositionProjector {
+ public:
+  /// `pool` (may be null: serial) must outlive the projector.
+  DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool);
+
+  void project(double h, const double* x_start, double* p) override;
+
+  int constraint_count() const { return static_cast<int>(a_.size()); }
+  int colour_count() const { return colouring_offsets_.empty() ? 0 : static_cast<int>(colouring_offsets_.size()) - 1; }
+
+ private:
+  /// Projects constraints [begin, end) of the coloured order once.
+  void sweep(int begin, int end, const double* x_start, double* p);
+
+  Method method_;
+  int iterations_;
+  ThreadPool* pool_;
+  // Structure-of-arrays in coloured order.
+  std::vector<int> a_, b_;
+  std::vector<double> rest_, compliance_, damping_;  ///< r [m], alpha = 1/k [m/N], beta = kd [N s/m]
+  std::vector<double> inv_mass_;                     ///< per particle [1/kg]
+  std::vector<int> colouring_offsets_;
+  // Per-substep scratch.
+  std::vector<double> lambda_;       ///< multipliers [N s^2]
+  std::vector<double> alpha_tilde_;  ///< alpha / h^2
+  std::vector<double> gamma_;        ///< alpha beta / h
+  double cached_h_ = 0.0;
+};
+
+}  // namespace physim::pbd

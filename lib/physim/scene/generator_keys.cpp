@@ -1,0 +1,111 @@
+// Keys of the generators (cloth, rope, soft_body); schemas/scene.schema.json mirrors them.
+#include "physim/scene/scene_keys.hpp"
+
+namespace physim::scene {
+
+namespace {
+
+constexpr KeySpec kClothStiffnessSpecs[] = {
+    {"stretch", KeyShape::kValue, nullptr, true, true,
+     "the stiffness of the structural springs [N/m], > 0", "stretch: 1.0e4"},
+    {"shear", KeyShape::kValue, nullptr, false, true,
+     "the stiffness of the diagonal springs [N/m], >= 0, default 0 (none)", "shear: 1.0e3"},
+    {"bend", KeyShape::kValue, nullptr, false, true,
+     "the stiffness of the second-neighbour springs [N/m], >= 0, default 0 (none)", "bend: 10.0"},
+};
+
+}  // namespace
+
+const KeyTable kClothStiffnessKeys{"in cloth stiffness", kClothStiffnessSpecs};
+
+namespace {
+
+constexpr KeySpec kClothSpecs[] = {
+    {"name", KeyShape::kValue, nullptr, true, true,
+     "a unique non-empty string; particles are named NAME[i,j]", "name: sheet"},
+    {"corner", KeyShape::kValue, nullptr, true, true,
+     "the position of particle [0,0] [m], 3 numbers", "corner: [-1.0, -1.0, 2.0]"},
+    {"size", KeyShape::kValue, nullptr, true, true,
+     "the edge lengths along the two axes [m], 2 numbers > 0", "size: [2.0, 2.0]"},
+    {"resolution", KeyShape::kValue, nullptr, true, true,
+     "the particles along the two axes, 2 integers from 2 to 4096", "resolution: [32, 32]"},
+    {"axes", KeyShape::kValue, nullptr, false, true,
+     "the directions of the two grid axes, 2 non-parallel non-zero 3-vectors, default "
+     "[[1, 0, 0], [0, 1, 0]]",
+     "axes: [[1, 0, 0], [0, 0, 1]]"},
+    {"mass", KeyShape::kValue, nullptr, false, true,
+     "the total mass [kg], > 0, default 1, shared equally by the particles", "mass: 1.0"},
+    {"stiffness", KeyShape::kMapping, &kClothStiffnessKeys, true, true,
+     "a mapping with stretch, shear and bend [N/m]",
+     "stiffness: {stretch: 1.0e4, shear: 1.0e3, bend: 10.0}"},
+    {"damping", KeyShape::kValue, nullptr, false, true,
+     "the damping kd of every generated spring [N s/m], >= 0, default 0", "damping: 0.1"},
+    {"pin", KeyShape::kValue, nullptr, false, true,
+     "particles to hold fixed: grid indices [i, j] or corners, top_edge, bottom_edge, left_edge, "
+     "right_edge, top_corners, bottom_corners, left_corners, right_corners",
+     "pin: [top_corners, [0, 5]]"},
+};
+
+constexpr KeySpec kRopeSpecs[] = {
+    {"name", KeyShape::kValue, nullptr, true, true,
+     "a unique non-empty string; particles are named NAME[k]", "name: rope"},
+    {"start", KeyShape::kValue, nullptr, true, true, "the first particle's position [m], 3 numbers",
+     "start: [0.0, 0.0, 2.0]"},
+    {"end", KeyShape::kValue, nullptr, true, true,
+     "the last particle's position [m], 3 numbers, not equal to start", "end: [2.0, 0.0, 2.0]"},
+    {"segments", KeyShape::kValue, nullptr, true, true,
+     "the number of springs, an integer from 1 to 1000000", "segments: 20"},
+    {"mass", KeyShape::kValue, nullptr, false, true,
+     "the total mass [kg], > 0, default 1, shared equally by the particles", "mass: 1.0"},
+    {"stiffness", KeyShape::kValue, nullptr, true, true,
+     "the stiffness of each segment's spring [N/m], > 0", "stiffness: 1.0e4"},
+    {"bend", KeyShape::kValue, nullptr, false, true,
+     "the stiffness of the second-neighbour springs [N/m], >= 0, default 0 (none)", "bend: 10.0"},
+    {"damping", KeyShape::kValue, nullptr, false, true,
+     "the damping kd of every generated spring [N s/m], >= 0, default 0", "damping: 0.1"},
+    {"pin", KeyShape::kValue, nullptr, false, true,
+     "particles to hold fixed: start, end, or particle numbers k from 0 to segments",
+     "pin: [start, end]"},
+};
+
+constexpr KeySpec kSoftBodyStiffnessSpecs[] = {
+    {"structural", KeyShape::kValue, nullptr, true, true,
+     "the stiffness of the lattice-edge springs [N/m], > 0", "structural: 1.0e3"},
+    {"shear", KeyShape::kValue, nullptr, false, true,
+     "the stiffness of the face- and body-diagonal springs [N/m], >= 0, default 0 (none)",
+     "shear: 1.0e3"},
+};
+
+}  // namespace
+
+const KeyTable kSoftBodyStiffnessKeys{"in soft_body stiffness", kSoftBodyStiffnessSpecs};
+
+namespace {
+
+constexpr KeySpec kSoftBodySpecs[] = {
+    {"name", KeyShape::kValue, nullptr, true, true,
+     "a unique non-empty string; particles are named NAME[i,j,k]", "name: jelly"},
+    {"corner", KeyShape::kValue, nullptr, true, true,
+     "the position of particle [0,0,0] (the lowest x, y, z corner) [m], 3 numbers",
+     "corner: [0.0, 0.0, 1.0]"},
+    {"size", KeyShape::kValue, nullptr, true, true,
+     "the edge lengths along x, y, z [m], 3 numbers > 0", "size: [0.5, 0.5, 0.5]"},
+    {"resolution", KeyShape::kValue, nullptr, true, true,
+     "the particles along x, y, z, 3 integers from 2 to 256", "resolution: [5, 5, 5]"},
+    {"mass", KeyShape::kValue, nullptr, false, true,
+     "the total mass [kg], > 0, default 1, shared equally by the particles", "mass: 1.0"},
+    {"stiffness", KeyShape::kMapping, &kSoftBodyStiffnessKeys, true, true,
+     "a mapping with structural and shear [N/m]", "stiffness: {structural: 1.0e3, shear: 1.0e3}"},
+    {"damping", KeyShape::kValue, nullptr, false, true,
+     "the damping kd of every generated spring [N s/m], >= 0, default 0", "damping: 0.1"},
+    {"pin", KeyShape::kValue, nullptr, false, true,
+     "particles to hold fixed: lattice indices [i, j, k]", "pin: [[0, 0, 0]]"},
+};
+
+}  // namespace
+
+const KeyTable kClothKeys{"in a cloth", kClothSpecs};
+const KeyTable kRopeKeys{"in a rope", kRopeSpecs};
+const KeyTable kSoftBodyKeys{"in a soft_body", kSoftBodySpecs};
+
+}  // namespace physim::scene

@@ -1,0 +1,341 @@
+#include "physim/scene/generator_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+
+#include "physim/scene/did_you_mean.hpp"
+#include "physim/scene/scene_keys.hpp"
+
+namespace physim::scene {
+
+namespace {
+
+/// Cloth pins by name: which grid indices (i, j) of an nu x nv sheet they hold.
+constexpr std::string_view kClothPinNames[] = {
+    "corners",     "top_edge",       "bottom_edge", "left_edge",    "right_edge",
+    "top_corners", "bottom_corners", "left_corners", "right_corners"};
+
+/// Appends the grid indices a named cloth pin selects ("top" is j = nv - 1,
+/// "right" is i = nu - 1, as seen with u pointing right and v up).
+void named_cloth_pins(std::string_view name, int nu, int nv, std::vector<std::array<int, 2>>& out) {
+  const int last_i = nu - 1, last_j = nv - 1;
+  if (name == "corners") {
+    out.insert(out.end(), {{0, 0}, {last_i, 0}, {0, last_j}, {last_i, last_j}});
+  } else if (name == "top_corners") {
+    out.insert(out.end(), {{0, last_j}, {last_i, last_j}});
+  } else if (name == "bottom_corners") {
+    out.insert(out.end(), {{0, 0}, {last_i, 0}});
+  } else if (name == "left_corners") {
+    out.insert(out.end(), {{0, 0}, {0, last_j}});
+  } else if (name == "right_corners") {
+    out.insert(out.end(), {{last_i, 0}, {last_i, last_j}});
+  } else if (name == "top_edge" || name == "bottom_edge") {
+    for (int i = 0; i < nu; ++i) out.push_back({i, name == "top_edge" ? last_j : 0});
+  } else {  // left_edge, right_edge
+    for (int j = 0; j < nv; ++j) out.push_back({name == "left_edge" ? 0 : last_i, j});
+  }
+}
+
+/// The mark of list item `item` of `list`, or of the list when the item is empty.
+YAML::Mark item_mark(const YAML::Node& item, const YAML::Node& list) {
+  return classify(item) == ValueKind::kNull ? list.Mark() : item.Mark();
+}
+
+/// An integer in [0, limit) from `node`, or -1 after reporting at `path`.
+int grid_index(DiagnosticSink& sink, const YAML::Node& node, const YAML::Mark& mark, const std::string& path,
+               int limit, std::string_view axis) {
+  if (classify(node) != ValueKind::kInteger) {
+    sink.error(mark, path, "expected an integer grid index, got " + describe(node),
+               "indices are 0-based integers, e.g. `[0, 3]`");
+    return -1;
+  }
+  const double value = *parse_number(node);
+  if (value < 0.0 || value >= static_cast<double>(limit)) {
+    sink.error(mark, path, "grid index " + node.Scalar() + " out of range along " + std::string(axis),
+               "the resolution is " + std::to_string(limit) + " along " + std::string(axis) +
+                   ": indices 0 to " + std::to_string(limit - 1));
+    return -1;
+  }
+  return static_cast<int>(value);
+}
+
+/// Reads `key` of `r` as a list of grid indices with `dims` components each,
+/// within `limits`. Names are resolved by `by_name` (true when the name was known).
+template <std::size_t Dims, class ByName>
+bool read_grid_pins(DiagnosticSink& sink, const MapReader& r, std::string_view key,
+                    const std::array<int, Dims>& limits, const char* const* axis_names,
+                    std::vector<std::array<int, Dims>>& out, ByName by_name, std::string_view names_hint) {
+  const Field* field = r.find(key);
+  if (field == nullptr) return true;
+  const std::string path = r.path_of(key);
+  if (!field->value.IsSequence()) {
+    sink.error(field->mark(), path, "expected a list of particles to pin, got " + describe(field->value),
+               std::string("e.g. `pin: ") + (Dims == 2 ? "[top_corners, [0, 5]]`" : "[[0, 0, 0]]`"));
+    return false;
+  }
+  bool ok = true;
+  for (std::size_t k = 0; k < field->value.size(); ++k) {
+    const YAML::Node item = field->value[k];
+    const std::string item_path = indexed(path, k);
+    const YAML::Mark mark = item_mark(item, field->value);
+    if (classify(item) == ValueKind::kString) {
+      if (!by_name(item.Scalar(), out)) {
+        sink.error(mark, item_path, "unknown pin '" + item.Scalar() + "'", std::string(names_hint));
+        ok = false;
+      }
+      continue;
+    }
+    if (!item.IsSequence() || item.size() != Dims) {
+      sink.error(mark, item_path,
+                 "expected a grid index of " + std::to_string(Dims) + " integers, got " + describe(item),
+                 std::string(names_hint));
+      ok = false;
+      continue;
+    }
+    std::array<int, Dims> index{};
+    bool item_ok = true;
+    for (std::size_t d = 0; d < Dims; ++d) {
+      index[d] = grid_index(sink, item[d], item_mark(item[d], item), indexed(item_path, d), limits[d], axis_names[d]);
+      item_ok = item_ok && index[d] >= 0;
+    }
+    if (item_ok) out.push_back(index);
+    ok = ok && item_ok;
+  }
+  return ok;
+}
+
+/// `axes`: two non-zero, non-parallel 3-vectors, normalised.
+bool read_axes(DiagnosticSink& sink, const MapReader& r, Vec3& u, Vec3& v) {
+  const Field* field = r.find("axes");
+  if (field == nullptr) return true;
+  const std::string path = r.path_of("axes");
+  const std::string hint = "give the two grid directions, e.g. `axes: [[1, 0, 0], [0, 0, 1]]`";
+  if (!field->value.IsSequence() || field->value.size() != 2) {
+    sink.error(field->mark(), path, "expected a list of 2 vectors, got " + describe(field->value), hint);
+    return false;
+  }
+  Vec3 axes[2];
+  bool ok = true;
+  for (std::size_t a = 0; a < 2; ++a) {
+    const YAML::Node axis = field->value[a];
+    const std::string axis_path = indexed(path, a);
+    if (!axis.IsSequence() || axis.size() != 3) {
+      sink.error(item_mark(axis, field->value), axis_path, "expected a list of 3 numbers, got " + describe(axis), hint);
+      ok = false;
+      continue;
+    }
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::optional<double> value = parse_number(axis[c]);
+      if (!value || !std::isfinite(*value)) {
+        sink.error(item_mark(axis[c], axis), indexed(axis_path, c), "expected a finite number, got " + describe(axis[c]),
+                   hint);
+        ok = false;
+        break;
+      }
+      axes[a][static_cast<Index>(c)] = *value;
+    }
+  }
+  if (!ok) return false;
+  if (axes[0].norm() == 0.0 || axes[1].norm() == 0.0) {
+    sink.error(field->mark(), path, "an axis is the zero vector", hint);
+    return false;
+  }
+  u = axes[0].normalized();
+  v = axes[1].normalized();
+  // Parallel within 1e-6 rad: the sheet would collapse onto a line.
+  constexpr double kParallel = 1.0e-6;
+  if (u.cross(v).norm() < kParallel) {
+    sink.error(field->mark(), path, "the two axes are parallel", "give two different directions: " + hint);
+    return false;
+  }
+  return true;
+}
+
+/// The stiffness mapping `key` of `r`, read with `table`, or nullptr after reporting.
+const Field* stiffness_field(DiagnosticSink& sink, const MapReader& r, const KeyTable& table) {
+  const Field* field = r.find("stiffness");
+  if (field == nullptr) return nullptr;
+  if (!field->value.IsMap()) {
+    report_shape(sink, *field, r.path_of("stiffness"), "a mapping", *table.find("stiffness"));
+    return nullptr;
+  }
+  return field;
+}
+
+}  // namespace
+
+GeneratorReader::GeneratorReader(DiagnosticSink& sink, SceneDesc& desc,
+                                 std::map<std::string, std::size_t>& index_of_name)
+    : sink_(sink), desc_(desc), index_of_name_(index_of_name), explicit_particles_(desc.particles.size()) {}
+
+void GeneratorReader::read(const MapReader& top) {
+  using Reader = void (GeneratorReader::*)(const YAML::Node&, const std::string&);
+  const std::pair<std::string_view, Reader> kinds[] = {
+      {"cloth", &GeneratorReader::read_cloth},
+      {"rope", &GeneratorReader::read_rope},
+      {"soft_body", &GeneratorReader::read_soft_body},
+  };
+  for (const auto& [key, reader] : kinds) {
+    const Field* field = top.find(key);
+    if (field == nullptr) continue;
+    const std::string path = top.path_of(key);
+    if (!field->value.IsSequence()) {
+      report_shape(sink_, *field, path, "a list of " + std::string(key) + " generators", *kSceneKeys.find(key));
+      continue;
+    }
+    for (std::size_t k = 0; k < field->value.size(); ++k) {
+      const YAML::Node item = field->value[k];
+      const std::string item_path = indexed(path, k);
+      if (!item.IsMap()) {
+        sink_.error(item_mark(item, field->value), item_path, "expected a " + std::string(key) + " mapping, got " + describe(item),
+                    "e.g. `" + std::string(kSceneKeys.find(key)->example) + "`");
+        continue;
+      }
+      (this->*reader)(item, item_path);
+    }
+  }
+}
+
+void GeneratorReader::append(Generated& generated, const YAML::Mark& name_mark, const std::string& name_path) {
+  const std::size_t first = desc_.particles.size();
+  bool clash_reported = false;
+  for (std::size_t k = 0; k < generated.particles.size(); ++k) {
+    const auto [it, inserted] = index_of_name_.emplace(generated.particles[k].name, first + k);
+    if (!inserted && !clash_reported) {
+      const std::string owner = it->second < explicit_particles_ ? indexed("particles", it->second)
+                                                                 : "another generator";
+      sink_.error(name_mark, name_path,
+                  "the generated particle name '" + generated.particles[k].name + "' is already used by " + owner,
+                  "give each generator a name no particle uses");
+      clash_reported = true;
+    }
+  }
+  for (ParticleDesc& p : generated.particles) desc_.particles.push_back(std::move(p));
+  springs_.insert(springs_.end(), generated.springs.begin(), generated.springs.end());
+  desc_.triangles.insert(desc_.triangles.end(), generated.triangles.begin(), generated.triangles.end());
+}
+
+void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path) {
+  MapReader r(sink_, item, path, kClothKeys);
+  ClothSpec spec;
+  bool ok = r.string("name", spec.name) && r.find("name") != nullptr;
+  ok = r.find("corner") != nullptr && r.vec3("corner", spec.corner) && ok;
+  ok = r.find("size") != nullptr && r.numbers("size", 2, Bound::kPositive, spec.size.data()) && ok;
+  const bool resolution_ok =
+      r.find("resolution") != nullptr && r.integers("resolution", 2, 2, 4096, spec.resolution.data());
+  ok = read_axes(sink_, r, spec.axis_u, spec.axis_v) && ok;
+  ok = r.number("mass", Bound::kPositive, spec.mass) && ok;
+  ok = r.number("damping", Bound::kNonNegative, spec.damping) && ok;
+  if (const Field* f = stiffness_field(sink_, r, kClothKeys)) {
+    MapReader s(sink_, f->value, r.path_of("stiffness"), kClothStiffnessKeys);
+    ok = s.find("stretch") != nullptr && s.number("stretch", Bound::kPositive, spec.stretch) && ok;
+    ok = s.number("shear", Bound::kNonNegative, spec.shear) && ok;
+    ok = s.number("bend", Bound::kNonNegative, spec.bend) && ok;
+  } else {
+    ok = false;
+  }
+  if (!resolution_ok) return;
+  static const char* const kAxes[] = {"the first axis (i)", "the second axis (j)"};
+  const int nu = spec.resolution[0], nv = spec.resolution[1];
+  ok = read_grid_pins<2>(
+           sink_, r, "pin", spec.resolution, kAxes, spec.pins,
+           [nu, nv](const std::string& name, std::vector<std::array<int, 2>>& out) {
+             if (std::find(std::begin(kClothPinNames), std::end(kClothPinNames), name) == std::end(kClothPinNames)) {
+               return false;
+             }
+             named_cloth_pins(name, nu, nv, out);
+             return true;
+           },
+           "a pin is a grid index [i, j] or one of: " +
+               join_names(std::vector<std::string_view>(std::begin(kClothPinNames), std::end(kClothPinNames)))) &&
+       ok;
+  if (!ok) return;
+  Generated generated;
+  generate_cloth(spec, static_cast<int>(desc_.particles.size()), generated);
+  append(generated, r.find("name")->mark(), r.path_of("name"));
+}
+
+void GeneratorReader::read_rope(const YAML::Node& item, const std::string& path) {
+  MapReader r(sink_, item, path, kRopeKeys);
+  RopeSpec spec;
+  bool ok = r.string("name", spec.name) && r.find("name") != nullptr;
+  const bool ends_ok = r.find("start") != nullptr && r.vec3("start", spec.start) && r.find("end") != nullptr &&
+                       r.vec3("end", spec.end);
+  const bool segments_ok = r.find("segments") != nullptr && r.integers("segments", 1, 1, 1000000, &spec.segments);
+  ok = r.number("mass", Bound::kPositive, spec.mass) && ok;
+  ok = r.find("stiffness") != nullptr && r.number("stiffness", Bound::kPositive, spec.stiffness) && ok;
+  ok = r.number("bend", Bound::kNonNegative, spec.bend) && ok;
+  ok = r.number("damping", Bound::kNonNegative, spec.damping) && ok;
+  if (ends_ok && spec.start == spec.end) {
+    sink_.error(r.find("end")->mark(), r.path_of("end"), "the rope's end is its start",
+                "give the two ends different positions");
+    ok = false;
+  }
+  ok = ok && ends_ok;
+  if (!segments_ok) return;
+
+  // Pins: start, end or particle numbers.
+  if (const Field* f = r.find("pin")) {
+    const std::string pin_path = r.path_of("pin");
+    const std::string hint = "a pin is start, end or a particle number from 0 to " + std::to_string(spec.segments);
+    if (!f->value.IsSequence()) {
+      sink_.error(f->mark(), pin_path, "expected a list of particles to pin, got " + describe(f->value),
+                  "e.g. `pin: [start, end]`");
+      return;
+    }
+    for (std::size_t k = 0; k < f->value.size(); ++k) {
+      const YAML::Node pin = f->value[k];
+      const YAML::Mark mark = item_mark(pin, f->value);
+      if (classify(pin) == ValueKind::kString && (pin.Scalar() == "start" || pin.Scalar() == "end")) {
+        spec.pins.push_back(pin.Scalar() == "start" ? 0 : spec.segments);
+      } else if (classify(pin) == ValueKind::kString) {
+        sink_.error(mark, indexed(pin_path, k),
+                    "unknown pin '" + pin.Scalar() + "'" +
+                        did_you_mean(pin.Scalar(), std::vector<std::string_view>{"start", "end"}),
+                    hint);
+        ok = false;
+      } else {
+        const int index = grid_index(sink_, pin, mark, indexed(pin_path, k), spec.segments + 1, "the rope");
+        if (index >= 0) spec.pins.push_back(index);
+        ok = ok && index >= 0;
+      }
+    }
+  }
+  if (!ok) return;
+  Generated generated;
+  generate_rope(spec, static_cast<int>(desc_.particles.size()), generated);
+  append(generated, r.find("name")->mark(), r.path_of("name"));
+}
+
+void GeneratorReader::read_soft_body(const YAML::Node& item, const std::string& path) {
+  MapReader r(sink_, item, path, kSoftBodyKeys);
+  SoftBodySpec spec;
+  bool ok = r.string("name", spec.name) && r.find("name") != nullptr;
+  ok = r.find("corner") != nullptr && r.vec3("corner", spec.corner) && ok;
+  ok = r.find("size") != nullptr && r.numbers("size", 3, Bound::kPositive, spec.size.data()) && ok;
+  const bool resolution_ok =
+      r.find("resolution") != nullptr && r.integers("resolution", 3, 2, 256, spec.resolution.data());
+  ok = r.number("mass", Bound::kPositive, spec.mass) && ok;
+  ok = r.number("damping", Bound::kNonNegative, spec.damping) && ok;
+  if (const Field* f = stiffness_field(sink_, r, kSoftBodyKeys)) {
+    MapReader s(sink_, f->value, r.path_of("stiffness"), kSoftBodyStiffnessKeys);
+    ok = s.find("structural") != nullptr && s.number("structural", Bound::kPositive, spec.structural) && ok;
+    ok = s.number("shear", Bound::kNonNegative, spec.shear) && ok;
+  } else {
+    ok = false;
+  }
+  if (!resolution_ok) return;
+  static const char* const kAxes[] = {"x (i)", "y (j)", "z (k)"};
+  ok = read_grid_pins<3>(
+           sink_, r, "pin", spec.resolution, kAxes, spec.pins,
+           [](const std::string&, std::vector<std::array<int, 3>>&) { return false; },
+           "a pin is a lattice index [i, j, k]") &&
+       ok;
+  if (!ok) return;
+  Generated generated;
+  generate_soft_body(spec, static_cast<int>(desc_.particles.size()), generated);
+  append(generated, r.find("name")->mark(), r.path_of("name"));
+}
+
+}  // namespace physim::scene

@@ -1,0 +1,41 @@
+#pragma once
+/// Validates the generator keys (cloth, rope, soft_body) and expands them into
+/// particles and springs (private to scene/). Runs after `particles` and before
+/// `springs`, so springs can name generated particles.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "physim/scene/generators.hpp"
+#include "physim/scene/scene_desc.hpp"
+#include "physim/scene/yaml_reader.hpp"
+
+namespace physim::scene {
+
+class GeneratorReader {
+ public:
+  /// Generated particles are appended to desc.particles and their names to
+  /// `index_of_name` (reported when they clash with existing names).
+  GeneratorReader(DiagnosticSink& sink, SceneDesc& desc, std::map<std::string, std::size_t>& index_of_name);
+
+  /// Reads the cloth, rope and soft_body lists of the top-level mapping.
+  void read(const MapReader& top);
+
+  /// The generated springs, for the caller to append after the scene's own.
+  const std::vector<SpringDesc>& springs() const { return springs_; }
+
+ private:
+  void read_cloth(const YAML::Node& item, const std::string& path);
+  void read_rope(const YAML::Node& item, const std::string& path);
+  void read_soft_body(const YAML::Node& item, const std::string& path);
+  /// Appends `generated` to the scene; reports the first name clash at `name_mark`.
+  void append(Generated& generated, const YAML::Mark& name_mark, const std::string& name_path);
+
+  DiagnosticSink& sink_;
+  SceneDesc& desc_;
+  std::map<std::string, std::size_t>& index_of_name_;
+  std::size_t explicit_particles_;
+  std::vector<SpringDesc> springs_;
+};
+
+}  // namespace physim::scene
