@@ -5,17 +5,13 @@
 
 namespace physim::pbd {
 
-namespace {
-
-/// A colour with fewer constraints than this is swept on the calling thread:
-/// waking the pool costs about as much as projecting a few thousand constraints.
-/// Which path runs changes no bit of the result.
-constexpr int kParallelMinimum = 4096;
-
-}  // namespace
-
-DistanceProjector::DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool)
-    : method_(method), iterations_(iterations), pool_(pool), inv_mass_(model.particles.inv_mass) {
+DistanceProjector::DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool,
+                                     int parallel_minimum)
+    : method_(method),
+      iterations_(iterations),
+      pool_(pool),
+      parallel_minimum_(parallel_minimum),
+      inv_mass_(model.particles.inv_mass) {
   // Constraints: the springs with stiffness > 0, in spring order, then coloured.
   std::vector<int> spring_of, a, b;
   for (Index k = 0; k < model.springs.size(); ++k) {
@@ -104,7 +100,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
     for (int c = 0; c < colours; ++c) {
       const int begin = colouring_offsets_[static_cast<std::size_t>(c)];
       const int end = colouring_offsets_[static_cast<std::size_t>(c) + 1];
-      if (tasks == 1 || end - begin < kParallelMinimum) {
+      if (tasks == 1 || end - begin < parallel_minimum_) {
         sweep(begin, end, x_start, p);
         continue;
       }

@@ -43,8 +43,14 @@ enum class Method { kPbd, kXpbd };
 
 class DistanceProjector final : public integrators::PositionProjector {
  public:
+  /// A colour with fewer constraints than this is swept on the calling thread:
+  /// waking the pool costs about as much as projecting a thousand constraints.
+  /// Which path runs changes no bit of the result.
+  static constexpr int kDefaultParallelMinimum = 1024;
+
   /// `pool` (may be null: serial) must outlive the projector.
-  DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool);
+  DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool,
+                    int parallel_minimum = kDefaultParallelMinimum);
 
   void project(double h, const double* x_start, double* p) override;
 
@@ -58,6 +64,7 @@ class DistanceProjector final : public integrators::PositionProjector {
   Method method_;
   int iterations_;
   ThreadPool* pool_;
+  int parallel_minimum_;
   // Structure-of-arrays in coloured order.
   std::vector<int> a_, b_;
   std::vector<double> rest_, compliance_, damping_;  ///< r [m], alpha = 1/k [m/N], beta = kd [N s/m]

@@ -14,10 +14,12 @@ Model without_springs(const Model& model) {
 
 }  // namespace
 
-PositionBasedSystem::PositionBasedSystem(const Model& model, Method method, int iterations, int threads)
+PositionBasedSystem::PositionBasedSystem(const Model& model, Method method, int iterations, int threads,
+                                         int parallel_minimum)
     : external_(without_springs(model)),
       workspace_(external_, threads),
-      projector_(std::make_unique<DistanceProjector>(model, method, iterations, workspace_.pool.get())) {}
+      projector_(std::make_unique<DistanceProjector>(model, method, iterations, workspace_.pool.get(),
+                                                     parallel_minimum)) {}
 
 Status PositionBasedSystem::external_derivative(double t, const VectorXd& y, VectorXd& dydt) {
   return dynamics::eval_derivative(external_, t, y, dydt, workspace_);

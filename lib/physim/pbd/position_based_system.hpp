@@ -14,8 +14,10 @@ namespace physim::pbd {
 
 class PositionBasedSystem {
  public:
-  /// `threads` >= 1 for the projection and the external forces.
-  PositionBasedSystem(const Model& model, Method method, int iterations, int threads);
+  /// `threads` >= 1 for the projection and the external forces; see
+  /// DistanceProjector for `parallel_minimum`.
+  PositionBasedSystem(const Model& model, Method method, int iterations, int threads,
+                      int parallel_minimum = DistanceProjector::kDefaultParallelMinimum);
 
   /// dy/dt of the unconstrained motion: dx = v, dv = f_external / m.
   Status external_derivative(double t, const VectorXd& y, VectorXd& dydt);
