@@ -1,0 +1,56 @@
+"""End-to-end: generated cloth through the real binary: its triangles in
+/connectivity/triangles, its names, and byte-identical files from pbd/xpbd runs
+on 1 and 2 threads."""
+import subprocess
+
+import h5py
+import numpy as np
+
+CLOTH = """\
+duration: 0.1
+solver: {integrator: xpbd, dt: 1.0e-3, substeps: 2, iterations: 5}
+gravity: [0, 0, -9.81]
+cloth:
+  - {name: sheet, corner: [0, 0, 1], size: [1, 0.5], resolution: [5, 3], axes: [[1, 0, 0], [0, 0, 1]],
+     stiffness: {stretch: 1.0e4, shear: 1.0e3, bend: 10}, damping: 0.1, pin: [top_corners]}
+rope:
+  - {name: rope, start: [2, 0, 1], end: [3, 0, 1], segments: 4, stiffness: 1.0e3, pin: [start]}
+"""
+
+
+def run(physim_bin, scene, out, *args):
+    proc = subprocess.run([physim_bin, "run", str(scene), "-o", str(out), "--quiet", *map(str, args)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    return out
+
+
+def test_cloth_triangles_names_and_pins_are_written(physim_bin, tmp_path):
+    scene = tmp_path / "cloth.yaml"
+    scene.write_text(CLOTH)
+    with h5py.File(run(physim_bin, scene, tmp_path / "cloth.h5")) as f:
+        names = list(f["particles/points/name"].asstr()[:])
+        assert names[:2] == ["sheet[0,0]", "sheet[1,0]"]
+        assert names[14] == "sheet[4,2]" and names[15:] == [f"rope[{k}]" for k in range(5)]
+        tri = f["connectivity/triangles"]
+        assert tri.dtype == np.int32 and tri.shape == (2 * 4 * 2, 3)
+        assert f[tri.attrs["particles_group"]].name == "/particles/points"
+        t = tri[:]
+        assert t[0].tolist() == [0, 1, 6] and t[1].tolist() == [0, 6, 5]
+        assert t.max() < 15  # only the cloth is triangulated
+        springs = f["connectivity/springs"][:]
+        assert len(springs) == (4 * 3 + 5 * 2) + 2 * 4 * 2 + (3 * 3 + 5 * 1) + 4
+        x = f["particles/points/position/value"]
+        # Pinned corners sheet[0,2] and sheet[4,2] stay put; the rest falls.
+        np.testing.assert_array_equal(x[-1, 10], x[0, 10])
+        np.testing.assert_array_equal(x[-1, 14], x[0, 14])
+        assert x[-1, 0, 2] < x[0, 0, 2]
+
+
+def test_position_based_runs_are_byte_identical_for_any_thread_count(physim_bin, tmp_path):
+    scene = tmp_path / "cloth.yaml"
+    scene.write_text(CLOTH)
+    for method in ("xpbd", "pbd"):
+        one = run(physim_bin, scene, tmp_path / f"{method}1.h5", "--threads", 1, "--set", f"solver.integrator={method}")
+        two = run(physim_bin, scene, tmp_path / f"{method}2.h5", "--threads", 2, "--set", f"solver.integrator={method}")
+        assert one.read_bytes() == two.read_bytes()
