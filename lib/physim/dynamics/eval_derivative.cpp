@@ -7,10 +7,21 @@
 
 namespace physim::dynamics {
 
+namespace {
+
+/// Below this many springs the serial pass is faster than waking the pool twice.
+/// Both passes give the same bits (spring_force.hpp), so this changes no result.
+constexpr Index kParallelSprings = 2048;
+
+}  // namespace
+
 Workspace::Workspace(const Model& model, int threads)
     : force(3, model.particle_count()),
       pool(threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr) {
   force.setZero();
+  if (pool && model.springs.size() >= kParallelSprings) {
+    springs = forces::SpringScratch(model.springs, model.particle_count());
+  }
 }
 
 void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Workspace& ws) {
@@ -19,7 +30,13 @@ void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Work
   f.setZero();
   if (model.has_gravity) forces::accumulate_gravity(model.particles, model.gravity, f);
   if (model.drag > 0.0) forces::accumulate_drag(model.drag, p.v, f);
-  if (model.springs.size() > 0) forces::accumulate_springs(model.springs, p.x, p.v, f);
+  // The scratch belongs to the model the workspace was made for.
+  if (ws.pool && model.springs.size() >= kParallelSprings &&
+      ws.springs.active.size() == static_cast<std::size_t>(model.springs.size())) {
+    forces::accumulate_springs_parallel(model.springs, p.x, p.v, f, ws.springs, *ws.pool);
+  } else if (model.springs.size() > 0) {
+    forces::accumulate_springs(model.springs, p.x, p.v, f);
+  }
   if (model.gravitation) {
     forces::accumulate_pairwise(*model.gravitation, model.particles.mass, p.x, f, ws.gravitation,
                                 ws.pool.get());

@@ -6,6 +6,7 @@
 #include "physim/core/thread_pool.hpp"
 #include "physim/dynamics/linearisation.hpp"
 #include "physim/forces/pairwise_force.hpp"
+#include "physim/forces/spring_force.hpp"
 #include "physim/model/model.hpp"
 
 namespace physim::dynamics {
@@ -17,6 +18,7 @@ struct Workspace {
   Matrix3Xd force;                    ///< [N] accumulator, 3 x N
   forces::PairwiseScratch gravitation;
   forces::PairwiseScratch coulomb;
+  forces::SpringScratch springs;      ///< parallel spring pass; sized only with a pool and many springs
   LinearisationScratch linearisation;  ///< Jacobian triplets for implicit methods
   std::unique_ptr<ThreadPool> pool;   ///< null when serial
 };

@@ -13,11 +13,37 @@
 #include "physim/core/types.hpp"
 #include "physim/model/model.hpp"
 
+namespace physim {
+class ThreadPool;
+}
+
 namespace physim::forces {
 
 /// Adds every spring's force [N] to f (3 x N). Newton's third law holds exactly.
 void accumulate_springs(const SpringSet& springs, const Eigen::Ref<const Matrix3Xd>& x,
                         const Eigen::Ref<const Matrix3Xd>& v, Matrix3Xd& f);
+
+/// Scratch for accumulate_springs_parallel(), built once per topology.
+struct SpringScratch {
+  /// Springs at particle i: incidence[incidence_offsets[i] .. incidence_offsets[i+1]),
+  /// each 2 k (particle i is spring k's first end) or 2 k + 1 (its second), by increasing k.
+  std::vector<int> incidence_offsets;
+  std::vector<int> incidence;
+  Matrix3Xd spring_force;             ///< f_a of every spring [N], 3 x S
+  std::vector<unsigned char> active;  ///< 0 for a spring of length 0 (no force, see CAUTION)
+
+  SpringScratch() = default;
+  SpringScratch(const SpringSet& springs, Index particle_count);
+};
+
+/// The same sum as accumulate_springs(), bit for bit, on `pool`'s threads: each
+/// spring's force is computed once (in parallel over springs), then every
+/// particle adds the forces of its springs in increasing spring order (in
+/// parallel over particles), which is the order the serial loop adds them in.
+/// So any thread count gives the serial loop's bits.
+void accumulate_springs_parallel(const SpringSet& springs, const Eigen::Ref<const Matrix3Xd>& x,
+                                 const Eigen::Ref<const Matrix3Xd>& v, Matrix3Xd& f, SpringScratch& scratch,
+                                 ThreadPool& pool);
 
 /// U = sum_k ks_k (|l_k| - r_k)^2 / 2 [J]. Dampers store no energy.
 double spring_potential(const SpringSet& springs, const Eigen::Ref<const Matrix3Xd>& x);
