@@ -54,3 +54,23 @@ def test_position_based_runs_are_byte_identical_for_any_thread_count(physim_bin,
         one = run(physim_bin, scene, tmp_path / f"{method}1.h5", "--threads", 1, "--set", f"solver.integrator={method}")
         two = run(physim_bin, scene, tmp_path / f"{method}2.h5", "--threads", 2, "--set", f"solver.integrator={method}")
         assert one.read_bytes() == two.read_bytes()
+
+
+def test_jelly_cube_centre_of_mass_falls_exactly_as_the_discrete_free_fall(physim_bin, source_dir, tmp_path):
+    # Projections move equal masses by equal and opposite amounts, so the centre
+    # of mass sees only gravity: after n substeps of h (symplectic Euler from rest)
+    # z = z0 - g h^2 n (n + 1) / 2. Rounding over ~1000 substeps of 216 particles
+    # stays near 1e-11 m; 1e-9 m leaves a margin and still fails on any
+    # momentum the projection creates (a one-sided correction moves it by mm).
+    out = run(physim_bin, source_dir / "scenes" / "jelly_cube.yaml", tmp_path / "jelly.h5")
+    with h5py.File(out) as f:
+        x = f["particles/points/position/value"][:]
+        t = f["particles/points/position/time"][:]
+        h = float(f["parameters"].attrs["dt"]) / 2  # 2 substeps
+        assert len(f["connectivity/springs"]) > 0 and "triangles" not in f["connectivity"]
+    n = np.round(t / h)
+    z0 = x[0, :, 2].mean()
+    np.testing.assert_allclose(x[:, :, 2].mean(axis=1), z0 - 9.81 * h * h * n * (n + 1) / 2, rtol=0, atol=1e-9)
+    # The cube is not a point: it keeps its size (within 5%) while falling.
+    extent = x[-1, :, 2].max() - x[-1, :, 2].min()
+    assert abs(extent - 0.4) < 0.02

@@ -76,7 +76,7 @@ def test_every_scene_runs_to_a_complete_h5md_file(scene, tmp_path):
         assert attr_str(f["parameters"].attrs["scene_yaml"]).encode() == text
         assert attr_str(f["parameters"].attrs["scene_sha256"]) == hashlib.sha256(text).hexdigest()
         # Only what the scene has.
-        has_springs = "springs:" in text.decode()
+        has_springs = any(key in text.decode() for key in ("springs:", "cloth:", "rope:", "soft_body:"))
         assert ("connectivity" in f) == has_springs
 
 

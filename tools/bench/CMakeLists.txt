@@ -17,3 +17,9 @@ else()
   target_compile_definitions(adaptive_bench PRIVATE PHYSIM_BENCH_HAVE_ODEINT=0)
   message(STATUS "adaptive_bench: boost/numeric/odeint.hpp not found; the Odeint comparison is skipped")
 endif()
+
+# Cloth throughput (tools/bench/run_cloth): physim's symplectic_euler and xpbd
+# against a hand-written spring loop; not part of the test suite.
+add_executable(cloth_bench cloth_bench.cpp)
+target_compile_options(cloth_bench PRIVATE ${PHYSIM_CXX_FLAGS})
+target_link_libraries(cloth_bench PRIVATE physim_lib)

@@ -1,0 +1,143 @@
+// Cloth throughput: an n x n sheet (structural + shear springs, k = 1000 N/m,
+// 10 g per particle, top edge pinned, gravity), dt = 1/960 s, in particle-steps
+// per second, for physim's symplectic_euler and xpbd (1 and 2 threads) beside a
+// plain hand-written C++ symplectic-Euler spring loop (structure-of-arrays, one
+// thread) in this same binary with the same flags. Each figure is the median of
+// `repeats` timed runs of Simulator::run (no file output) or of the loop.
+//
+// usage: cloth_bench [repeats]     prints one JSON object per configuration
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "physim/scene/build_model.hpp"
+#include "physim/scene/scene_loader.hpp"
+#include "physim/sim/simulator.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kDt = 1.0 / 960.0;
+
+std::string cloth_scene(int n, double duration) {
+  const double mass = 0.01 * n * n;  // 10 g per particle: omega_max dt ~ 0.66, stable for symplectic Euler
+  return "duration: " + std::to_string(duration) +
+         "\noutput: {rate: 60}\ngravity: [0, 0, -9.81]\ncloth:\n  - {name: c, corner: [0, 0, 0], size: [1, 1], "
+         "resolution: [" + std::to_string(n) + ", " + std::to_string(n) + "], axes: [[1, 0, 0], [0, 0, 1]], mass: " +
+         std::to_string(mass) + ", stiffness: {stretch: 1000, shear: 1000}, damping: 0.01, pin: [top_edge]}\n";
+}
+
+template <class Fn>
+double median_seconds(int repeats, Fn&& fn) {
+  std::vector<double> times;
+  fn();  // warm-up
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = Clock::now();
+    fn();
+    times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+/// The baseline: symplectic Euler over SoA arrays, what one would write by hand.
+struct PlainCloth {
+  std::vector<double> x, y, z, vx, vy, vz, fx, fy, fz, inv_mass;
+  std::vector<int> a, b;
+  std::vector<double> rest, ks, kd;
+  double gz = -9.81;
+
+  explicit PlainCloth(const physim::Model& model, const physim::State& state) {
+    const auto n = static_cast<std::size_t>(model.particle_count());
+    const physim::ConstParticleView p(model.layout, state.y);
+    for (std::size_t i = 0; i < n; ++i) {
+      x.push_back(p.x(0, static_cast<physim::Index>(i)));
+      y.push_back(p.x(1, static_cast<physim::Index>(i)));
+      z.push_back(p.x(2, static_cast<physim::Index>(i)));
+    }
+    vx.assign(n, 0.0); vy.assign(n, 0.0); vz.assign(n, 0.0);
+    fx.assign(n, 0.0); fy.assign(n, 0.0); fz.assign(n, 0.0);
+    inv_mass = model.particles.inv_mass;
+    a = model.springs.i; b = model.springs.j;
+    rest = model.springs.rest_length; ks = model.springs.stiffness; kd = model.springs.damping;
+  }
+
+  void step(double h, const std::vector<double>& mass) {
+    const std::size_t n = x.size();
+    for (std::size_t i = 0; i < n; ++i) { fx[i] = 0.0; fy[i] = 0.0; fz[i] = mass[i] * gz; }
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const int i = a[k], j = b[k];
+      const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+      const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double inv = 1.0 / len;
+      const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
+      const double rate = (vx[i] - vx[j]) * ux + (vy[i] - vy[j]) * uy + (vz[i] - vz[j]) * uz;
+      const double m = ks[k] * (len - rest[k]) + kd[k] * rate;
+      fx[i] -= m * ux; fy[i] -= m * uy; fz[i] -= m * uz;
+      fx[j] += m * ux; fy[j] += m * uy; fz[j] += m * uz;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const double w = inv_mass[i] * h;
+      vx[i] += w * fx[i]; vy[i] += w * fy[i]; vz[i] += w * fz[i];
+      x[i] += h * vx[i]; y[i] += h * vy[i]; z[i] += h * vz[i];
+    }
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repeats = argc > 1 ? std::atoi(argv[1]) : 5;
+  for (const int n : {32, 64, 128}) {
+    // About 4e7 particle-steps per timed run: 39 s simulated for 32^2, 2.4 s for 128^2.
+    const double steps_wanted = 4.0e7 / (n * n);
+    const double duration = std::max(1.0 / 60.0, std::round(steps_wanted / 16.0) / 60.0);
+    const physim::scene::SceneDesc scene = physim::scene::load_scene_text(cloth_scene(n, duration), "bench.yaml");
+    const physim::Model model = physim::scene::build_model(scene);
+    const physim::State initial = physim::scene::initial_state(scene, model);
+    const double steps = std::round(duration / kDt);
+    const double particle_steps = steps * static_cast<double>(n) * n;
+
+    // The hand-written loop.
+    const double plain = median_seconds(repeats, [&] {
+      PlainCloth cloth(model, initial);
+      for (long s = 0; s < static_cast<long>(steps); ++s) cloth.step(kDt, model.particles.mass);
+      if (!std::isfinite(cloth.z[0])) std::abort();
+    });
+    const double plain_rate = particle_steps / plain;
+    std::printf("{\"cloth\": %d, \"springs\": %ld, \"steps\": %.0f, \"method\": \"plain_loop\", \"threads\": 1, "
+                "\"seconds\": %.4g, \"particle_steps_per_s\": %.4g, \"ratio_to_plain\": 1.0}\n",
+                n, static_cast<long>(model.springs.size()), steps, plain, plain_rate);
+    std::fflush(stdout);
+
+    struct Config { const char* integrator; int threads, substeps, iterations; };
+    const Config configs[] = {{"symplectic_euler", 1, 1, 1}, {"symplectic_euler", 2, 1, 1},
+                              {"xpbd", 1, 1, 1}, {"xpbd", 2, 1, 1}, {"xpbd", 1, 1, 4}, {"xpbd", 2, 1, 4}};
+    for (const Config& c : configs) {
+      physim::sim::SimulationSettings settings;
+      settings.integrator = c.integrator;
+      settings.dt = kDt;
+      settings.rate = scene.output.rate;
+      settings.duration = duration;
+      settings.threads = c.threads;
+      settings.substeps = c.substeps;
+      settings.iterations = c.iterations;
+      bool ok = true;
+      const double seconds = median_seconds(repeats, [&] {
+        physim::sim::Simulator simulator(model, initial, settings);
+        ok = ok && simulator.run(nullptr).exit_code == physim::ExitCode::kSuccess;
+      });
+      std::printf("{\"cloth\": %d, \"springs\": %ld, \"steps\": %.0f, \"method\": \"%s\", \"threads\": %d, "
+                  "\"substeps\": %d, \"iterations\": %d, \"ok\": %s, \"seconds\": %.4g, "
+                  "\"particle_steps_per_s\": %.4g, \"ratio_to_plain\": %.3g}\n",
+                  n, static_cast<long>(model.springs.size()), steps, c.integrator, c.threads, c.substeps,
+                  c.iterations, ok ? "true" : "false", seconds, particle_steps / seconds, plain / seconds);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
