@@ -247,10 +247,11 @@ cloth: [{name: c, corner: [0, 0, 0], size: [1, 1], resolution: [24, 24], axes: [
     const VectorXd parallel = run(threads);
     CHECK(std::memcmp(serial.data(), parallel.data(), sizeof(double) * static_cast<std::size_t>(serial.size())) == 0);
   }
-  // And through the Simulator (default parallel threshold) for 1 and 2 threads.
-  const std::string yaml = R"(duration: 0.2
+  // And through the Simulator for 1 and 2 threads, with the default parallel
+  // threshold: a 128 x 128 cloth has about 8000 constraints per colour, above it.
+  const std::string yaml = R"(duration: 0.05
 gravity: [0, 0, -9.81]
-cloth: [{name: c, corner: [0, 0, 0], size: [1, 1], resolution: [64, 64], axes: [[1, 0, 0], [0, 0, 1]],
+cloth: [{name: c, corner: [0, 0, 0], size: [1, 1], resolution: [128, 128], axes: [[1, 0, 0], [0, 0, 1]],
          stiffness: {stretch: 1.0e4, shear: 1.0e3}, pin: [top_edge]}]
 )";
   const Run a = run_scene(yaml, "xpbd", 2, 4, 1);

@@ -93,8 +93,8 @@ struct PlainCloth {
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::atoi(argv[1]) : 5;
   for (const int n : {32, 64, 128}) {
-    // About 4e7 particle-steps per timed run: 39 s simulated for 32^2, 2.4 s for 128^2.
-    const double steps_wanted = 4.0e7 / (n * n);
+    // About 1.5e7 particle-steps per timed run: 15 s simulated for 32^2, 0.9 s for 128^2.
+    const double steps_wanted = 1.5e7 / (n * n);
     const double duration = std::max(1.0 / 60.0, std::round(steps_wanted / 16.0) / 60.0);
     const physim::scene::SceneDesc scene = physim::scene::load_scene_text(cloth_scene(n, duration), "bench.yaml");
     const physim::Model model = physim::scene::build_model(scene);

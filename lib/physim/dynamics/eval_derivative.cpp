@@ -9,9 +9,11 @@ namespace physim::dynamics {
 
 namespace {
 
-/// Below this many springs the serial pass is faster than waking the pool twice.
+/// Below this many springs the serial pass is faster than waking the pool twice
+/// (measured with tools/bench/cloth_bench: a 64 x 64 cloth, 16 002 springs, ran
+/// slower on 2 threads than on 1).
 /// Both passes give the same bits (spring_force.hpp), so this changes no result.
-constexpr Index kParallelSprings = 2048;
+constexpr Index kParallelSprings = 16384;
 
 }  // namespace
 

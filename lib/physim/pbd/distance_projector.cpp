@@ -35,6 +35,7 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
   lambda_.assign(count, 0.0);
   alpha_tilde_.assign(count, 0.0);
   gamma_.assign(count, 0.0);
+  inv_denominator_.assign(count, 0.0);
 }
 
 void DistanceProjector::sweep(int begin, int end, const double* x_start, double* p) {
@@ -42,10 +43,10 @@ void DistanceProjector::sweep(int begin, int end, const double* x_start, double*
   for (int k = begin; k < end; ++k) {
     const auto s = static_cast<std::size_t>(k);
     const int a = a_[s], b = b_[s];
+    const double inv_denominator = inv_denominator_[s];
+    if (inv_denominator == 0.0) continue;  // both ends fixed
     const double wa = inv_mass_[static_cast<std::size_t>(a)];
     const double wb = inv_mass_[static_cast<std::size_t>(b)];
-    const double w = wa + wb;
-    if (w == 0.0) continue;
     double* pa = p + 3 * a;
     double* pb = p + 3 * b;
     const double d0 = pa[0] - pb[0], d1 = pa[1] - pb[1], d2 = pa[2] - pb[2];
@@ -66,7 +67,7 @@ void DistanceProjector::sweep(int begin, int end, const double* x_start, double*
     }
     const double alpha_tilde = alpha_tilde_[s];
     const double memory = xpbd ? alpha_tilde * lambda_[s] : 0.0;
-    const double dlambda = (-c - memory - rate_term) / ((1.0 + gamma) * w + alpha_tilde);
+    const double dlambda = (-c - memory - rate_term) * inv_denominator;
     lambda_[s] += dlambda;
 
     const double sa = wa * dlambda, sb = wb * dlambda;
@@ -89,6 +90,9 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
     for (std::size_t k = 0; k < count; ++k) {
       alpha_tilde_[k] = compliance_[k] * inv_h2;
       gamma_[k] = compliance_[k] * damping_[k] / h;
+      // 1 / ((1 + gamma)(w_a + w_b) + alpha~), once per substep length instead of per sweep.
+      const double w = inv_mass_[static_cast<std::size_t>(a_[k])] + inv_mass_[static_cast<std::size_t>(b_[k])];
+      inv_denominator_[k] = w == 0.0 ? 0.0 : 1.0 / ((1.0 + gamma_[k]) * w + alpha_tilde_[k]);
     }
     cached_h_ = h;
   }

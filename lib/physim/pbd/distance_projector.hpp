@@ -44,9 +44,10 @@ enum class Method { kPbd, kXpbd };
 class DistanceProjector final : public integrators::PositionProjector {
  public:
   /// A colour with fewer constraints than this is swept on the calling thread:
-  /// waking the pool costs about as much as projecting a thousand constraints.
+  /// waking the pool costs about as much as projecting a few thousand constraints
+  /// (tools/bench/cloth_bench: 64 x 64 cloth, about 2000 per colour, was slower on 2 threads).
   /// Which path runs changes no bit of the result.
-  static constexpr int kDefaultParallelMinimum = 1024;
+  static constexpr int kDefaultParallelMinimum = 4096;
 
   /// `pool` (may be null: serial) must outlive the projector.
   DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool,
@@ -74,6 +75,7 @@ class DistanceProjector final : public integrators::PositionProjector {
   std::vector<double> lambda_;       ///< multipliers [N s^2]
   std::vector<double> alpha_tilde_;  ///< alpha / h^2
   std::vector<double> gamma_;        ///< alpha beta / h
+  std::vector<double> inv_denominator_;  ///< 1 / ((1 + gamma)(w_a + w_b) + alpha~); 0 when both ends are fixed
   double cached_h_ = 0.0;
 };
 
