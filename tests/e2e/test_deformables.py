@@ -74,3 +74,17 @@ def test_jelly_cube_centre_of_mass_falls_exactly_as_the_discrete_free_fall(physi
     # The cube is not a point: it keeps its size (within 5%) while falling.
     extent = x[-1, :, 2].max() - x[-1, :, 2].min()
     assert abs(extent - 0.4) < 0.02
+
+
+def test_the_parallel_passes_give_the_same_file_on_1_and_2_threads(physim_bin, source_dir, tmp_path):
+    # The 128 x 128 sheet is above both parallel thresholds: 64 770 springs (the
+    # explicit spring pass runs on the pool from 16 384) and about 8 000
+    # constraints per colour (the projection, from 4 096).
+    scene = source_dir / "scenes" / "cloth_128.yaml"
+    solvers = {"xpbd": [], "symplectic_euler": ["--set", "solver={integrator: symplectic_euler, dt: 1.0416666666666667e-3}"]}
+    for method, solver in solvers.items():
+        files = [run(physim_bin, scene, tmp_path / f"{method}{threads}.h5", "--threads", threads,
+                     "--set", "duration=0.05", *solver) for threads in (1, 2)]
+        assert files[0].read_bytes() == files[1].read_bytes(), method
+        with h5py.File(files[0]) as f:
+            assert f["parameters"].attrs["integrator"] == method
