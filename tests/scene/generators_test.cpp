@@ -231,4 +231,20 @@ TEST_CASE("generators: bad keys are located and explained", "[generators]") {
   }
 }
 
+TEST_CASE("generators: a broken generator is reported once, not again by every spring naming it",
+          "[generators]") {
+  const std::vector<Diagnostic> d = diagnostics_of(R"(duration: 1
+particles: [{name: anchor, position: [0, 0, 2]}]
+springs:
+  - {between: [anchor, "sheet[0,0]"], stiffness: 1}
+  - {between: [anchor, "sheet[1,0]"], stiffness: 1}
+  - {between: [anchor, "sheets[1,0]"], stiffness: 1}
+cloth: [{name: sheet, corner: [0, 0, 0], size: [1, 1], resolution: [1, 2], stiffness: {stretch: 1}}]
+)");
+  REQUIRE(d.size() == 2);  // the resolution, and the name no generator makes
+  CHECK(d[0].path == "springs[2].between[1]");
+  CHECK(d[0].message == "unknown particle 'sheets[1,0]'");
+  CHECK(d[1].path == "cloth[0].resolution[0]");
+}
+
 }  // namespace physim::scene

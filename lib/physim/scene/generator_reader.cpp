@@ -165,6 +165,15 @@ const Field* stiffness_field(DiagnosticSink& sink, const MapReader& r, const Key
 
 }  // namespace
 
+bool GeneratorReader::from_failed_generator(const std::string& particle) const {
+  for (const std::string& name : failed_) {
+    if (particle.size() > name.size() + 1 && particle.compare(0, name.size(), name) == 0 && particle[name.size()] == '[') {
+      return true;
+    }
+  }
+  return false;
+}
+
 GeneratorReader::GeneratorReader(DiagnosticSink& sink, SceneDesc& desc,
                                  std::map<std::string, std::size_t>& index_of_name)
     : sink_(sink), desc_(desc), index_of_name_(index_of_name), explicit_particles_(desc.particles.size()) {}
@@ -235,7 +244,10 @@ void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path
   } else {
     ok = false;
   }
-  if (!resolution_ok) return;
+  if (!resolution_ok) {
+    if (!spec.name.empty()) failed_.push_back(spec.name);
+    return;
+  }
   static const char* const kAxes[] = {"the first axis (i)", "the second axis (j)"};
   const int nu = spec.resolution[0], nv = spec.resolution[1];
   ok = read_grid_pins<2>(
@@ -250,7 +262,10 @@ void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path
            "a pin is a grid index [i, j] or one of: " +
                join_names(std::vector<std::string_view>(std::begin(kClothPinNames), std::end(kClothPinNames)))) &&
        ok;
-  if (!ok) return;
+  if (!ok) {
+    if (!spec.name.empty()) failed_.push_back(spec.name);
+    return;
+  }
   Generated generated;
   generate_cloth(spec, static_cast<int>(desc_.particles.size()), generated);
   append(generated, r.find("name")->mark(), r.path_of("name"));
@@ -273,7 +288,10 @@ void GeneratorReader::read_rope(const YAML::Node& item, const std::string& path)
     ok = false;
   }
   ok = ok && ends_ok;
-  if (!segments_ok) return;
+  if (!segments_ok) {
+    if (!spec.name.empty()) failed_.push_back(spec.name);
+    return;
+  }
 
   // Pins: start, end or particle numbers.
   if (const Field* f = r.find("pin")) {
@@ -282,6 +300,7 @@ void GeneratorReader::read_rope(const YAML::Node& item, const std::string& path)
     if (!f->value.IsSequence()) {
       sink_.error(f->mark(), pin_path, "expected a list of particles to pin, got " + describe(f->value),
                   "e.g. `pin: [start, end]`");
+      failed_.push_back(spec.name);
       return;
     }
     for (std::size_t k = 0; k < f->value.size(); ++k) {
@@ -302,7 +321,10 @@ void GeneratorReader::read_rope(const YAML::Node& item, const std::string& path)
       }
     }
   }
-  if (!ok) return;
+  if (!ok) {
+    if (!spec.name.empty()) failed_.push_back(spec.name);
+    return;
+  }
   Generated generated;
   generate_rope(spec, static_cast<int>(desc_.particles.size()), generated);
   append(generated, r.find("name")->mark(), r.path_of("name"));
@@ -325,14 +347,20 @@ void GeneratorReader::read_soft_body(const YAML::Node& item, const std::string& 
   } else {
     ok = false;
   }
-  if (!resolution_ok) return;
+  if (!resolution_ok) {
+    if (!spec.name.empty()) failed_.push_back(spec.name);
+    return;
+  }
   static const char* const kAxes[] = {"x (i)", "y (j)", "z (k)"};
   ok = read_grid_pins<3>(
            sink_, r, "pin", spec.resolution, kAxes, spec.pins,
            [](const std::string&, std::vector<std::array<int, 3>>&) { return false; },
            "a pin is a lattice index [i, j, k]") &&
        ok;
-  if (!ok) return;
+  if (!ok) {
+    if (!spec.name.empty()) failed_.push_back(spec.name);
+    return;
+  }
   Generated generated;
   generate_soft_body(spec, static_cast<int>(desc_.particles.size()), generated);
   append(generated, r.find("name")->mark(), r.path_of("name"));

@@ -24,6 +24,10 @@ class GeneratorReader {
   /// The generated springs, for the caller to append after the scene's own.
   const std::vector<SpringDesc>& springs() const { return springs_; }
 
+  /// True when `particle` would have been made by a generator that had errors
+  /// ("NAME[..." of a failed generator): references to it are not reported again.
+  bool from_failed_generator(const std::string& particle) const;
+
  private:
   void read_cloth(const YAML::Node& item, const std::string& path);
   void read_rope(const YAML::Node& item, const std::string& path);
@@ -36,6 +40,7 @@ class GeneratorReader {
   std::map<std::string, std::size_t>& index_of_name_;
   std::size_t explicit_particles_;
   std::vector<SpringDesc> springs_;
+  std::vector<std::string> failed_;  ///< names of generators that had errors
 };
 
 }  // namespace physim::scene

@@ -64,6 +64,7 @@ class SceneValidator {
   bool adaptive_given_ = false;
   std::vector<ParticleInfo> info_;
   std::map<std::string, std::size_t> index_of_name_;
+  const GeneratorReader* generators_ = nullptr;  ///< while springs are read
 };
 
 void SceneValidator::validate(const YAML::Node& root) {
@@ -84,9 +85,11 @@ void SceneValidator::validate(const YAML::Node& root) {
   // their springs follow the scene's own.
   GeneratorReader generators(sink_, desc_, index_of_name_);
   generators.read(top);
+  generators_ = &generators;
   info_.resize(desc_.particles.size(), ParticleInfo{true});
   if (const Field* f = top.find("springs")) read_springs(*f, top.path_of("springs"));
   desc_.springs.insert(desc_.springs.end(), generators.springs().begin(), generators.springs().end());
+  generators_ = nullptr;
   if (const Field* f = top.find("interactions")) read_interactions(*f, top.path_of("interactions"));
 }
 
@@ -265,6 +268,8 @@ int SceneValidator::resolve_end(const YAML::Node& end, const YAML::Mark& mark,
   if (kind == ValueKind::kString) {
     const auto it = index_of_name_.find(end.Scalar());
     if (it != index_of_name_.end()) return static_cast<int>(it->second);
+    // A particle of a generator that had errors: those errors say what to fix.
+    if (generators_ != nullptr && generators_->from_failed_generator(end.Scalar())) return -1;
     std::vector<std::string_view> names;
     for (const ParticleDesc& p : desc_.particles) {
       if (std::find(names.begin(), names.end(), p.name) == names.end()) names.push_back(p.name);
