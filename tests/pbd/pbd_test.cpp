@@ -205,6 +205,26 @@ TEST_CASE("xpbd: one projection of one constraint matches the formula by hand", 
   CHECK(p[0] == 0.0);
 }
 
+TEST_CASE("xpbd: a fixed particle with a velocity moves kinematically, dragging a rope", "[pbd]") {
+  // The rope's start is fixed and moves at 1 m/s along y: projections never
+  // touch it and the velocity update leaves its velocity alone, so after 1 s it
+  // is at start + (0, 1, 0) up to the rounding of 960 additions of h v (~1e-13).
+  const std::string yaml = R"(duration: 1.0
+solver: {dt: 1.0416666666666667e-3}
+gravity: [0, 0, -9.81]
+particles: [{name: hand, position: [0, 0, 0], velocity: [0, 1, 0], fixed: true}]
+rope: [{name: r, start: [0, 0, -0.1], end: [0, 0, -1], segments: 9, stiffness: 1.0e4, damping: 1}]
+springs: [{between: [hand, "r[0]"], stiffness: 1.0e4}]
+)";
+  const Run run = run_scene(yaml, "xpbd", 2, 10);
+  REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+  const ConstParticleView p(run.model.layout, run.final_state.y);
+  CHECK((p.x.col(0) - Vec3(0, 1, 0)).norm() < 1.0e-12);
+  CHECK(p.v.col(0) == Vec3(0, 1, 0));
+  // The rope followed: its top is within a few stretched segments of the hand.
+  CHECK(p.x(1, 1) > 0.5);
+}
+
 TEST_CASE("pbd: colouring separates constraints that share a particle", "[pbd]") {
   // A fan and a chain: 0-1, 0-2, 0-3 need three colours, 3-4 reuses the first.
   const pbd::Colouring c = pbd::colour_pairs({0, 0, 0, 3}, {1, 2, 3, 4}, 5);

@@ -70,13 +70,20 @@ void DistanceProjector::sweep(int begin, int end, const double* x_start, double*
     const double dlambda = (-c - memory - rate_term) * inv_denominator;
     lambda_[s] += dlambda;
 
-    const double sa = wa * dlambda, sb = wb * dlambda;
-    pa[0] += sa * n0;
-    pa[1] += sa * n1;
-    pa[2] += sa * n2;
-    pb[0] -= sb * n0;
-    pb[1] -= sb * n1;
-    pb[2] -= sb * n2;
+    // A fixed end (w = 0) is not touched at all, so that it stays exactly on its
+    // path even when dlambda is not finite (0 * inf would make it NaN).
+    if (wa != 0.0) {
+      const double sa = wa * dlambda;
+      pa[0] += sa * n0;
+      pa[1] += sa * n1;
+      pa[2] += sa * n2;
+    }
+    if (wb != 0.0) {
+      const double sb = wb * dlambda;
+      pb[0] -= sb * n0;
+      pb[1] -= sb * n1;
+      pb[2] -= sb * n2;
+    }
   }
 }
 
