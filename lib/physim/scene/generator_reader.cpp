@@ -11,6 +11,19 @@ namespace physim::scene {
 
 namespace {
 
+/// Most particles one generator may make (2^22, a 2048 x 2048 sheet): beyond it
+/// the scene tables alone take gigabytes. Checked by the loader, not the schema.
+constexpr long kMaxGeneratedParticles = 4194304;
+
+/// Reports `count` particles at `resolution` when above kMaxGeneratedParticles.
+bool within_particle_limit(DiagnosticSink& sink, const MapReader& r, long count) {
+  if (count <= kMaxGeneratedParticles) return true;
+  sink.error(r.find("resolution")->mark(), r.path_of("resolution"),
+             "makes " + std::to_string(count) + " particles, more than " + std::to_string(kMaxGeneratedParticles),
+             "lower the resolution: one generator makes at most 2048 x 2048 particles");
+  return false;
+}
+
 /// Cloth pins by name: which grid indices (i, j) of an nu x nv sheet they hold.
 constexpr std::string_view kClothPinNames[] = {
     "corners",     "top_edge",       "bottom_edge", "left_edge",    "right_edge",
@@ -248,8 +261,12 @@ void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path
     if (!spec.name.empty()) failed_.push_back(spec.name);
     return;
   }
-  static const char* const kAxes[] = {"the first axis (i)", "the second axis (j)"};
   const int nu = spec.resolution[0], nv = spec.resolution[1];
+  if (!within_particle_limit(sink_, r, static_cast<long>(nu) * nv)) {
+    failed_.push_back(spec.name);
+    return;
+  }
+  static const char* const kAxes[] = {"the first axis (i)", "the second axis (j)"};
   ok = read_grid_pins<2>(
            sink_, r, "pin", spec.resolution, kAxes, spec.pins,
            [nu, nv](const std::string& name, std::vector<std::array<int, 2>>& out) {
@@ -349,6 +366,10 @@ void GeneratorReader::read_soft_body(const YAML::Node& item, const std::string& 
   }
   if (!resolution_ok) {
     if (!spec.name.empty()) failed_.push_back(spec.name);
+    return;
+  }
+  if (!within_particle_limit(sink_, r, static_cast<long>(spec.resolution[0]) * spec.resolution[1] * spec.resolution[2])) {
+    failed_.push_back(spec.name);
     return;
   }
   static const char* const kAxes[] = {"x (i)", "y (j)", "z (k)"};
