@@ -240,6 +240,7 @@ int info_command(const std::string& path, bool json) {
     w.end_array()
         .key("particle_count").value(info.particle_count)
         .key("spring_count").value(info.spring_count)
+        .key("triangle_count").value(info.triangle_count)
         .key("sample_count").value(info.sample_count)
         .key("first_time").value(info.first_time)
         .key("last_time").value(info.last_time)
@@ -257,7 +258,8 @@ int info_command(const std::string& path, bool json) {
   if (!info.failure_reason.empty()) std::cout << "reason:      " << info.failure_reason << '\n';
   std::cout << "scene:       " << info.scene_name << " (sha256 " << info.scene_sha256 << ")\n"
             << "integrator:  " << info.integrator << '\n'
-            << "particles:   " << info.particle_count << ", springs: " << info.spring_count << '\n'
+            << "particles:   " << info.particle_count << ", springs: " << info.spring_count
+            << (info.triangle_count > 0 ? ", triangles: " + std::to_string(info.triangle_count) : std::string()) << '\n'
             << "samples:     " << info.sample_count << ", t = " << info.first_time << " .. " << info.last_time << " s\n"
             << "steps:       " << info.accepted_steps << " accepted, " << info.rhs_evaluations
             << " derivative evaluations, final t = " << info.final_time << " s\n"

@@ -1,6 +1,7 @@
 """End-to-end: generated cloth through the real binary: its triangles in
 /connectivity/triangles, its names, and byte-identical files from pbd/xpbd runs
 on 1 and 2 threads."""
+import json
 import subprocess
 
 import h5py
@@ -45,6 +46,9 @@ def test_cloth_triangles_names_and_pins_are_written(physim_bin, tmp_path):
         np.testing.assert_array_equal(x[-1, 10], x[0, 10])
         np.testing.assert_array_equal(x[-1, 14], x[0, 14])
         assert x[-1, 0, 2] < x[0, 0, 2]
+    info = subprocess.run([physim_bin, "info", str(tmp_path / "cloth.h5"), "--json"], capture_output=True, text=True,
+                          timeout=60)
+    assert json.loads(info.stdout)["triangle_count"] == 16
 
 
 def test_position_based_runs_are_byte_identical_for_any_thread_count(physim_bin, tmp_path):

@@ -55,6 +55,7 @@ void read_summary(hid_t file, TrajectoryInfo& info) {
   // Sizes and the sampled time span.
   info.particle_count = row_count(file, "/particles/points/mass");
   info.spring_count = row_count(file, "/connectivity/springs");
+  info.triangle_count = row_count(file, "/connectivity/triangles");
   for (const char* clock : kClockCandidates) {
     if (!h5::has_link(file, clock)) continue;
     info.sample_count = row_count(file, clock);

@@ -131,6 +131,7 @@ struct TrajectoryInfo {
   std::vector<std::string> overrides;
   std::int64_t particle_count = 0;
   std::int64_t spring_count = 0;
+  std::int64_t triangle_count = 0;  ///< rows of /connectivity/triangles (generated cloth)
   std::int64_t sample_count = 0;
   double first_time = 0.0;
   double last_time = 0.0;
