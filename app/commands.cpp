@@ -84,6 +84,8 @@ sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int t
   settings.dt_min = solver.dt_min;
   settings.dt_max = solver.dt_max;
   settings.extrapolate = solver.extrapolate;
+  settings.substeps = solver.substeps;
+  settings.iterations = solver.iterations;
   settings.rate = scene.output.rate;
   settings.duration = scene.duration;
   settings.threads = resolve_thread_count(threads);
@@ -159,6 +161,7 @@ int run_command(const RunOptions& options) {
   for (Index k = 0; k < model.springs.size(); ++k) {
     topology.springs.push_back({model.springs.i[static_cast<size_t>(k)], model.springs.j[static_cast<size_t>(k)]});
   }
+  for (const auto& tri : model.triangles) topology.triangles.push_back({tri[0], tri[1], tri[2]});
 
   sim::RunResult result;
   std::string final_file;
@@ -264,6 +267,7 @@ int info_command(const std::string& path, bool json) {
     w.end_array()
         .key("particle_count").value(info.particle_count)
         .key("spring_count").value(info.spring_count)
+        .key("triangle_count").value(info.triangle_count)
         .key("sample_count").value(info.sample_count)
         .key("first_time").value(info.first_time)
         .key("last_time").value(info.last_time)
@@ -281,7 +285,8 @@ int info_command(const std::string& path, bool json) {
   if (!info.failure_reason.empty()) std::cout << "reason:      " << info.failure_reason << '\n';
   std::cout << "scene:       " << info.scene_name << " (sha256 " << info.scene_sha256 << ")\n"
             << "integrator:  " << info.integrator << '\n'
-            << "particles:   " << info.particle_count << ", springs: " << info.spring_count << '\n'
+            << "particles:   " << info.particle_count << ", springs: " << info.spring_count
+            << (info.triangle_count > 0 ? ", triangles: " + std::to_string(info.triangle_count) : std::string()) << '\n'
             << "samples:     " << info.sample_count << ", t = " << info.first_time << " .. " << info.last_time << " s\n"
             << "steps:       " << info.accepted_steps << " accepted, " << info.rhs_evaluations
             << " derivative evaluations, final t = " << info.final_time << " s\n"

@@ -27,3 +27,9 @@ target_link_libraries(constraint_bench PRIVATE physim_lib)
 add_executable(render_bench render_bench.cpp)
 target_compile_options(render_bench PRIVATE ${PHYSIM_CXX_FLAGS})
 target_link_libraries(render_bench PRIVATE physim_lib)
+
+# Cloth throughput (tools/bench/run_cloth): physim's symplectic_euler and xpbd
+# against a hand-written spring loop; not part of the test suite.
+add_executable(cloth_bench cloth_bench.cpp)
+target_compile_options(cloth_bench PRIVATE ${PHYSIM_CXX_FLAGS})
+target_link_libraries(cloth_bench PRIVATE physim_lib)

@@ -9,12 +9,25 @@
 
 namespace physim::dynamics {
 
+namespace {
+
+/// Below this many springs the serial pass is faster than waking the pool twice
+/// (measured with tools/bench/cloth_bench: a 64 x 64 cloth, 16 002 springs, ran
+/// slower on 2 threads than on 1).
+/// Both passes give the same bits (spring_force.hpp), so this changes no result.
+constexpr Index kParallelSprings = 16384;
+
+}  // namespace
+
 Workspace::Workspace(const Model& model, int threads)
     : force(3, model.particle_count()),
       pool(threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr) {
   force.setZero();
   if (!model.constraints.empty()) {
     constraints = std::make_unique<constraints::ConstraintSolver>(model.constraints, model.particles.inv_mass);
+  }
+  if (pool && model.springs.size() >= kParallelSprings) {
+    springs = forces::SpringScratch(model.springs, model.particle_count());
   }
 }
 
@@ -30,7 +43,13 @@ void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Work
   f.setZero();
   if (model.has_gravity) forces::accumulate_gravity(model.particles, model.gravity, f);
   if (model.drag > 0.0) forces::accumulate_drag(model.drag, p.v, f);
-  if (model.springs.size() > 0) forces::accumulate_springs(model.springs, p.x, p.v, f);
+  // The scratch belongs to the model the workspace was made for.
+  if (ws.pool && model.springs.size() >= kParallelSprings &&
+      ws.springs.active.size() == static_cast<std::size_t>(model.springs.size())) {
+    forces::accumulate_springs_parallel(model.springs, p.x, p.v, f, ws.springs, *ws.pool);
+  } else if (model.springs.size() > 0) {
+    forces::accumulate_springs(model.springs, p.x, p.v, f);
+  }
   if (model.gravitation) {
     forces::accumulate_pairwise(*model.gravitation, model.particles.mass, p.x, f, ws.gravitation,
                                 ws.pool.get());

@@ -42,6 +42,7 @@ struct ParticleTopology {
   std::vector<double> radius;  ///< [m]
   std::vector<double> charge;  ///< [C]
   std::vector<std::array<std::int32_t, 2>> springs;  ///< particle index pairs
+  std::vector<std::array<std::int32_t, 3>> triangles;  ///< surface triangles (counter-clockwise)
   bool has_charge = false;     ///< write /particles/points/charge only when some charge != 0
   bool has_constraints = false;  ///< write /observables/constraint_violation
 };
@@ -133,6 +134,7 @@ struct TrajectoryInfo {
   std::vector<std::string> overrides;
   std::int64_t particle_count = 0;
   std::int64_t spring_count = 0;
+  std::int64_t triangle_count = 0;  ///< rows of /connectivity/triangles (generated cloth)
   std::int64_t sample_count = 0;
   double first_time = 0.0;
   double last_time = 0.0;

@@ -53,13 +53,22 @@ std::string format_time(double t) {
 SceneGeometry scene_geometry(const Model& model) {
   SceneGeometry geometry;
   geometry.radius = model.particles.radius;
+  // Cloth is drawn as its surface: springs between two of its mesh vertices
+  // (stretch, shear, bend) are not drawn as lines on top of it.
+  geometry.triangles = model.triangles;
+  std::vector<bool> on_mesh(static_cast<std::size_t>(model.particle_count()), false);
+  for (const std::array<int, 3>& t : model.triangles) {
+    for (const int v : t) on_mesh[static_cast<std::size_t>(v)] = true;
+  }
   for (Index k = 0; k < model.springs.size(); ++k) {
     const auto i = static_cast<std::size_t>(k);
-    geometry.springs.push_back({model.springs.i[i], model.springs.j[i]});
+    const int a = model.springs.i[i];
+    const int b = model.springs.j[i];
+    if (on_mesh[static_cast<std::size_t>(a)] && on_mesh[static_cast<std::size_t>(b)]) continue;
+    geometry.springs.push_back({a, b});
   }
   // TODO(#4): one RenderPlane per Model plane (point, unit normal; finite ones
   // with their in-plane axes and half sizes) once the Model has planes.
-  // TODO(#7): the cloth's triangles (/connectivity/triangles) into geometry.triangles.
   return geometry;
 }
 

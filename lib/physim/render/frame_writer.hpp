@@ -24,8 +24,8 @@ struct SceneGeometry {
   std::vector<RenderPlane> planes;
 };
 
-/// The geometry of a Model: radii and springs (planes and cloth triangles
-/// join when the Model has them, issues #4 and #7).
+/// The geometry of a Model: radii, springs and cloth triangles (planes join
+/// when the Model has them, issue #4).
 SceneGeometry scene_geometry(const Model& model);
 
 /// `output.frames` resolved.

@@ -319,6 +319,16 @@ void read_constraints(DiagnosticSink& sink, const Field& field, const std::strin
                "constraint Jacobian, and with explicit constraint forces the energy rises)",
                "use an explicit integrator: dopri5 (the default), dop853 or rk4");
   }
+  // pbd and xpbd project their own distance constraints (from springs) and do
+  // not evaluate the Lagrange-multiplier forces.
+  if (list.size() > 0 && (desc.solver.integrator == "pbd" || desc.solver.integrator == "xpbd")) {
+    sink.error(field.key.Mark(), path,
+               "constraints are not supported by solver.integrator = " + desc.solver.integrator +
+                   " (position-based steppers project springs as distance constraints and do not solve for "
+                   "Lagrange-multiplier forces)",
+               "use an explicit integrator (dopri5, the default, or rk4), or express rods as stiff springs and "
+               "pins as `fixed: true` particles under " + desc.solver.integrator);
+  }
 }
 
 }  // namespace physim::scene

@@ -2,6 +2,7 @@
 /// SceneDesc: the validated content of a scene file as plain structs, with every
 /// documented default filled in. Produced by load_scene(); consumed by
 /// build_model() and by the output writer's provenance. No yaml-cpp types here.
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -35,6 +36,8 @@ struct SolverDesc {
   double constraint_stiffness = 100.0;  ///< k_s [1/s^2] >= 0
   double constraint_damping = 20.0;     ///< k_d [1/s] >= 0
   bool constraint_projection = false;   ///< project onto C = 0, C' = 0 after each step
+  int substeps = 1;                ///< pbd/xpbd: substeps per step (>= 1)
+  int iterations = 10;             ///< pbd/xpbd: projection sweeps per substep (>= 1)
 };
 
 /// The camera of `output.frames.camera`; without eye and target, the
@@ -128,6 +131,8 @@ struct SceneDesc {
   std::optional<GravitationDesc> gravitation;
   std::optional<CoulombDesc> coulomb;
   std::vector<ConstraintDesc> constraints;
+  /// Surface triangles of generated cloth (particle indices, counter-clockwise).
+  std::vector<std::array<int, 3>> triangles;
 
   // Provenance, recorded in /parameters of the output.
   std::string source_path;             ///< the file as named on the command line
