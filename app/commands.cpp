@@ -139,6 +139,7 @@ int run_command(const RunOptions& options) {
   info.dt = fixed ? grid.dt_effective : (settings.dt_given ? settings.dt : 0.0);
   info.rate = settings.rate;
   info.duration = settings.duration;
+  info.collisions = model.collisions.has_value();
 
   output::ParticleTopology topology;
   topology.names = model.particle_names;

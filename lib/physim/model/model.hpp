@@ -36,6 +36,47 @@ struct PairLaw {
   double softening = 0.0;  ///< eps [m]
 };
 
+/// A collision plane (the course's wall): the half-space n.(x - point) >= 0 is
+/// free space. Infinite unless `finite`, then the rectangle centred on `point`
+/// spanned by axis_u and axis_v with half-sizes half_u, half_v.
+struct Plane {
+  Vec3 point = Vec3::Zero();              ///< [m] a point of the plane (the rectangle's centre)
+  Vec3 normal = Vec3::UnitZ();            ///< unit normal, towards free space
+  double restitution = 1.0;               ///< e in [0, 1]: v_n' = -e v_n
+  double friction = 0.0;                  ///< Coulomb mu >= 0
+  bool finite = false;                    ///< a rectangle rather than the whole plane
+  Vec3 axis_u = Vec3::UnitX();            ///< unit, in the plane
+  Vec3 axis_v = Vec3::UnitY();            ///< unit, normal x axis_u
+  double half_u = 0.0;                    ///< [m] half-size along axis_u (finite only)
+  double half_v = 0.0;                    ///< [m] half-size along axis_v (finite only)
+};
+
+/// How a collision that happened inside a step is resolved (collisions.overshoot).
+enum class Overshoot {
+  kBacktrack,  ///< find the impact time inside the step and apply the impulse there
+  kProject,    ///< move the particle back onto the surface at the end of the step
+};
+
+/// How contacts push back (collisions.response).
+enum class ContactResponse {
+  kImpulse,  ///< velocity jumps between steps, resting contact forces inside f(t, y)
+  kPenalty,  ///< a one-sided spring and damper along the normal inside f(t, y)
+};
+
+/// The collision pass; present in a Model only when the scene has planes or
+/// at least two particles with a radius (collision/ and sim/collision_events).
+struct CollisionModel {
+  Overshoot overshoot = Overshoot::kBacktrack;
+  ContactResponse response = ContactResponse::kImpulse;
+  double stiffness = 1.0e5;      ///< penalty k [N/m]
+  double damping = 10.0;         ///< penalty c [N s/m]
+  double resting_speed = 1.0e-3; ///< [m/s] impacts slower than this come to rest on a plane
+  bool spheres = false;          ///< at least two particles have radius > 0: pairs collide
+  /// Per particle, for pairs: e_ij = max(e_i, e_j), mu_ij = sqrt(mu_i mu_j).
+  std::vector<double> restitution;
+  std::vector<double> friction;
+};
+
 struct Model {
   StateLayout layout;
   ParticleSet particles;
@@ -45,6 +86,8 @@ struct Model {
   double drag = 0.0;            ///< nu [N s/m]
   std::optional<PairLaw> gravitation;  ///< coupling = -G
   std::optional<PairLaw> coulomb;      ///< coupling = k
+  std::vector<Plane> planes;
+  std::optional<CollisionModel> collisions;  ///< null: no collision pass at all
 
   // Cold data.
   std::vector<std::string> particle_names;

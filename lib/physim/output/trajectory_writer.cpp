@@ -148,12 +148,15 @@ struct TrajectoryWriter::Impl {
   std::optional<h5::SeriesDataset> linear_momentum, angular_momentum;
   std::optional<h5::SeriesDataset> solver_time, solver_dt, solver_error, solver_rejected,
       solver_rhs;
+  // Collisions only.
+  std::optional<h5::SeriesDataset> contact_count, solver_impulse, solver_impulses;
 
   template <typename Visit>
   void for_each_series(Visit&& visit) {
     for (auto* series : {&step, &time, &position, &velocity, &kinetic_energy, &potential_energy,
                          &total_energy, &linear_momentum, &angular_momentum, &solver_time,
-                         &solver_dt, &solver_error, &solver_rejected, &solver_rhs}) {
+                         &solver_dt, &solver_error, &solver_rejected, &solver_rhs, &contact_count,
+                         &solver_impulse, &solver_impulses}) {
       if (series->has_value()) visit(**series);
     }
   }
@@ -161,10 +164,11 @@ struct TrajectoryWriter::Impl {
   void create_file();
   void write_layout(const RunInfo& info, const ParticleTopology& topology);
   void write_particles(const ParticleTopology& topology);
-  void write_observables();
+  void write_observables(const RunInfo& info);
   void write_run_groups(const RunInfo& info);
   void add_element(hid_t parent, const char* name, const std::vector<hsize_t>& row_shape,
-                   const char* unit, std::optional<h5::SeriesDataset>& value);
+                   const char* unit, std::optional<h5::SeriesDataset>& value,
+                   hid_t file_type = H5T_IEEE_F64LE, hid_t memory_type = H5T_NATIVE_DOUBLE);
   void add_solver_column(hid_t parent, const char* name, hid_t file_type, hid_t memory_type,
                          const char* unit, std::optional<h5::SeriesDataset>& column);
   void write_pending_rows() {
@@ -204,7 +208,8 @@ void TrajectoryWriter::Impl::create_file() {
 
 void TrajectoryWriter::Impl::add_element(hid_t parent, const char* name,
                                          const std::vector<hsize_t>& row_shape, const char* unit,
-                                         std::optional<h5::SeriesDataset>& value) {
+                                         std::optional<h5::SeriesDataset>& value, hid_t file_type,
+                                         hid_t memory_type) {
   h5::Group group = h5::create_group(parent, name);
 
   // The first element owns step and time; the others hard-link them, as H5MD
@@ -224,9 +229,9 @@ void TrajectoryWriter::Impl::add_element(hid_t parent, const char* name,
     }
   }
 
-  value.emplace(group, "value", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, row_shape,
-                h5::series_chunk_shape(row_shape, sizeof(double), sample_rows));
-  h5::set_attribute(value->id(), "unit", std::string_view(unit));
+  value.emplace(group, "value", file_type, memory_type, row_shape,
+                h5::series_chunk_shape(row_shape, H5Tget_size(memory_type), sample_rows));
+  if (unit != nullptr) h5::set_attribute(value->id(), "unit", std::string_view(unit));
 }
 
 void TrajectoryWriter::Impl::add_solver_column(hid_t parent, const char* name, hid_t file_type,
@@ -249,7 +254,7 @@ void TrajectoryWriter::Impl::write_layout(const RunInfo& info, const ParticleTop
     h5::set_fixed_string_attribute(creator, "version", kVersion);
   }
   if (particle_count > 0) write_particles(topology);
-  write_observables();
+  write_observables(info);
   write_run_groups(info);
 }
 
@@ -297,13 +302,16 @@ void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
   }
 }
 
-void TrajectoryWriter::Impl::write_observables() {
+void TrajectoryWriter::Impl::write_observables(const RunInfo& info) {
   h5::Group observables = h5::create_group(file, "observables");
   add_element(observables, "kinetic_energy", {}, "J", kinetic_energy);
   add_element(observables, "potential_energy", {}, "J", potential_energy);
   add_element(observables, "total_energy", {}, "J", total_energy);
   add_element(observables, "linear_momentum", {3}, "kg m s-1", linear_momentum);
   add_element(observables, "angular_momentum", {3}, "kg m2 s-1", angular_momentum);
+  if (info.collisions) {
+    add_element(observables, "contact_count", {}, nullptr, contact_count, H5T_STD_I32LE, H5T_NATIVE_INT32);
+  }
 }
 
 void TrajectoryWriter::Impl::write_run_groups(const RunInfo& info) {
@@ -325,6 +333,10 @@ void TrajectoryWriter::Impl::write_run_groups(const RunInfo& info) {
     add_solver_column(solver, "rejected", H5T_STD_I32LE, H5T_NATIVE_INT32, nullptr, solver_rejected);
     add_solver_column(solver, "rhs_evaluations", H5T_STD_I32LE, H5T_NATIVE_INT32, nullptr,
                       solver_rhs);
+    if (info.collisions) {
+      add_solver_column(solver, "impulse", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, "N s", solver_impulse);
+      add_solver_column(solver, "impulses", H5T_STD_I32LE, H5T_NATIVE_INT32, nullptr, solver_impulses);
+    }
   }
 
   // /parameters: the exact scene text and how this binary was built.
@@ -413,6 +425,7 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
     impl.total_energy->append(&observables.total_energy);
     impl.linear_momentum->append(observables.linear_momentum.data());
     impl.angular_momentum->append(observables.angular_momentum.data());
+    if (impl.contact_count) impl.contact_count->append(&observables.contact_count);
   });
 }
 
@@ -425,6 +438,10 @@ void TrajectoryWriter::write_solver_row(const SolverRow& row) {
     impl.solver_error->append(&row.error_estimate);
     impl.solver_rejected->append(&row.rejected);
     impl.solver_rhs->append(&row.rhs_evaluations);
+    if (impl.solver_impulse) {
+      impl.solver_impulse->append(&row.impulse);
+      impl.solver_impulses->append(&row.impulses);
+    }
   });
 }
 

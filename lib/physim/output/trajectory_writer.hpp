@@ -33,6 +33,7 @@ struct RunInfo {
   double dt = 0.0;            ///< [s] effective fixed step, or the first adaptive step (0: chosen by HINIT)
   double rate = 0.0;          ///< [Hz] output sample rate
   double duration = 0.0;      ///< [s]
+  bool collisions = false;    ///< the model has a collision pass: contact columns are written
 };
 
 /// Time-independent particle data, written once.
@@ -52,6 +53,7 @@ struct Observables {
   double total_energy = 0.0;      ///< [J]
   Vec3 linear_momentum = Vec3::Zero();   ///< [kg m/s]
   Vec3 angular_momentum = Vec3::Zero();  ///< [kg m^2/s] about the origin
+  std::int32_t contact_count = 0;  ///< touching or penetrating contacts (collisions only)
 };
 
 /// One accepted step (/physim/solver).
@@ -61,6 +63,8 @@ struct SolverRow {
   double error_estimate = 0.0;  ///< weighted RMS error norm; 0 for fixed-step methods
   std::int32_t rejected = 0;    ///< rejected attempts before this step was accepted
   std::int32_t rhs_evaluations = 0;  ///< derivative evaluations spent on this step
+  double impulse = 0.0;         ///< [N s] sum of |J| of the collision impulses in this step
+  std::int32_t impulses = 0;    ///< collision impulses applied in this step
 };
 
 enum class RunStatus { kRunning, kComplete, kInterrupted, kFailed };

@@ -21,6 +21,11 @@ namespace {
 /// integer (so duration 1, rate 60 gives 60 full intervals despite rounding).
 constexpr double kGridSnap = 1.0e-9;
 
+/// Collision events allowed within one fixed step, or in a row at one instant
+/// of an adaptive run, before the run is declared stuck (a Zeno sequence of
+/// ever shorter bounces that resting_speed does not end).
+constexpr std::int64_t kMaxCollisionEvents = 100000;
+
 }  // namespace
 
 namespace {
@@ -92,6 +97,18 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   system_.derivative = [this](double t, const VectorXd& y, VectorXd& dydt) {
     return dynamics::eval_derivative(model_, t, y, dydt, workspace_);
   };
+  // Collisions: contact forces join f(t, y); events are resolved between steps.
+  if (model.collisions) {
+    events_ = std::make_unique<CollisionEvents>(model);
+    const bool adaptive = settings.control != StepControl::kFixed;
+    probe_ = std::make_unique<IntegratorProbe>(*integrator_, system_, adaptive && integrator_->has_dense_output(),
+                                               adaptive, control);
+    system_.derivative = [this](double t, const VectorXd& y, VectorXd& dydt) {
+      const Status status = dynamics::eval_derivative(model_, t, y, dydt, workspace_);
+      events_->add_contact_accelerations(y, dydt);
+      return status;
+    };
+  }
   // For implicit methods: force and Jacobians, and which coordinates are fixed.
   system_.linearisation = [this](double t, const VectorXd& y, VectorXd& force, SparseMatrix& dfdq,
                                  SparseMatrix& dfdv) {
@@ -103,7 +120,14 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
 bool Simulator::record_sample(Recorder* recorder, std::int64_t step, double t, const VectorXd& y,
                               RunResult& result) {
   double content = 0.0;
-  const output::Observables observables = dynamics::compute_observables(model_, y, workspace_, content);
+  output::Observables observables = dynamics::compute_observables(model_, y, workspace_, content);
+  if (events_) {
+    const double contact_energy = events_->contact_energy(y);
+    observables.potential_energy += contact_energy;
+    observables.total_energy += contact_energy;
+    content += contact_energy;
+    observables.contact_count = events_->contact_count(y);
+  }
   if (result.samples == 0) {
     result.initial_energy = observables.total_energy;
     initial_energy_content_ = content;
@@ -152,6 +176,15 @@ std::string Simulator::stiffness_hint() const {
 
 RunResult Simulator::run(Recorder* recorder) {
   RunResult result;
+  if (events_) {
+    probe_->begin(state_.t, state_.y);
+    const Status status = events_->start(state_.t, state_.y, *probe_);
+    result.stats.rhs_evaluations += probe_->take_evaluations();
+    if (!status.is_ok()) {
+      fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
+      return result;
+    }
+  }
   record_sample(recorder, 0, state_.t, state_.y, result);
   if (settings_.control == StepControl::kFixed) {
     if (const std::string unstable = predict_instability(); !unstable.empty()) {
@@ -208,6 +241,8 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       const bool last_step = j + 1 == steps;
       const double h = last_step ? t_end - state_.t : h_nominal;
       double t = state_.t;
+      const double t_prev = t;
+      if (events_) y_prev_ = state_.y;
       const integrators::StepResult r = integrator_->step(system_, t, h, state_.y);
       result.stats.rhs_evaluations += r.rhs_evaluations;
       if (!r.status.is_ok()) {
@@ -218,13 +253,22 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       state_.t = last_step ? t_end : t;
       ++step;
       ++result.stats.accepted_steps;
+      output::SolverRow row{state_.t, h, r.error_norm, 0, r.rhs_evaluations};
+      if (events_) {
+        const Status status = resolve_fixed_step(t_prev, state_.t, row);
+        result.stats.rhs_evaluations += row.rhs_evaluations - r.rhs_evaluations;
+        if (!status.is_ok()) {
+          fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
+          return result;
+        }
+      }
 
       // The one chokepoint for numerical failure.
       if (!state_.y.allFinite()) {
         fail(result, describe_non_finite(state_.t, step));
         return result;
       }
-      if (recorder != nullptr) recorder->solver_row({state_.t, h, r.error_norm, 0, r.rhs_evaluations});
+      if (recorder != nullptr) recorder->solver_row(row);
     }
     if (!record_sample(recorder, step, state_.t, state_.y, result)) return result;
   }
@@ -263,6 +307,7 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
     if (clipped) h = limit - state_.t;
 
     double t = state_.t;
+    if (events_) y_prev_ = state_.y;
     const integrators::StepResult r = integrator_->step(system_, t, h, state_.y);
     result.stats.rhs_evaluations += r.rhs_evaluations;
     evaluations_this_step += r.rhs_evaluations;
@@ -301,13 +346,31 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
     state_.t = clipped ? limit : t;
     ++step;
     ++result.stats.accepted_steps;
+    output::SolverRow row{state_.t, r.h_taken, r.error_norm, rejected_in_row, evaluations_this_step};
+    bool collided = false;  // the state was changed by collisions: integrator caches are stale
+    bool shortened = false; // the step ended early, at an event
+    if (events_) {
+      const double t_end = state_.t;
+      const Status status = resolve_collisions(t_prev, t_end - t_prev, dense, collided, row);
+      result.stats.rhs_evaluations += row.rhs_evaluations - evaluations_this_step;
+      if (!status.is_ok()) {
+        fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
+        return result;
+      }
+      shortened = state_.t < t_end;
+      events_in_a_row_ = shortened && state_.t == t_prev ? events_in_a_row_ + 1 : 0;
+      if (events_in_a_row_ > kMaxCollisionEvents) {
+        fail(result, "more than " + std::to_string(kMaxCollisionEvents) + " collision events at t = " +
+                         format_number(state_.t) + " s without progress in time; hint: raise "
+                         "collisions.resting_speed so that slow bounces come to rest, or use response: penalty");
+        return result;
+      }
+    }
     if (!state_.y.allFinite()) {
       fail(result, describe_non_finite(state_.t, step));
       return result;
     }
-    if (recorder != nullptr) {
-      recorder->solver_row({state_.t, r.h_taken, r.error_norm, rejected_in_row, evaluations_this_step});
-    }
+    if (recorder != nullptr) recorder->solver_row(row);
     rejected_in_row = 0;
     evaluations_this_step = 0;
 
@@ -327,13 +390,67 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
       ++next_sample;
     }
     (void)t_prev;
+    if (collided) integrator_->reset();
 
     // A step shortened only to land on a sample does not shrink the next one.
-    h = clipped ? std::max(r.h_next, h_wanted) : r.h_next;
+    h = clipped && !shortened ? std::max(r.h_next, h_wanted) : r.h_next;
     h = std::min(h, settings_.dt_max);
   }
   result.stats.final_time = state_.t;
   return result;
+}
+
+Status Simulator::resolve_collisions(double t_prev, double h, bool use_dense, bool& changed,
+                                     output::SolverRow& row) {
+  (void)use_dense;  // the probe knows whether to interpolate or re-step
+  probe_->begin(t_prev, y_prev_);
+  double t1 = state_.t;
+  ContactTotals totals;
+  const Status status = events_->resolve(t_prev, y_prev_, t1, state_.y, h, *probe_, changed, totals);
+  row.impulse += totals.impulse;
+  row.impulses += totals.count;
+  if (status.is_ok()) {
+    if (t1 < state_.t) {
+      state_.t = t1;
+      row.time = t1;
+      row.dt = t1 - t_prev;
+    }
+    changed = events_->maintain(state_.y) || changed;
+  }
+  row.rhs_evaluations += probe_->take_evaluations();
+  return status;
+}
+
+Status Simulator::resolve_fixed_step(double t_prev, double t_end, output::SolverRow& row) {
+  double ta = t_prev;
+  Status status;
+  for (std::int64_t events = 0; status.is_ok(); ++events) {
+    if (events > kMaxCollisionEvents) {
+      status = Status::fatal("more than " + std::to_string(kMaxCollisionEvents) +
+                             " collision events in one step; hint: raise collisions.resting_speed so that "
+                             "slow bounces come to rest, reduce solver.dt, or use response: penalty");
+      break;
+    }
+    // Events of (ta, t_end]: none ends the step; one moves the state to its time.
+    probe_->begin(ta, y_prev_);
+    double tb = t_end;
+    bool changed = false;
+    ContactTotals totals;
+    status = events_->resolve(ta, y_prev_, tb, state_.y, t_end - ta, *probe_, changed, totals);
+    row.impulse += totals.impulse;
+    row.impulses += totals.count;
+    if (!status.is_ok()) break;
+    changed = events_->maintain(state_.y) || changed;
+    if (changed) integrator_->reset();
+    if (!(tb < t_end)) break;
+
+    // Catch up with the grid: re-step from the event to the step's end.
+    ta = tb;
+    y_prev_ = state_.y;
+    status = probe_->step(ta, t_end - ta, state_.y);
+  }
+  row.rhs_evaluations += probe_->take_evaluations();
+  return status;
 }
 
 std::string Simulator::describe_non_finite(double t, std::int64_t step) const {

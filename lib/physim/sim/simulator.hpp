@@ -12,6 +12,7 @@
 #include "physim/integrators/integrator.hpp"
 #include "physim/model/model.hpp"
 #include "physim/output/trajectory_writer.hpp"
+#include "physim/sim/collision_events.hpp"
 #include "physim/state/state.hpp"
 
 namespace physim::sim {
@@ -106,6 +107,11 @@ class Simulator {
   const State& state() const { return state_; }
   const TimeGrid& grid() const { return grid_; }
   const Model& model() const { return model_; }
+  /// The collision events of the run go to `log` (tests); null when the model
+  /// has no collision pass.
+  void set_collision_log(std::vector<CollisionRecord>* log) {
+    if (events_) events_->set_log(log);
+  }
 
  private:
   RunResult run_fixed(Recorder* recorder, RunResult result);
@@ -124,6 +130,13 @@ class Simulator {
   std::string describe_component(Index component) const;
   /// The stiffest spring and its stable explicit step, for failure hints.
   std::string stiffness_hint() const;
+  /// Collision events of the step just taken from (t_prev, y_prev_) to
+  /// state_: may end it early (backtrack) or fix it (project). `changed`: the
+  /// state is no longer the integrator's result.
+  Status resolve_collisions(double t_prev, double h, bool use_dense, bool& changed, output::SolverRow& row);
+  /// Fixed steps: resolves every event of the step (t_prev, y_prev_) -> t_end
+  /// and re-steps from each event to t_end.
+  Status resolve_fixed_step(double t_prev, double t_end, output::SolverRow& row);
 
   const Model& model_;
   State state_;
@@ -133,6 +146,10 @@ class Simulator {
   std::unique_ptr<integrators::Integrator> integrator_;
   integrators::OdeSystem system_;
   VectorXd dense_;  ///< scratch for dense-output samples
+  std::unique_ptr<CollisionEvents> events_;  ///< null without planes or spheres
+  std::unique_ptr<IntegratorProbe> probe_;
+  VectorXd y_prev_;  ///< the state at the start of the step (collisions only)
+  std::int64_t events_in_a_row_ = 0;  ///< adaptive: consecutive steps ended by an event at their start
   double initial_energy_content_ = 0.0;  ///< KE + sum |U| at t = 0, for the energy watch
   bool watch_energy_ = true;             ///< off when kinematic fixed particles can feed energy
 };

@@ -1,0 +1,69 @@
+#pragma once
+/// Contact geometry: gaps to planes and between spheres, the swept-sphere test
+/// and the contact tolerance (Witkin & Baraff, "Particle System Dynamics",
+/// collision detection; the course's swept sphere against a capsule).
+#include <algorithm>
+#include <cmath>
+
+#include "physim/core/types.hpp"
+#include "physim/model/model.hpp"
+
+namespace physim::collision {
+
+/// Gap [m] between a sphere of radius r at x and a plane: n.(x - p) - r;
+/// negative when it penetrates.
+inline double plane_gap(const Plane& plane, const Vec3& x, double r) {
+  return plane.normal.dot(x - plane.point) - r;
+}
+
+/// Whether the foot of x on the plane lies on the plane's rectangle (always
+/// true for an infinite plane).
+inline bool within_extent(const Plane& plane, const Vec3& x) {
+  if (!plane.finite) return true;
+  const Vec3 d = x - plane.point;
+  return std::abs(d.dot(plane.axis_u)) <= plane.half_u && std::abs(d.dot(plane.axis_v)) <= plane.half_v;
+}
+
+/// Gap [m] between two spheres: |x_i - x_j| - (r_i + r_j).
+inline double sphere_gap(const Vec3& xi, const Vec3& xj, double radius_sum) {
+  return (xi - xj).norm() - radius_sum;
+}
+
+/// Contact tolerance epsilon [m]: a gap below it counts as touching. Events are
+/// located to round-off (the root finder's bracket), so epsilon only absorbs
+/// rounding in positions of magnitude `scale` [m] and in the radii: 1e-10 of
+/// (scale + radii), about 10^6 ulps of the coordinates, far below any length a
+/// scene resolves.
+inline double contact_slop(double scale, double radius_sum) {
+  return 1.0e-10 * (1.0 + std::abs(scale) + radius_sum);
+}
+
+/// The swept-sphere test. Two spheres move linearly over a step, with relative
+/// position d(s) = d0 + s (d1 - d0), s in [0, 1]: sphere j sweeps a capsule of
+/// radius R = r_i + r_j around the segment, and the first contact is the
+/// smallest root of |d(s)| = R. Returns that s, 0 when they already touch
+/// (|d0| <= R) and approach, or -1 when they do not meet while approaching. The
+/// root is taken in the cancellation-free form s = c / (-b + sqrt(b^2 - a c)),
+/// a = w.w, b = d0.w, c = d0.d0 - R^2 (b < 0 when approaching).
+inline double sweep_spheres(const Vec3& d0, const Vec3& d1, double radius_sum) {
+  const Vec3 w = d1 - d0;
+  const double b = d0.dot(w);
+  if (!(b < 0.0)) return -1.0;  // not approaching at the start
+  const double c = d0.squaredNorm() - radius_sum * radius_sum;
+  if (c <= 0.0) return 0.0;
+  const double a = w.squaredNorm();
+  const double disc = b * b - a * c;
+  if (disc < 0.0) return -1.0;  // the path passes wide
+  const double s = c / (-b + std::sqrt(disc));
+  return s <= 1.0 ? s : -1.0;
+}
+
+/// Fraction s in [0, 1] of closest approach along d(s) = d0 + s (d1 - d0).
+inline double closest_approach(const Vec3& d0, const Vec3& d1) {
+  const Vec3 w = d1 - d0;
+  const double a = w.squaredNorm();
+  if (a == 0.0) return 0.0;
+  return std::clamp(-d0.dot(w) / a, 0.0, 1.0);
+}
+
+}  // namespace physim::collision

@@ -1,0 +1,552 @@
+#include "physim/sim/collision_events.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "physim/collision/geometry.hpp"
+#include "physim/collision/impulse.hpp"
+#include "physim/core/format.hpp"
+#include "physim/state/state.hpp"
+
+namespace physim::sim {
+
+using collision::contact_slop;
+using collision::plane_gap;
+using collision::within_extent;
+
+namespace {
+
+/// Sequential impulse sweeps at one event before the run gives up: each sweep
+/// settles at least one contact, so a row of n touching spheres (Newton's
+/// cradle) needs at most n sweeps; more means an impulse loop that does not settle.
+constexpr int kMaxSweeps = 10000;
+/// Iterations of the root finder (Illinois halves the bracket at least every
+/// other iteration, so 200 exhaust a double's 52 bits many times over).
+constexpr int kMaxRootIterations = 200;
+
+/// Cubic Hermite interpolation of a particle's path over a step of length h from
+/// (x0, v0) to (x1, v1), at fraction s: exact for motion under constant force.
+Vec3 hermite_position(const Vec3& x0, const Vec3& v0, const Vec3& x1, const Vec3& v1, double h, double s) {
+  const double s2 = s * s, s3 = s2 * s;
+  return (2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * h * v0 + (-2 * s3 + 3 * s2) * x1 + (s3 - s2) * h * v1;
+}
+
+Vec3 hermite_velocity(const Vec3& x0, const Vec3& v0, const Vec3& x1, const Vec3& v1, double h, double s) {
+  const double s2 = s * s;
+  return ((6 * s2 - 6 * s) * x0 + (-6 * s2 + 6 * s) * x1) / h + (3 * s2 - 4 * s + 1) * v0 + (3 * s2 - 2 * s) * v1;
+}
+
+/// Illinois (modified regula falsi) on [a, b] with g(a) >= 0 > g(b): the root
+/// of g within `x_tol`, or a point where |g| <= g_tol. Returns the last point
+/// on the non-negative side unless an exact enough point was found.
+template <typename G>
+double illinois(G&& g, double a, double ga, double b, double gb, double x_tol, double g_tol) {
+  int side = 0;
+  for (int it = 0; it < kMaxRootIterations && b - a > x_tol; ++it) {
+    double x = (a * gb - b * ga) / (gb - ga);
+    if (!(x > a && x < b)) x = 0.5 * (a + b);
+    const double gx = g(x);
+    if (std::abs(gx) <= g_tol) return x;
+    if (gx >= 0.0) {
+      a = x;
+      ga = gx;
+      if (side == 1) gb *= 0.5;
+      side = 1;
+    } else {
+      b = x;
+      gb = gx;
+      if (side == -1) ga *= 0.5;
+      side = -1;
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
+// --- IntegratorProbe ---------------------------------------------------------
+
+IntegratorProbe::IntegratorProbe(integrators::Integrator& integrator, const integrators::OdeSystem& system,
+                                 bool use_dense, bool adaptive, const integrators::ErrorControl& control)
+    : integrator_(integrator), system_(system), use_dense_(use_dense), adaptive_(adaptive), control_(control),
+      accept_all_(control) {
+  accept_all_.rtol = accept_all_.atol = std::numeric_limits<double>::max();
+}
+
+Status IntegratorProbe::state_at(double t, VectorXd& y) {
+  if (use_dense_) {
+    integrator_.dense_output(t, y);
+    return Status::ok();
+  }
+  y = *y0_;
+  return step(t0_, t - t0_, y);
+}
+
+Status IntegratorProbe::derivative(double t, const VectorXd& y, VectorXd& dydt) {
+  dydt.resize(y.size());
+  ++evaluations_;
+  return system_.derivative(t, y, dydt);
+}
+
+Status IntegratorProbe::step(double t, double h, VectorXd& y) {
+  if (h <= 0.0) return Status::ok();
+  integrator_.reset();
+  if (adaptive_) integrator_.set_error_control(accept_all_);
+  double tt = t;
+  const integrators::StepResult r = integrator_.step(system_, tt, h, y);
+  if (adaptive_) integrator_.set_error_control(control_);
+  integrator_.reset();
+  evaluations_ += r.rhs_evaluations;
+  return r.status;
+}
+
+int IntegratorProbe::take_evaluations() {
+  const int n = evaluations_;
+  evaluations_ = 0;
+  return n;
+}
+
+// --- CollisionEvents ---------------------------------------------------------
+
+
+CollisionEvents::CollisionEvents(const Model& model) : model_(model), settings_(*model.collisions) {
+  scratch_.spheres = collision::sphere_particles(model);
+}
+
+bool CollisionEvents::is_resting(int particle, int plane) const {
+  return std::any_of(resting_.begin(), resting_.end(),
+                     [&](const collision::RestingContact& c) { return c.particle == particle && c.plane == plane; });
+}
+
+double CollisionEvents::rest_threshold(double an, double h) const {
+  // Project detects at the step's end, by when a particle resting on the plane
+  // has gained |a_n| h of normal speed: bounces shorter than about two steps
+  // cannot be resolved, so they end in rest. Backtrack locates impacts exactly.
+  if (settings_.overshoot == Overshoot::kProject) return settings_.resting_speed + 2.0 * std::abs(an) * h;
+  return settings_.resting_speed;
+}
+
+Status CollisionEvents::start(double t, VectorXd& y, StepProbe& probe) {
+  if (settings_.response == ContactResponse::kPenalty || model_.planes.empty()) return Status::ok();
+  const ParticleView p(model_.layout, y);
+  bool derivative_known = false;
+  for (Index i = 0; i < model_.particle_count(); ++i) {
+    const auto si = static_cast<size_t>(i);
+    if (model_.particles.inv_mass[si] == 0.0) continue;
+    for (std::size_t k = 0; k < model_.planes.size(); ++k) {
+      const Plane& plane = model_.planes[k];
+      const Vec3 x = p.x.col(i), v = p.v.col(i);
+      const double r = model_.particles.radius[si];
+      if (std::abs(plane_gap(plane, x, r)) > contact_slop(x.norm(), r) || !within_extent(plane, x)) continue;
+      if (std::abs(plane.normal.dot(v)) > settings_.resting_speed) continue;
+      if (!derivative_known) {
+        if (Status s = probe.derivative(t, y, dydt_); !s.is_ok()) return s;
+        derivative_known = true;
+      }
+      const Vec3 a = dydt_.segment<3>(model_.layout.velocity_offset() + 3 * i);
+      if (!(plane.normal.dot(a) < 0.0)) continue;
+      collision::RestingContact c{static_cast<int>(i), static_cast<int>(k), true, Vec3::Zero()};
+      resting_.push_back(c);
+    }
+  }
+  maintain(y);
+  return Status::ok();
+}
+
+void CollisionEvents::collect_candidates(double t0, const VectorXd& y0, double t1, const VectorXd& y1) {
+  (void)t0;
+  (void)t1;
+  candidates_.clear();
+  const ConstParticleView p0(model_.layout, y0), p1(model_.layout, y1);
+  const ParticleSet& ps = model_.particles;
+
+  // Particles that crossed a plane while moving towards it.
+  for (Index i = 0; i < model_.particle_count(); ++i) {
+    const auto si = static_cast<size_t>(i);
+    if (ps.inv_mass[si] == 0.0) continue;
+    const double r = ps.radius[si];
+    for (std::size_t k = 0; k < model_.planes.size(); ++k) {
+      const Plane& plane = model_.planes[k];
+      const Vec3 x0 = p0.x.col(i), x1 = p1.x.col(i);
+      const double g1 = plane_gap(plane, x1, r);
+      if (!(g1 < 0.0)) continue;
+      const double g0 = plane_gap(plane, x0, r);
+      if (g0 < -contact_slop(x0.norm(), r) || !(plane.normal.dot(x1 - x0) < 0.0)) continue;
+      if (is_resting(static_cast<int>(i), static_cast<int>(k))) continue;
+      Candidate c;
+      c.kind = CollisionRecord::Kind::kPlane;
+      c.i = static_cast<int>(i);
+      c.j = static_cast<int>(k);
+      c.g0 = g0;
+      candidates_.push_back(c);
+    }
+  }
+
+  // Sphere pairs whose swept paths meet (the swept sphere against the capsule).
+  step_pairs_.clear();
+  if (settings_.spheres) {
+    collision::sphere_candidates(model_, p0.x, p1.x, scratch_);
+    step_pairs_ = scratch_.pairs;
+    for (const auto& [i, j] : step_pairs_) {
+      const auto si = static_cast<size_t>(i), sj = static_cast<size_t>(j);
+      if (ps.inv_mass[si] == 0.0 && ps.inv_mass[sj] == 0.0) continue;
+      const double rs = ps.radius[si] + ps.radius[sj];
+      const Vec3 d0 = p0.x.col(i) - p0.x.col(j), d1 = p1.x.col(i) - p1.x.col(j);
+      const double s = collision::sweep_spheres(d0, d1, rs);
+      if (s < 0.0) continue;
+      Candidate c;
+      c.kind = CollisionRecord::Kind::kPair;
+      c.i = i;
+      c.j = j;
+      c.g0 = d0.norm() - rs;
+      c.s_hi = d1.norm() - rs < 0.0 ? 1.0 : collision::closest_approach(d0, d1);
+      candidates_.push_back(c);
+    }
+  }
+
+  // Sliding contacts whose slip reversed: friction stopped them.
+  for (std::size_t k = 0; k < resting_.size(); ++k) {
+    const collision::RestingContact& rc = resting_[k];
+    if (rc.sticking) continue;
+    const Vec3& n = model_.planes[static_cast<size_t>(rc.plane)].normal;
+    const auto i = static_cast<Index>(rc.particle);
+    const Vec3 v1 = p1.v.col(i);
+    if ((v1 - n.dot(v1) * n).dot(rc.slide) > 0.0) continue;
+    Candidate c;
+    c.kind = CollisionRecord::Kind::kStop;
+    c.i = rc.particle;
+    c.j = static_cast<int>(k);
+    const Vec3 v0 = p0.v.col(i);
+    c.g0 = (v0 - n.dot(v0) * n).dot(rc.slide);
+    candidates_.push_back(c);
+  }
+}
+
+double CollisionEvents::gap_of(const Candidate& c, const VectorXd& y) const {
+  const ConstParticleView p(model_.layout, y);
+  const auto i = static_cast<Index>(c.i);
+  const ParticleSet& ps = model_.particles;
+  switch (c.kind) {
+    case CollisionRecord::Kind::kPlane:
+      return plane_gap(model_.planes[static_cast<size_t>(c.j)], p.x.col(i), ps.radius[static_cast<size_t>(i)]);
+    case CollisionRecord::Kind::kPair:
+      return collision::sphere_gap(p.x.col(i), p.x.col(c.j),
+                                   ps.radius[static_cast<size_t>(i)] + ps.radius[static_cast<size_t>(c.j)]);
+    case CollisionRecord::Kind::kStop: {
+      const collision::RestingContact& rc = resting_[static_cast<size_t>(c.j)];
+      const Vec3& n = model_.planes[static_cast<size_t>(rc.plane)].normal;
+      const Vec3 v = p.v.col(i);
+      return (v - n.dot(v) * n).dot(rc.slide);
+    }
+  }
+  return 0.0;
+}
+
+bool CollisionEvents::estimate_time(Candidate& c, double t0, const VectorXd& y0, double t1,
+                                    const VectorXd& y1) const {
+  const ConstParticleView p0(model_.layout, y0), p1(model_.layout, y1);
+  const double h = t1 - t0;
+  const ParticleSet& ps = model_.particles;
+  const auto i = static_cast<Index>(c.i);
+  auto path = [&](Index k, double s) {
+    return hermite_position(p0.x.col(k), p0.v.col(k), p1.x.col(k), p1.v.col(k), h, s);
+  };
+  auto g = [&](double s) -> double {
+    switch (c.kind) {
+      case CollisionRecord::Kind::kPlane:
+        return plane_gap(model_.planes[static_cast<size_t>(c.j)], path(i, s), ps.radius[static_cast<size_t>(i)]);
+      case CollisionRecord::Kind::kPair:
+        return (path(i, s) - path(c.j, s)).norm() -
+               (ps.radius[static_cast<size_t>(i)] + ps.radius[static_cast<size_t>(c.j)]);
+      case CollisionRecord::Kind::kStop: {
+        const collision::RestingContact& rc = resting_[static_cast<size_t>(c.j)];
+        const Vec3& n = model_.planes[static_cast<size_t>(rc.plane)].normal;
+        const Vec3 v = hermite_velocity(p0.x.col(i), p0.v.col(i), p1.x.col(i), p1.v.col(i), h, s);
+        return (v - n.dot(v) * n).dot(rc.slide);
+      }
+    }
+    return 0.0;
+  };
+
+  // A bracket [0, s_hi] with the gap negative at s_hi; scan for one if the
+  // Hermite path differs from the straight sweep.
+  double s_hi = c.s_hi;
+  double g_hi = g(s_hi);
+  for (int k = 1; k <= 16 && !(g_hi < 0.0); ++k) {
+    s_hi = k / 16.0;
+    g_hi = g(s_hi);
+  }
+  if (!(g_hi < 0.0)) return false;
+  const double g0 = std::max(c.g0, 0.0);
+  const double s = g0 == 0.0 ? 0.0 : illinois(g, 0.0, g0, s_hi, g_hi, 1.0e-15, 0.0);
+  c.t_est = t0 + s * h;
+  if (c.kind == CollisionRecord::Kind::kPlane &&
+      !within_extent(model_.planes[static_cast<size_t>(c.j)], path(i, s))) {
+    return false;
+  }
+  return true;
+}
+
+Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, VectorXd& y1, double h,
+                                StepProbe& probe, bool& changed, ContactTotals& totals) {
+  changed = false;
+  if (settings_.response == ContactResponse::kPenalty) return Status::ok();
+  collect_candidates(t0, y0, t1, y1);
+  if (candidates_.empty()) return Status::ok();
+  if (settings_.overshoot == Overshoot::kProject) return resolve_project(t1, y1, h, probe, changed, totals);
+
+  // The first event on the Hermite path of the positions.
+  int best = -1;
+  for (std::size_t k = 0; k < candidates_.size(); ++k) {
+    if (!estimate_time(candidates_[k], t0, y0, t1, y1)) continue;
+    if (best < 0 || candidates_[k].t_est < candidates_[static_cast<size_t>(best)].t_est) best = static_cast<int>(k);
+  }
+  if (best < 0) return Status::ok();
+  const Candidate c = candidates_[static_cast<size_t>(best)];
+
+  // Its time on the true trajectory: Illinois from the Hermite estimate, the
+  // gap known at the step start (>= 0) and negative at the end (or at s_hi).
+  const ConstParticleView p0(model_.layout, y0);
+  const double scale = p0.x.col(c.i).norm();
+  const double g_tol = c.kind == CollisionRecord::Kind::kStop
+                           ? 1.0e-14 * (1.0 + p0.v.col(c.i).norm())
+                           : 1.0e-3 * contact_slop(scale, model_.particles.radius[static_cast<size_t>(c.i)]);
+  Status status;
+  auto g_true = [&](double t) {
+    if (Status s = probe.state_at(t, y_probe_); !s.is_ok()) {
+      status = s;
+      return 0.0;
+    }
+    return gap_of(c, y_probe_);
+  };
+  double t_star = c.t_est;
+  double g_star = g_true(t_star);
+  if (!status.is_ok()) return status;
+  if (std::abs(g_star) > g_tol) {
+    double a = t0, ga = std::max(c.g0, 0.0);
+    double b = t0 + c.s_hi * (t1 - t0);
+    double gb = c.s_hi == 1.0 ? gap_of(c, y1) : g_true(b);
+    if (g_star >= 0.0) {
+      a = t_star;
+      ga = g_star;
+    } else {
+      b = t_star;
+      gb = g_star;
+    }
+    if (gb < 0.0 && ga >= 0.0) {
+      const double x_tol = 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t1));
+      t_star = illinois(g_true, a, ga, b, gb, x_tol, g_tol);
+    }
+    g_true(t_star);
+    if (!status.is_ok()) return status;
+  }
+
+  // The step ends at the event, with its impulses applied.
+  t1 = t_star;
+  y1 = y_probe_;
+  stops_.clear();
+  for (const Candidate& other : candidates_) {
+    if (other.kind == CollisionRecord::Kind::kStop && (&other == &candidates_[static_cast<size_t>(best)] || gap_of(other, y1) <= 0.0)) {
+      stops_.push_back(other.j);
+    }
+  }
+  changed = true;
+  return apply_impulses(t1, y1, h, probe, totals);
+}
+
+Status CollisionEvents::resolve_project(double t1, VectorXd& y1, double h, StepProbe& probe, bool& changed,
+                                        ContactTotals& totals) {
+  ParticleView p(model_.layout, y1);
+  const ParticleSet& ps = model_.particles;
+  stops_.clear();
+  for (const Candidate& c : candidates_) {
+    const auto i = static_cast<Index>(c.i);
+    const auto si = static_cast<size_t>(c.i);
+    switch (c.kind) {
+      case CollisionRecord::Kind::kPlane: {
+        // Back onto the surface along the normal (the course's "fixing").
+        const Plane& plane = model_.planes[static_cast<size_t>(c.j)];
+        const Vec3 x = p.x.col(i);
+        if (!within_extent(plane, x)) break;
+        p.x.col(i) = x - plane_gap(plane, x, ps.radius[si]) * plane.normal;
+        changed = true;
+        break;
+      }
+      case CollisionRecord::Kind::kPair: {
+        // Apart along the centre line, in inverse proportion to the masses.
+        const auto j = static_cast<Index>(c.j);
+        const auto sj = static_cast<size_t>(c.j);
+        const Vec3 l = p.x.col(i) - p.x.col(j);
+        const double dist = l.norm();
+        const double overlap = ps.radius[si] + ps.radius[sj] - dist;
+        const double w = ps.inv_mass[si] + ps.inv_mass[sj];
+        if (overlap > 0.0 && dist > 0.0) {
+          const Vec3 n = l / dist;
+          p.x.col(i) += overlap * ps.inv_mass[si] / w * n;
+          p.x.col(j) -= overlap * ps.inv_mass[sj] / w * n;
+          changed = true;
+        }
+        break;
+      }
+      case CollisionRecord::Kind::kStop:
+        stops_.push_back(c.j);
+        changed = true;
+        break;
+    }
+  }
+  return apply_impulses(t1, y1, h, probe, totals);
+}
+
+Status CollisionEvents::apply_impulses(double t, VectorXd& y, double h, StepProbe& probe, ContactTotals& totals) {
+  ParticleView p(model_.layout, y);
+  const ParticleSet& ps = model_.particles;
+
+  // Friction stops: the slip ends, static friction holds.
+  for (int k : stops_) {
+    collision::RestingContact& rc = resting_[static_cast<size_t>(k)];
+    const auto i = static_cast<Index>(rc.particle);
+    const Vec3& n = model_.planes[static_cast<size_t>(rc.plane)].normal;
+    const Vec3 v = p.v.col(i);
+    const Vec3 vt = v - n.dot(v) * n;
+    p.v.col(i) = v - vt;
+    rc.sticking = true;
+    record({CollisionRecord::Kind::kStop, t, rc.particle, rc.plane, 0.0, -ps.mass[static_cast<size_t>(i)] * vt, true});
+  }
+  stops_.clear();
+
+  // Sequential impulses until no touching contact approaches.
+  bool derivative_known = false;
+  for (int sweep = 0;; ++sweep) {
+    if (sweep == kMaxSweeps) {
+      return Status::fatal("collision impulses did not settle after " + std::to_string(kMaxSweeps) +
+                           " sweeps at t = " + format_number(t) + " s");
+    }
+    bool any = false;
+    for (Index i = 0; i < model_.particle_count(); ++i) {
+      const auto si = static_cast<size_t>(i);
+      if (ps.inv_mass[si] == 0.0) continue;
+      const double r = ps.radius[si];
+      for (std::size_t k = 0; k < model_.planes.size(); ++k) {
+        const Plane& plane = model_.planes[k];
+        const Vec3 x = p.x.col(i);
+        if (plane_gap(plane, x, r) > contact_slop(x.norm(), r) || plane.normal.dot(x - plane.point) < -r ||
+            !within_extent(plane, x)) {
+          continue;
+        }
+        const Vec3 v = p.v.col(i);
+        const double vn = plane.normal.dot(v);
+        if (!(vn < 0.0)) continue;
+
+        // Slow and pressed onto the plane: it comes to rest there.
+        bool rests = false;
+        if (settings_.overshoot == Overshoot::kProject || -vn < settings_.resting_speed) {
+          if (!derivative_known) {
+            if (Status s = probe.derivative(t, y, dydt_); !s.is_ok()) return s;
+            derivative_known = true;
+          }
+          const double an = plane.normal.dot(dydt_.segment<3>(model_.layout.velocity_offset() + 3 * i));
+          rests = an < 0.0 && -vn < rest_threshold(an, h);
+        }
+        const Vec3 dv = collision::plane_impulse(v, plane.normal, rests ? 0.0 : plane.restitution, plane.friction);
+        p.v.col(i) = v + dv;
+        if (rests) {
+          p.v.col(i) -= plane.normal.dot(p.v.col(i)) * plane.normal;  // exactly 0 along n
+          if (!is_resting(static_cast<int>(i), static_cast<int>(k))) {
+            resting_.push_back({static_cast<int>(i), static_cast<int>(k), true, Vec3::Zero()});
+          }
+        }
+        const Vec3 impulse = ps.mass[si] * (p.v.col(i) - v);
+        totals.impulse += impulse.norm();
+        ++totals.count;
+        record({CollisionRecord::Kind::kPlane, t, static_cast<int>(i), static_cast<int>(k), -vn, impulse, rests});
+        any = true;
+      }
+    }
+    for (const auto& [i, j] : step_pairs_) {
+      const auto si = static_cast<size_t>(i), sj = static_cast<size_t>(j);
+      const double w = ps.inv_mass[si] + ps.inv_mass[sj];
+      if (w == 0.0) continue;
+      const double rs = ps.radius[si] + ps.radius[sj];
+      const Vec3 l = p.x.col(i) - p.x.col(j);
+      const double dist = l.norm();
+      if (dist - rs > contact_slop(p.x.col(i).norm(), rs) || dist == 0.0) continue;
+      const Vec3 n = l / dist;
+      const Vec3 vi = p.v.col(i), vj = p.v.col(j);
+      const double un = n.dot(vi - vj);
+      if (!(un < 0.0)) continue;
+      const Vec3 impulse = collision::pair_impulse(vi, vj, ps.inv_mass[si], ps.inv_mass[sj], n,
+                                                   collision::mix_restitution(settings_.restitution[si], settings_.restitution[sj]),
+                                                   collision::mix_friction(settings_.friction[si], settings_.friction[sj]));
+      p.v.col(i) = vi + ps.inv_mass[si] * impulse;
+      p.v.col(j) = vj - ps.inv_mass[sj] * impulse;
+      totals.impulse += impulse.norm();
+      ++totals.count;
+      record({CollisionRecord::Kind::kPair, t, i, j, -un, impulse, false});
+      any = true;
+    }
+    if (!any) break;
+  }
+  return Status::ok();
+}
+
+bool CollisionEvents::maintain(VectorXd& y) {
+  if (resting_.empty()) return false;
+  ParticleView p(model_.layout, y);
+  bool changed = false;
+  // Lift-off: a normal speed above 1e-6 resting_speed means the applied force
+  // pulls the particle away (inside the contact the normal speed stays 0 to round-off).
+  const double lift_speed = 1.0e-6 * settings_.resting_speed;
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < resting_.size(); ++k) {
+    collision::RestingContact c = resting_[k];
+    const auto i = static_cast<Index>(c.particle);
+    const Plane& plane = model_.planes[static_cast<size_t>(c.plane)];
+    const double r = model_.particles.radius[static_cast<size_t>(i)];
+    Vec3 x = p.x.col(i), v = p.v.col(i);
+    const double gap = plane_gap(plane, x, r);
+    const double vn = plane.normal.dot(v);
+    if (gap > contact_slop(x.norm(), r) || vn > lift_speed || !within_extent(plane, x)) continue;
+
+    // Held exactly on the plane.
+    if (gap != 0.0) x -= gap * plane.normal;
+    if (vn != 0.0) v -= vn * plane.normal;
+    if (gap != 0.0 || vn != 0.0) {
+      p.x.col(i) = x;
+      p.v.col(i) = v;
+      changed = true;
+    }
+    const Vec3 vt = v - plane.normal.dot(v) * plane.normal;
+    const double slip = vt.norm();
+    if (slip > 0.0) {
+      c.sticking = false;
+      c.slide = vt / slip;
+    } else {
+      c.sticking = true;
+    }
+    resting_[kept++] = c;
+  }
+  resting_.resize(kept);
+  return changed;
+}
+
+void CollisionEvents::add_contact_accelerations(const VectorXd& y, VectorXd& dydt) {
+  const ConstParticleView p(model_.layout, y);
+  Points a(dydt.data() + model_.layout.velocity_offset(), 3, model_.particle_count());
+  if (settings_.response == ContactResponse::kPenalty) {
+    collision::add_penalty_accelerations(model_, p, a, scratch_);
+  } else if (!resting_.empty()) {
+    collision::add_resting_accelerations(model_, resting_, p, a);
+  }
+}
+
+double CollisionEvents::contact_energy(const VectorXd& y) {
+  if (settings_.response != ContactResponse::kPenalty) return 0.0;
+  return collision::penalty_energy(model_, ConstParticleView(model_.layout, y), scratch_);
+}
+
+int CollisionEvents::contact_count(const VectorXd& y) {
+  return collision::count_contacts(model_, ConstParticleView(model_.layout, y), scratch_);
+}
+
+}  // namespace physim::sim
