@@ -10,6 +10,31 @@
 
 namespace physim::collision {
 
+/// A plane from its scene values: n normalised; when `finite`, the rectangle of
+/// full edge lengths size_u along `axis` (projected into the plane; the world
+/// axis least aligned with n when zero) and size_v along n x axis.
+inline Plane make_plane(const Vec3& point, const Vec3& normal, double restitution, double friction, bool finite,
+                        double size_u, double size_v, const Vec3& axis) {
+  Plane plane;
+  plane.point = point;
+  plane.normal = normal.normalized();
+  plane.restitution = restitution;
+  plane.friction = friction;
+  plane.finite = finite;
+  Vec3 u = axis;
+  if (u.isZero(0.0)) {
+    Index k = 0;
+    plane.normal.cwiseAbs().minCoeff(&k);
+    u = Vec3::Unit(k);
+  }
+  u -= u.dot(plane.normal) * plane.normal;
+  plane.axis_u = u.normalized();
+  plane.axis_v = plane.normal.cross(plane.axis_u);
+  plane.half_u = 0.5 * size_u;
+  plane.half_v = 0.5 * size_v;
+  return plane;
+}
+
 /// Gap [m] between a sphere of radius r at x and a plane: n.(x - p) - r;
 /// negative when it penetrates.
 inline double plane_gap(const Plane& plane, const Vec3& x, double r) {

@@ -1,5 +1,9 @@
 #include "physim/scene/build_model.hpp"
 
+#include <algorithm>
+
+#include "physim/collision/geometry.hpp"
+
 namespace physim::scene {
 
 Model build_model(const SceneDesc& scene) {
@@ -34,6 +38,28 @@ Model build_model(const SceneDesc& scene) {
   }
   if (scene.coulomb) {
     model.coulomb = PairLaw{scene.coulomb->k, scene.coulomb->softening};
+  }
+
+  // The collision pass only with planes or at least two spheres.
+  for (const PlaneDesc& p : scene.planes) {
+    model.planes.push_back(collision::make_plane(p.point, p.normal, p.restitution, p.friction, p.finite, p.size_u,
+                                                 p.size_v, p.axis));
+  }
+  const auto spheres = std::count_if(scene.particles.begin(), scene.particles.end(),
+                                     [](const ParticleDesc& p) { return p.radius > 0.0; });
+  if (!model.planes.empty() || spheres >= 2) {
+    const CollisionsDesc& c = scene.collisions;
+    CollisionModel& collisions = model.collisions.emplace();
+    collisions.overshoot = c.project ? Overshoot::kProject : Overshoot::kBacktrack;
+    collisions.response = c.penalty ? ContactResponse::kPenalty : ContactResponse::kImpulse;
+    collisions.stiffness = c.stiffness;
+    collisions.damping = c.damping;
+    collisions.resting_speed = c.resting_speed;
+    collisions.spheres = spheres >= 2;
+    for (const ParticleDesc& p : scene.particles) {
+      collisions.restitution.push_back(p.restitution.value_or(c.restitution));
+      collisions.friction.push_back(p.friction.value_or(c.friction));
+    }
   }
   return model;
 }

@@ -48,6 +48,31 @@ struct ParticleDesc {
   double radius = 0.0;        ///< [m] >= 0; 0 means a point
   double charge = 0.0;        ///< [C]
   bool fixed = false;         ///< held still: inv_mass 0, moves only with its initial velocity
+  std::optional<double> restitution;  ///< pair collisions, in [0, 1]; default collisions.restitution
+  std::optional<double> friction;     ///< pair collisions, >= 0; default collisions.friction
+};
+
+/// A collision plane (`planes[k]`): free space on the side the normal points to.
+struct PlaneDesc {
+  Vec3 point = Vec3::Zero();     ///< [m] required; the rectangle's centre when finite
+  Vec3 normal = Vec3::UnitZ();   ///< required, non-zero; normalised by the loader
+  double restitution = 1.0;      ///< e in [0, 1]
+  double friction = 0.0;         ///< Coulomb mu >= 0
+  bool finite = false;           ///< `size` given: a rectangle
+  double size_u = 0.0;           ///< [m] full edge length along `axis` (> 0)
+  double size_v = 0.0;           ///< [m] full edge length along normal x axis (> 0)
+  Vec3 axis = Vec3::Zero();      ///< unit, in the plane (the loader projects and normalises it)
+};
+
+/// Collision settings (`collisions:`).
+struct CollisionsDesc {
+  bool project = false;          ///< overshoot: project (default backtrack)
+  bool penalty = false;          ///< response: penalty (default impulse)
+  double stiffness = 1.0e5;      ///< [N/m] penalty spring, > 0
+  double damping = 10.0;         ///< [N s/m] penalty damper, >= 0
+  double resting_speed = 1.0e-3; ///< [m/s] > 0: slower impacts on a plane end in rest
+  double restitution = 1.0;      ///< pair default, in [0, 1]
+  double friction = 0.0;         ///< pair default, >= 0
 };
 
 /// A spring and damper between two particles (`springs[k]`):
@@ -86,6 +111,8 @@ struct SceneDesc {
   std::vector<SpringDesc> springs;
   std::optional<GravitationDesc> gravitation;
   std::optional<CoulombDesc> coulomb;
+  std::vector<PlaneDesc> planes;
+  CollisionsDesc collisions;
 
   // Provenance, recorded in /parameters of the output.
   std::string source_path;             ///< the file as named on the command line

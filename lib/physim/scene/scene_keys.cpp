@@ -52,6 +52,55 @@ constexpr KeySpec kParticleSpecs[] = {
      "charge: 1.0e-6"},
     {"fixed", KeyShape::kValue, nullptr, false, true,
      "true to hold the particle still (infinite mass), default false", "fixed: true"},
+    {"restitution", KeyShape::kValue, nullptr, false, true,
+     "the restitution in sphere collisions, in [0, 1], default collisions.restitution "
+     "(a pair uses the larger of its two)",
+     "restitution: 0.9"},
+    {"friction", KeyShape::kValue, nullptr, false, true,
+     "the friction coefficient in sphere collisions, >= 0, default collisions.friction "
+     "(a pair uses the geometric mean of its two)",
+     "friction: 0.3"},
+};
+
+constexpr KeySpec kPlaneSpecs[] = {
+    {"point", KeyShape::kValue, nullptr, true, true,
+     "a point of the plane [m], 3 numbers (the rectangle's centre when size is given)",
+     "point: [0.0, 0.0, 0.0]"},
+    {"normal", KeyShape::kValue, nullptr, true, true,
+     "the normal towards free space, 3 numbers, not all zero (normalised)", "normal: [0.0, 0.0, 1.0]"},
+    {"restitution", KeyShape::kValue, nullptr, false, true,
+     "the coefficient of restitution e, in [0, 1], default 1", "restitution: 0.8"},
+    {"friction", KeyShape::kValue, nullptr, false, true,
+     "the Coulomb friction coefficient mu, >= 0, default 0", "friction: 0.3"},
+    {"size", KeyShape::kValue, nullptr, false, true,
+     "full edge lengths [m] of a finite rectangle along axis and normal x axis, 2 numbers > 0, "
+     "default infinite",
+     "size: [2.0, 1.0]"},
+    {"axis", KeyShape::kValue, nullptr, false, true,
+     "the rectangle's first edge direction, 3 numbers not parallel to the normal, default the "
+     "world axis least aligned with the normal; needs size",
+     "axis: [1.0, 0.0, 0.0]"},
+};
+
+constexpr KeySpec kCollisionsSpecs[] = {
+    {"overshoot", KeyShape::kValue, nullptr, false, true,
+     "backtrack (find the impact time inside the step) or project (move back onto the surface), "
+     "default backtrack",
+     "overshoot: backtrack"},
+    {"response", KeyShape::kValue, nullptr, false, true,
+     "impulse (velocity jumps, resting contact) or penalty (one-sided spring and damper), default impulse",
+     "response: impulse"},
+    {"stiffness", KeyShape::kValue, nullptr, false, true,
+     "the penalty spring stiffness [N/m], > 0, default 1.0e5", "stiffness: 1.0e5"},
+    {"damping", KeyShape::kValue, nullptr, false, true,
+     "the penalty damping [N s/m], >= 0, default 10", "damping: 10.0"},
+    {"resting_speed", KeyShape::kValue, nullptr, false, true,
+     "impacts on a plane slower than this [m/s] end in resting contact, > 0, default 1.0e-3",
+     "resting_speed: 1.0e-3"},
+    {"restitution", KeyShape::kValue, nullptr, false, true,
+     "the default restitution of sphere pairs, in [0, 1], default 1", "restitution: 1.0"},
+    {"friction", KeyShape::kValue, nullptr, false, true,
+     "the default friction coefficient of sphere pairs, >= 0, default 0", "friction: 0.0"},
 };
 
 constexpr KeySpec kSpringSpecs[] = {
@@ -89,6 +138,8 @@ const KeyTable kSolverKeys{"in solver", kSolverSpecs};
 const KeyTable kOutputKeys{"in output", kOutputSpecs};
 const KeyTable kParticleKeys{"in a particle", kParticleSpecs};
 const KeyTable kSpringKeys{"in a spring", kSpringSpecs};
+const KeyTable kPlaneKeys{"in a plane", kPlaneSpecs};
+const KeyTable kCollisionsKeys{"in collisions", kCollisionsSpecs};
 const KeyTable kGravitationKeys{"in a gravitation interaction", kGravitationSpecs};
 const KeyTable kCoulombKeys{"in a coulomb interaction", kCoulombSpecs};
 const KeyTable kInteractionKeys{"in an interaction", kInteractionSpecs};
@@ -115,10 +166,12 @@ const KeySpec kSceneSpecs[] = {
      "springs: [{between: [a, b], stiffness: 100.0}]"},
     {"interactions", KeyShape::kList, &kInteractionKeys, false, true,
      "a list of all-pairs interactions", "interactions: [{type: gravitation}]"},
-    {"planes", KeyShape::kValue, nullptr, false, false, "", ""},
+    {"planes", KeyShape::kList, &kPlaneKeys, false, true, "a list of collision planes",
+     "planes: [{point: [0, 0, 0], normal: [0, 0, 1]}]"},
     {"constraints", KeyShape::kValue, nullptr, false, false, "", ""},
     {"rigid_bodies", KeyShape::kValue, nullptr, false, false, "", ""},
-    {"collisions", KeyShape::kValue, nullptr, false, false, "", ""},
+    {"collisions", KeyShape::kMapping, &kCollisionsKeys, false, true,
+     "a mapping with overshoot and response", "collisions: {overshoot: backtrack, response: impulse}"},
     {"cloth", KeyShape::kValue, nullptr, false, false, "", ""},
 };
 

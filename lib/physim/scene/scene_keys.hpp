@@ -39,6 +39,8 @@ extern const KeyTable kSolverKeys;
 extern const KeyTable kOutputKeys;
 extern const KeyTable kParticleKeys;
 extern const KeyTable kSpringKeys;
+extern const KeyTable kPlaneKeys;
+extern const KeyTable kCollisionsKeys;
 extern const KeyTable kGravitationKeys;
 extern const KeyTable kCoulombKeys;
 /// Every key any interaction type accepts: used when the type is unknown.

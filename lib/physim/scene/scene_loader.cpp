@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -14,7 +15,9 @@
 #include <optional>
 #include <sstream>
 
+#include "physim/collision/geometry.hpp"
 #include "physim/core/errors.hpp"
+#include "physim/core/format.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/scene/did_you_mean.hpp"
 #include "physim/scene/overrides.hpp"
@@ -31,6 +34,9 @@ constexpr std::string_view kPlannedIntegrators[] = {"pbd", "xpbd"};
 /// What the validator learnt about one particle, for springs and name checks.
 struct ParticleInfo {
   bool position_ok = false;  ///< `position` present and valid
+  YAML::Mark mark;           ///< where the particle's mapping starts
+  bool restitution_given = false;
+  bool friction_given = false;
 };
 
 /// Validates one parsed tree into a SceneDesc, reporting into a sink.
@@ -51,6 +57,13 @@ class SceneValidator {
   void read_particles(const Field& field, const std::string& path);
   void read_springs(const Field& field, const std::string& path);
   void read_interactions(const Field& field, const std::string& path);
+  void read_planes(const Field& field, const std::string& path);
+  void read_collisions(const Field& field, const std::string& path);
+  /// Restitution in [0, 1] at `key` of `r` (absent: unchanged).
+  void read_restitution(MapReader& r, std::string_view key, double& out);
+  /// Collisions only: no particle may start inside a plane or overlapping
+  /// another sphere, and the integrator must support contact forces.
+  void check_collision_scene(const MapReader& top);
   /// A spring end: a particle name or a 0-based index; -1 after reporting.
   int resolve_end(const YAML::Node& end, const YAML::Mark& mark, const std::string& path);
   /// The top-level `field` at `path` as a list, or nullptr after reporting.
@@ -79,6 +92,167 @@ void SceneValidator::validate(const YAML::Node& root) {
   if (const Field* f = top.find("particles")) read_particles(*f, top.path_of("particles"));
   if (const Field* f = top.find("springs")) read_springs(*f, top.path_of("springs"));
   if (const Field* f = top.find("interactions")) read_interactions(*f, top.path_of("interactions"));
+  if (const Field* f = top.find("planes")) read_planes(*f, top.path_of("planes"));
+  if (const Field* f = top.find("collisions")) read_collisions(*f, top.path_of("collisions"));
+  check_collision_scene(top);
+}
+
+void SceneValidator::read_restitution(MapReader& r, std::string_view key, double& out) {
+  double e = out;
+  if (!r.number(key, Bound::kNonNegative, e) || r.find(key) == nullptr) return;
+  if (e > 1.0) {
+    sink_.error(r.find(key)->mark(), r.path_of(key),
+                "must be <= 1 (got " + r.find(key)->value.Scalar() + "): a restitution above 1 creates energy",
+                "use a value in [0, 1]: 0 stops the normal motion, 1 is elastic");
+    return;
+  }
+  out = e;
+}
+
+void SceneValidator::read_planes(const Field& field, const std::string& path) {
+  const YAML::Node* list = as_list(field, path, "a list of planes");
+  if (list == nullptr) return;
+  for (std::size_t k = 0; k < list->size(); ++k) {
+    const YAML::Node item = (*list)[k];
+    const std::string item_path = indexed(path, k);
+    if (!item.IsMap()) {
+      sink_.error(item.Mark(), item_path, "expected a plane mapping, got " + describe(item),
+                  "write each plane as `- {point: [0, 0, 0], normal: [0, 0, 1]}`");
+      continue;
+    }
+    MapReader r(sink_, item, item_path, kPlaneKeys);
+    PlaneDesc plane;
+    r.vec3("point", plane.point);
+    const bool normal_ok = r.find("normal") != nullptr && r.vec3("normal", plane.normal);
+    read_restitution(r, "restitution", plane.restitution);
+    r.number("friction", Bound::kNonNegative, plane.friction);
+    if (normal_ok) {
+      const double length = plane.normal.norm();
+      if (!(length > 0.0) || !std::isfinite(length)) {
+        sink_.error(r.find("normal")->mark(), r.path_of("normal"), "the normal must not be zero",
+                    "give the direction of free space, e.g. `normal: [0, 0, 1]` for a floor");
+        continue;
+      }
+      plane.normal /= length;
+    }
+
+    // A finite rectangle: two edge lengths and the first edge's direction.
+    std::array<double, 2> size{};
+    const bool size_ok = r.pair("size", Bound::kPositive, size);
+    if (r.find("size") != nullptr && size_ok) {
+      plane.finite = true;
+      plane.size_u = size[0];
+      plane.size_v = size[1];
+    }
+    Vec3 axis = Vec3::Zero();
+    if (r.find("axis") != nullptr && r.vec3("axis", axis)) {
+      if (r.find("size") == nullptr) {
+        sink_.error(r.find("axis")->mark(), r.path_of("axis"), "axis is given without size",
+                    "add `size: [a, b]` (full edge lengths in m) for a finite rectangle, or remove axis");
+      }
+      const Vec3 in_plane = axis - axis.dot(plane.normal) * plane.normal;
+      if (normal_ok && !(in_plane.norm() > 1.0e-9 * axis.norm())) {
+        sink_.error(r.find("axis")->mark(), r.path_of("axis"),
+                    "the axis must not be zero or parallel to the normal",
+                    "give a direction in the plane, e.g. `axis: [1, 0, 0]` for a floor");
+      }
+      plane.axis = axis;
+    }
+    desc_.planes.push_back(plane);
+  }
+}
+
+void SceneValidator::read_collisions(const Field& field, const std::string& path) {
+  if (!field.value.IsMap()) {
+    report_shape(sink_, field, path, "a mapping", *kSceneKeys.find("collisions"));
+    return;
+  }
+  MapReader r(sink_, field.value, path, kCollisionsKeys);
+  CollisionsDesc& c = desc_.collisions;
+  auto choice = [&](std::string_view key, std::string_view first, std::string_view second, bool& is_second) {
+    std::string value;
+    if (!r.string(key, value) || r.find(key) == nullptr) return;
+    if (value == first || value == second) {
+      is_second = value == second;
+      return;
+    }
+    const std::vector<std::string_view> names{first, second};
+    sink_.error(r.find(key)->mark(), r.path_of(key), "unknown " + std::string(key) + " '" + value + "'" +
+                                                         did_you_mean(value, names),
+                "use " + std::string(first) + " or " + std::string(second));
+  };
+  choice("overshoot", "backtrack", "project", c.project);
+  choice("response", "impulse", "penalty", c.penalty);
+  r.number("stiffness", Bound::kPositive, c.stiffness);
+  r.number("damping", Bound::kNonNegative, c.damping);
+  r.number("resting_speed", Bound::kPositive, c.resting_speed);
+  read_restitution(r, "restitution", c.restitution);
+  r.number("friction", Bound::kNonNegative, c.friction);
+}
+
+void SceneValidator::check_collision_scene(const MapReader& top) {
+  std::vector<std::size_t> spheres;
+  for (std::size_t i = 0; i < desc_.particles.size(); ++i) {
+    if (desc_.particles[i].radius > 0.0 && info_[i].position_ok) spheres.push_back(i);
+  }
+  const bool has_spheres = std::count_if(desc_.particles.begin(), desc_.particles.end(),
+                                         [](const ParticleDesc& p) { return p.radius > 0.0; }) >= 2;
+  if (desc_.planes.empty() && !has_spheres) return;
+
+  // implicit_euler sees only the linearised applied forces: contact forces are not in it.
+  if (desc_.solver.integrator == "implicit_euler") {
+    const Field* solver = top.find("solver");
+    sink_.error(solver != nullptr ? solver->mark() : top.mark(), "solver.integrator",
+                "implicit_euler does not support collisions (planes or particles with a radius)",
+                "use an explicit method such as dopri5 or rk4, or symplectic_euler with response: penalty");
+  }
+
+  // Nobody starts inside a plane (by more than the contact tolerance).
+  for (std::size_t i = 0; i < desc_.particles.size(); ++i) {
+    if (!info_[i].position_ok) continue;
+    const ParticleDesc& p = desc_.particles[i];
+    for (std::size_t k = 0; k < desc_.planes.size(); ++k) {
+      const PlaneDesc& plane = desc_.planes[k];
+      const double centre = plane.normal.dot(p.position - plane.point);
+      const double gap = centre - p.radius;
+      if (!(gap < -collision::contact_slop(p.position.norm(), p.radius))) continue;
+      if (plane.finite) {
+        // A rectangle only blocks the spheres that touch it from the front.
+        const Plane shape = collision::make_plane(plane.point, plane.normal, 0.0, 0.0, true, plane.size_u,
+                                                  plane.size_v, plane.axis);
+        if (centre < 0.0 || !collision::within_extent(shape, p.position)) continue;
+      }
+      sink_.error(info_[i].mark, indexed("particles", i),
+                  "particle '" + p.name + "' starts inside planes[" + std::to_string(k) + "] (gap " +
+                      format_number(gap) + " m)",
+                  "move it to the free side of the plane (n.(x - point) >= radius), or flip the normal");
+    }
+  }
+
+  // No two spheres start overlapping: sweep the x-sorted intervals.
+  std::sort(spheres.begin(), spheres.end(), [&](std::size_t a, std::size_t b) {
+    const double la = desc_.particles[a].position.x() - desc_.particles[a].radius;
+    const double lb = desc_.particles[b].position.x() - desc_.particles[b].radius;
+    return la < lb || (la == lb && a < b);
+  });
+  int reported = 0;
+  for (std::size_t m = 0; m < spheres.size() && reported < 10; ++m) {
+    const ParticleDesc& a = desc_.particles[spheres[m]];
+    for (std::size_t q = m + 1; q < spheres.size(); ++q) {
+      const ParticleDesc& b = desc_.particles[spheres[q]];
+      if (b.position.x() - b.radius > a.position.x() + a.radius) break;
+      const double rs = a.radius + b.radius;
+      const double gap = (a.position - b.position).norm() - rs;
+      if (!(gap < -collision::contact_slop(a.position.norm(), rs))) continue;
+      const std::size_t later = std::max(spheres[m], spheres[q]);
+      const std::size_t earlier = std::min(spheres[m], spheres[q]);
+      sink_.error(info_[later].mark, indexed("particles", later),
+                  "particle '" + desc_.particles[later].name + "' starts overlapping particle '" +
+                      desc_.particles[earlier].name + "' by " + format_number(-gap) + " m",
+                  "spheres must start apart or just touching: move one, or reduce a radius");
+      ++reported;
+    }
+  }
 }
 
 const YAML::Node* SceneValidator::as_list(const Field& field, const std::string& path,
@@ -206,6 +380,7 @@ void SceneValidator::read_particles(const Field& field, const std::string& path)
                   "write each particle as `- {name: a, position: [0, 0, 1]}`");
     } else {
       MapReader r(sink_, item, item_path, kParticleKeys);
+      info.mark = item.Mark();
       r.string("name", p.name);
       info.position_ok = r.find("position") != nullptr && r.vec3("position", p.position);
       r.vec3("velocity", p.velocity);
@@ -213,6 +388,10 @@ void SceneValidator::read_particles(const Field& field, const std::string& path)
       r.number("radius", Bound::kNonNegative, p.radius);
       r.number("charge", Bound::kAny, p.charge);
       r.boolean("fixed", p.fixed);
+      double e = 1.0, mu = 0.0;
+      read_restitution(r, "restitution", e);
+      if (r.find("restitution") != nullptr) p.restitution = e;
+      if (r.find("friction") != nullptr && r.number("friction", Bound::kNonNegative, mu)) p.friction = mu;
 
       // Names are unique, the defaults "p<index>" included.
       const Field* name_field = r.find("name");

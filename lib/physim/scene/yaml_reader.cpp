@@ -327,6 +327,33 @@ bool MapReader::number(std::string_view key, Bound bound, double& out) {
   return value.has_value();
 }
 
+bool MapReader::pair(std::string_view key, Bound bound, std::array<double, 2>& out) {
+  const Field* field = find(key);
+  if (field == nullptr) return true;
+  const std::string path = path_of(key);
+  const KeySpec& key_spec = spec(key);
+  if (!field->value.IsSequence() || field->value.size() != 2) {
+    sink_.error(field->mark(), path,
+                field->value.IsSequence()
+                    ? "must have 2 components (got " + std::to_string(field->value.size()) + ")"
+                    : "expected a list of 2 numbers, got " + describe(field->value),
+                value_hint(key_spec));
+    return false;
+  }
+  bool ok = true;
+  std::array<double, 2> v{};
+  for (int i = 0; i < 2; ++i) {
+    const YAML::Node item = field->value[i];
+    const YAML::Mark mark = classify(item) == ValueKind::kNull ? field->value.Mark() : item.Mark();
+    const auto component =
+        check_number(sink_, item, mark, indexed(path, static_cast<std::size_t>(i)), bound, key_spec);
+    if (component) v[static_cast<std::size_t>(i)] = *component;
+    ok = ok && component.has_value();
+  }
+  if (ok) out = v;
+  return ok;
+}
+
 bool MapReader::vec3(std::string_view key, Vec3& out) {
   const Field* field = find(key);
   if (field == nullptr) return true;

@@ -4,6 +4,7 @@
 /// the loader lists all the problems of a file.
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -86,6 +87,8 @@ class MapReader {
 
   bool number(std::string_view key, Bound bound, double& out);
   bool vec3(std::string_view key, Vec3& out);
+  /// A list of 2 numbers within `bound`.
+  bool pair(std::string_view key, Bound bound, std::array<double, 2>& out);
   /// true or false (also the YAML 1.1 spellings yes/no/on/off).
   bool boolean(std::string_view key, bool& out);
   /// A string that is not empty (YAML strings only: numbers and booleans are refused).

@@ -179,6 +179,7 @@ void CollisionEvents::collect_candidates(double t0, const VectorXd& y0, double t
       c.i = static_cast<int>(i);
       c.j = static_cast<int>(k);
       c.g0 = g0;
+      c.armed = g0 > contact_slop(x0.norm(), r) || plane.normal.dot(p0.v.col(i)) < 0.0;
       candidates_.push_back(c);
     }
   }
@@ -201,6 +202,7 @@ void CollisionEvents::collect_candidates(double t0, const VectorXd& y0, double t
       c.j = j;
       c.g0 = d0.norm() - rs;
       c.s_hi = d1.norm() - rs < 0.0 ? 1.0 : collision::closest_approach(d0, d1);
+      c.armed = c.g0 > contact_slop(p0.x.col(i).norm(), rs) || d0.dot(p0.v.col(i) - p0.v.col(j)) < 0.0;
       candidates_.push_back(c);
     }
   }
@@ -269,17 +271,63 @@ bool CollisionEvents::estimate_time(Candidate& c, double t0, const VectorXd& y0,
     return 0.0;
   };
 
-  // A bracket [0, s_hi] with the gap negative at s_hi; scan for one if the
-  // Hermite path differs from the straight sweep.
-  double s_hi = c.s_hi;
-  double g_hi = g(s_hi);
-  for (int k = 1; k <= 16 && !(g_hi < 0.0); ++k) {
-    s_hi = k / 16.0;
-    g_hi = g(s_hi);
+  // The first crossing into contact, bracketed on samples of the path. A
+  // contact touching and separating at the step start (armed false) must
+  // first open a gap above the tolerance, else its root at s = 0 would stop
+  // the run in place; the end of the straight sweep (s_hi) is sampled too.
+  const double slop = contact_slop(p0.x.col(i).norm(), c.kind == CollisionRecord::Kind::kPair
+                                                           ? ps.radius[static_cast<size_t>(i)] + ps.radius[static_cast<size_t>(c.j)]
+                                                           : ps.radius[static_cast<size_t>(i)]);
+  constexpr int kSamples = 64;
+  double s_lo = 0.0, g_lo = c.g0;
+  bool lo_valid = c.armed;
+  double s_best = 0.0, g_best = -std::numeric_limits<double>::infinity();
+  double s_hi = -1.0, g_hi = 0.0;
+  if (c.armed && c.g0 <= 0.0) {
+    s_hi = 0.0;  // touching and approaching now
+  } else {
+    bool sweep_end_done = !(c.s_hi < 1.0);
+    for (int k = 1; k <= kSamples; ++k) {
+      double s = static_cast<double>(k) / kSamples;
+      if (!sweep_end_done && s > c.s_hi) {
+        s = c.s_hi;  // the straight sweep's closest approach, then this k again
+        sweep_end_done = true;
+        --k;
+      }
+      const double gs = g(s);
+      if (gs < 0.0 && (lo_valid || g_best >= 0.0)) {
+        s_hi = s;
+        g_hi = gs;
+        break;
+      }
+      if (gs >= 0.0 && (lo_valid || gs > slop)) {
+        s_lo = s;
+        g_lo = gs;
+        lo_valid = true;
+      }
+      if (gs > g_best) {
+        g_best = gs;
+        s_best = s;
+      }
+    }
   }
-  if (!(g_hi < 0.0)) return false;
-  const double g0 = std::max(c.g0, 0.0);
-  const double s = g0 == 0.0 ? 0.0 : illinois(g, 0.0, g0, s_hi, g_hi, 1.0e-15, 0.0);
+  if (s_hi < 0.0) {
+    // Never clearly apart, yet below the surface at the end: the event is
+    // where the path came closest to leaving, if it did not stay below.
+    if (c.kind == CollisionRecord::Kind::kStop || !(g(1.0) < 0.0) || g_best == -std::numeric_limits<double>::infinity()) {
+      return false;
+    }
+    s_hi = s_best;
+    s_lo = s_best;
+  }
+  if (!lo_valid) {
+    s_lo = s_best <= s_hi ? s_best : 0.0;
+    g_lo = std::max(g(s_lo), 0.0);
+  }
+  double s = s_hi;
+  if (s_hi > s_lo && g_hi < 0.0) s = illinois(g, s_lo, std::max(g_lo, 0.0), s_hi, g_hi, 1.0e-15, 0.0);
+  c.s_lo = s_lo;
+  c.s_hi = s_hi;
   c.t_est = t0 + s * h;
   if (c.kind == CollisionRecord::Kind::kPlane &&
       !within_extent(model_.planes[static_cast<size_t>(c.j)], path(i, s))) {
@@ -323,14 +371,15 @@ Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, Vecto
   double t_star = c.t_est;
   double g_star = g_true(t_star);
   if (!status.is_ok()) return status;
-  if (std::abs(g_star) > g_tol) {
-    double a = t0, ga = std::max(c.g0, 0.0);
+  if (std::abs(g_star) > g_tol && c.s_hi > c.s_lo) {
+    double a = t0 + c.s_lo * (t1 - t0);
+    double ga = c.s_lo == 0.0 ? c.g0 : g_true(a);
     double b = t0 + c.s_hi * (t1 - t0);
     double gb = c.s_hi == 1.0 ? gap_of(c, y1) : g_true(b);
-    if (g_star >= 0.0) {
+    if (g_star >= 0.0 && t_star > a) {
       a = t_star;
       ga = g_star;
-    } else {
+    } else if (g_star < 0.0 && t_star < b) {
       b = t_star;
       gb = g_star;
     }

@@ -114,7 +114,9 @@ class CollisionEvents {
     int i = 0;            ///< particle
     int j = 0;            ///< plane, second particle, or resting-contact index (kStop)
     double g0 = 0.0;      ///< gap [m] (or slip speed [m/s]) at the step start
-    double s_hi = 1.0;    ///< fraction of the step where the gap is known negative
+    double s_lo = 0.0;    ///< bracket of the event on the step, as fractions: gap >= 0 at s_lo ...
+    double s_hi = 1.0;    ///< ... and < 0 at s_hi
+    bool armed = true;    ///< approaching (or apart) at the step start; false: touching and separating
     double t_est = 0.0;   ///< [s] event time on the Hermite path
   };
   void collect_candidates(double t0, const VectorXd& y0, double t1, const VectorXd& y1);
