@@ -134,8 +134,13 @@ output: {path: every_key.h5, rate: 10}
 gravity: [0, 0, -9.81]
 drag: 0.1
 particles:
-  - {name: a, position: [0, 0, 0], velocity: [0, 0, 0], mass: 1.0, radius: 0.1, charge: 1.0e-6, fixed: true}
+  - {name: a, position: [0, 0, 0], velocity: [0, 0, 0], mass: 1.0, radius: 0.1, charge: 1.0e-6, fixed: true,
+     restitution: 0.9, friction: 0.2}
   - {name: b, position: [1, 0, 0]}
+planes:
+  - {point: [0, 0, -1], normal: [0, 0, 1], restitution: 0.8, friction: 0.3, size: [4, 4], axis: [1, 0, 0]}
+collisions: {overshoot: project, response: penalty, stiffness: 1.0e4, damping: 5.0, resting_speed: 1.0e-3,
+             restitution: 1.0, friction: 0.0}
 springs:
   - {between: [a, 1], stiffness: 10.0, damping: 0.1, rest_length: 1.0}
 interactions:

@@ -202,7 +202,11 @@ void SceneValidator::check_collision_scene(const MapReader& top) {
   // implicit_euler sees only the linearised applied forces: contact forces are not in it.
   if (desc_.solver.integrator == "implicit_euler") {
     const Field* solver = top.find("solver");
-    sink_.error(solver != nullptr ? solver->mark() : top.mark(), "solver.integrator",
+    YAML::Mark mark = solver != nullptr ? solver->mark() : top.mark();
+    if (solver != nullptr && solver->value.IsMap() && solver->value["integrator"]) {
+      mark = solver->value["integrator"].Mark();
+    }
+    sink_.error(mark, "solver.integrator",
                 "implicit_euler does not support collisions (planes or particles with a radius)",
                 "use an explicit method such as dopri5 or rk4, or symplectic_euler with response: penalty");
   }
