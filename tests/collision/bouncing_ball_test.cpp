@@ -54,9 +54,64 @@ TEST_CASE("bouncing ball, backtrack: impact times and apex heights", "[collision
   }
 }
 
-TEST_CASE("debug dopri5", "[debug]") {
-  const test::CollisionRun run = test::run_yaml(ball_scene("{integrator: dopri5, rtol: 1.0e-8, atol: 1.0e-10}", "backtrack"));
-  std::printf("%s\n", run.result.reason.c_str());
-  for (std::size_t k = 0; k < std::min<std::size_t>(run.events.size(), 5); ++k) std::printf("%.17g %g %g\n", run.events[k].t, run.events[k].normal_speed, run.events[k].impulse.z());
-  for (std::size_t k = 0; k < std::min<std::size_t>(run.rows.size(), 30); ++k) std::printf("row %.17g %g %d\n", run.rows[k].time, run.rows[k].dt, run.rows[k].impulses);
+TEST_CASE("bouncing ball, project: apex heights within the bound from the step", "[collision]") {
+  // Derivation. project detects the impact at the end of the step that crossed
+  // the floor, up to h after the impact, by when the ball falls g*delta faster
+  // (delta in [0, h)); it is put back on the floor and leaves at e (s + g delta),
+  // then flies exactly (rk4 is exact on the parabola) and lands at that speed.
+  // So the impact speeds obey s_0 = sqrt(2 g H) and
+  //   e s_n <= s_{n+1} <= e (s_n + g h),
+  // and the n-th apex s_n^2 / (2 g) lies between the exact e^(2n) H and
+  // the bound from the upper recursion.
+  const double h = 1.0e-3;
+  const test::CollisionRun run = test::run_yaml(ball_scene("{integrator: rk4, dt: 1.0e-3}", "project"));
+  REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+  REQUIRE(run.events.size() >= 10);
+  double upper = std::sqrt(2.0 * kG * kH);
+  for (int n = 0; n < 10; ++n) {
+    upper = kE * (upper + kG * h);
+    const sim::CollisionRecord& ev = run.events[static_cast<std::size_t>(n)];
+    const double rebound = ev.impulse.z() / 0.5 - ev.normal_speed;
+    const double apex = rebound * rebound / (2.0 * kG);
+    const double exact = std::pow(kE, 2 * (n + 1)) * kH;
+    CAPTURE(n, apex, exact, upper * upper / (2 * kG));
+    CHECK(apex >= exact * (1.0 - 1.0e-12));
+    CHECK(apex <= upper * upper / (2.0 * kG) * (1.0 + 1.0e-12));
+    // The detection is late by less than a step per bounce so far.
+    CHECK(ev.t >= impact_time(n) - 1.0e-12);
+  }
+  // project's price is real: the 10th apex is high by far more than backtrack's 1e-6
+  // (7.9% measured at h = 1 ms, since each bounce adds g h of speed).
+  const double rebound = run.events[9].impulse.z() / 0.5 - run.events[9].normal_speed;
+  CHECK(rebound * rebound / (2.0 * kG) > 1.01 * std::pow(kE, 20) * kH);
+}
+
+TEST_CASE("bouncing ball: energy drops by exactly the restitution loss, then it rests", "[collision]") {
+  const test::CollisionRun run = test::run_yaml(
+      ball_scene("{integrator: rk4, dt: 1.0e-3}", "backtrack"), {"duration=5.0"});
+  REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+  // Between impacts the total energy is m g (height of the centre) + KE, which
+  // after n bounces is m g (r + e^(2n) H): compare each sample with the number
+  // of impacts before it. Tolerance: the impact time is found to ~1e-15 s, and
+  // the energy of the ball itself to round-off (rk4 is exact on the parabola).
+  const double m = 0.5, r = 0.1;
+  std::size_t impacts = 0;
+  int checked = 0;
+  for (std::size_t k = 0; k < run.times.size(); ++k) {
+    while (impacts < run.events.size() && run.events[impacts].t < run.times[k]) ++impacts;
+    if (impacts > 12) break;
+    const double expected = m * kG * (r + std::pow(kE, 2 * static_cast<int>(impacts)) * kH);
+    CHECK(run.observables[k].total_energy == Approx(expected).epsilon(1.0e-9));
+    ++checked;
+  }
+  CHECK(checked > 200);
+  // After the accumulation time t1 (1 + e)/(1 - e) = 4.064 s it rests on the floor.
+  const double t_rest = std::sqrt(2.0 * kH / kG) * (1.0 + kE) / (1.0 - kE);
+  REQUIRE(run.events.back().rests);
+  CHECK(run.events.back().t < t_rest);
+  CHECK(run.events.back().t > t_rest - 0.01);
+  const std::size_t last = run.times.size() - 1;
+  CHECK(test::position_of(run, last, 0).z() == r);
+  CHECK(test::velocity_of(run, last, 0).z() == 0.0);
+  CHECK(run.observables[last].contact_count == 1);
 }
