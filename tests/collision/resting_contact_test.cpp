@@ -79,7 +79,7 @@ TEST_CASE("a block sliding on a plane with friction stops at v0^2 / (2 mu g)", "
         break;
       }
     }
-    tolerance = 0.5 * mu * kG * d * d * (1.0 + 1.0e-9);
+    tolerance = 0.5 * mu * kG * d * d * (1.0 + 1.0e-9) + 1.0e-12 * distance;  // + round-off
   }
   CHECK(std::abs(end.norm() - distance) <= tolerance);
   CHECK(std::abs(end.x() * 1.6 - end.y() * 1.2) <= 1e-12);  // a straight line
