@@ -21,6 +21,9 @@ namespace {
 /// settles at least one contact, so a row of n touching spheres (Newton's
 /// cradle) needs at most n sweeps; more means an impulse loop that does not settle.
 constexpr int kMaxSweeps = 10000;
+/// A relative normal speed below this fraction of the relative speed is
+/// round-off (64 ulps), not an approach.
+constexpr double kRoundoffSpeed = 64.0 * std::numeric_limits<double>::epsilon();
 /// Iterations of the root finder (Illinois halves the bracket at least every
 /// other iteration, so 200 exhaust a double's 52 bits many times over).
 constexpr int kMaxRootIterations = 200;
@@ -196,6 +199,14 @@ void CollisionEvents::collect_candidates(double t0, const VectorXd& y0, double t
       const Vec3 d0 = p0.x.col(i) - p0.x.col(j), d1 = p1.x.col(i) - p1.x.col(j);
       const double s = collision::sweep_spheres(d0, d1, rs);
       if (s < 0.0) continue;
+      // Touching with a normal speed at round-off level (after a plastic impact,
+      // e = 0) and not overlapping at the end: no new event.
+      const Vec3 u0 = p0.v.col(i) - p0.v.col(j);
+      const double slop = contact_slop(p0.x.col(i).norm(), rs);
+      if (d0.norm() - rs <= slop && d1.norm() - rs > -slop &&
+          d0.dot(u0) >= -kRoundoffSpeed * d0.norm() * u0.norm()) {
+        continue;
+      }
       Candidate c;
       c.kind = CollisionRecord::Kind::kPair;
       c.i = i;
@@ -523,7 +534,7 @@ Status CollisionEvents::apply_impulses(double t, VectorXd& y, double h, StepProb
       const Vec3 n = l / dist;
       const Vec3 vi = p.v.col(i), vj = p.v.col(j);
       const double un = n.dot(vi - vj);
-      if (!(un < 0.0)) continue;
+      if (!(un < -kRoundoffSpeed * (vi - vj).norm())) continue;
       const Vec3 impulse = collision::pair_impulse(vi, vj, ps.inv_mass[si], ps.inv_mass[sj], n,
                                                    collision::mix_restitution(settings_.restitution[si], settings_.restitution[sj]),
                                                    collision::mix_friction(settings_.friction[si], settings_.friction[sj]));
