@@ -289,24 +289,25 @@ bool CollisionEvents::estimate_time(Candidate& c, double t0, const VectorXd& y0,
   const double slop = contact_slop(p0.x.col(i).norm(), c.kind == CollisionRecord::Kind::kPair
                                                            ? ps.radius[static_cast<size_t>(i)] + ps.radius[static_cast<size_t>(c.j)]
                                                            : ps.radius[static_cast<size_t>(i)]);
-  constexpr int kSamples = 64;
   double s_lo = 0.0, g_lo = c.g0;
   bool lo_valid = c.armed;
-  double s_best = 0.0, g_best = -std::numeric_limits<double>::infinity();
   double s_hi = -1.0, g_hi = 0.0;
   if (c.armed && c.g0 <= 0.0) {
     s_hi = 0.0;  // touching and approaching now
   } else {
+    // Samples 2^-40 ... 2^-7 resolve a bounce however short against the step,
+    // then 64 even ones, and the sweep's closest approach.
+    constexpr int kFine = 34, kEven = 64;
     bool sweep_end_done = !(c.s_hi < 1.0);
-    for (int k = 1; k <= kSamples; ++k) {
-      double s = static_cast<double>(k) / kSamples;
+    for (int k = 0; k < kFine + kEven; ++k) {
+      double s = k < kFine ? std::ldexp(1.0, k - 40) : static_cast<double>(k - kFine + 1) / kEven;
       if (!sweep_end_done && s > c.s_hi) {
-        s = c.s_hi;  // the straight sweep's closest approach, then this k again
+        s = c.s_hi;  // then this k again
         sweep_end_done = true;
         --k;
       }
       const double gs = g(s);
-      if (gs < 0.0 && (lo_valid || g_best >= 0.0)) {
+      if (gs < 0.0 && lo_valid) {
         s_hi = s;
         g_hi = gs;
         break;
@@ -316,27 +317,18 @@ bool CollisionEvents::estimate_time(Candidate& c, double t0, const VectorXd& y0,
         g_lo = gs;
         lo_valid = true;
       }
-      if (gs > g_best) {
-        g_best = gs;
-        s_best = s;
-      }
     }
   }
   if (s_hi < 0.0) {
-    // Never clearly apart, yet below the surface at the end: the event is
-    // where the path came closest to leaving, if it did not stay below.
-    if (c.kind == CollisionRecord::Kind::kStop || !(g(1.0) < 0.0) || g_best == -std::numeric_limits<double>::infinity()) {
-      return false;
-    }
-    s_hi = s_best;
-    s_lo = s_best;
-  }
-  if (!lo_valid) {
-    s_lo = s_best <= s_hi ? s_best : 0.0;
-    g_lo = std::max(g(s_lo), 0.0);
+    // Separating at the start but never clear of the tolerance, and below the
+    // surface later: a bounce too low to resolve. It ends in rest at the step
+    // start (planes), or is no event (pairs, stops).
+    if (c.kind != CollisionRecord::Kind::kPlane || !(g(1.0) < 0.0)) return false;
+    c.rest_now = true;
+    s_lo = s_hi = 0.0;
   }
   double s = s_hi;
-  if (s_hi > s_lo && g_hi < 0.0) s = illinois(g, s_lo, std::max(g_lo, 0.0), s_hi, g_hi, 1.0e-15, 0.0);
+  if (s_hi > s_lo && g_hi < 0.0) s = illinois(g, s_lo, std::max(g_lo, 0.0), s_hi, g_hi, 0x1.0p-52 * s_hi, 0.0);
   c.s_lo = s_lo;
   c.s_hi = s_hi;
   c.t_est = t0 + s * h;
@@ -363,6 +355,16 @@ Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, Vecto
   }
   if (best < 0) return Status::ok();
   const Candidate c = candidates_[static_cast<size_t>(best)];
+  if (c.rest_now) {
+    // Too low a bounce to resolve: the particle rests from the step start.
+    t1 = t0;
+    y1 = y0;
+    resting_.push_back({c.i, c.j, true, Vec3::Zero()});
+    maintain(y1);
+    changed = true;
+    record({CollisionRecord::Kind::kPlane, t0, c.i, c.j, 0.0, Vec3::Zero(), true});
+    return Status::ok();
+  }
 
   // Its time on the true trajectory: Illinois from the Hermite estimate, the
   // gap known at the step start (>= 0) and negative at the end (or at s_hi).

@@ -117,6 +117,7 @@ class CollisionEvents {
     double s_lo = 0.0;    ///< bracket of the event on the step, as fractions: gap >= 0 at s_lo ...
     double s_hi = 1.0;    ///< ... and < 0 at s_hi
     bool armed = true;    ///< approaching (or apart) at the step start; false: touching and separating
+    bool rest_now = false;  ///< a bounce below the contact tolerance: rest from the step start
     double t_est = 0.0;   ///< [s] event time on the Hermite path
   };
   void collect_candidates(double t0, const VectorXd& y0, double t1, const VectorXd& y1);

@@ -179,7 +179,8 @@ RunResult Simulator::run(Recorder* recorder) {
   if (events_) {
     probe_->begin(state_.t, state_.y);
     const Status status = events_->start(state_.t, state_.y, *probe_);
-    result.stats.rhs_evaluations += probe_->take_evaluations();
+    pending_evaluations_ = probe_->take_evaluations();
+    result.stats.rhs_evaluations += pending_evaluations_;
     if (!status.is_ok()) {
       fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
       return result;
@@ -253,10 +254,12 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       state_.t = last_step ? t_end : t;
       ++step;
       ++result.stats.accepted_steps;
-      output::SolverRow row{state_.t, h, r.error_norm, 0, r.rhs_evaluations};
+      output::SolverRow row{state_.t, h, r.error_norm, 0, r.rhs_evaluations + pending_evaluations_};
+      pending_evaluations_ = 0;
       if (events_) {
+        const std::int32_t before = row.rhs_evaluations;
         const Status status = resolve_fixed_step(t_prev, state_.t, row);
-        result.stats.rhs_evaluations += row.rhs_evaluations - r.rhs_evaluations;
+        result.stats.rhs_evaluations += row.rhs_evaluations - before;
         if (!status.is_ok()) {
           fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
           return result;
@@ -346,13 +349,15 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
     state_.t = clipped ? limit : t;
     ++step;
     ++result.stats.accepted_steps;
-    output::SolverRow row{state_.t, r.h_taken, r.error_norm, rejected_in_row, evaluations_this_step};
+    output::SolverRow row{state_.t, r.h_taken, r.error_norm, rejected_in_row, evaluations_this_step + pending_evaluations_};
+    pending_evaluations_ = 0;
     bool collided = false;  // the state was changed by collisions: integrator caches are stale
     bool shortened = false; // the step ended early, at an event
     if (events_) {
       const double t_end = state_.t;
+      const std::int32_t before = row.rhs_evaluations;
       const Status status = resolve_collisions(t_prev, t_end - t_prev, dense, collided, row);
-      result.stats.rhs_evaluations += row.rhs_evaluations - evaluations_this_step;
+      result.stats.rhs_evaluations += row.rhs_evaluations - before;
       if (!status.is_ok()) {
         fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
         return result;

@@ -149,6 +149,7 @@ class Simulator {
   std::unique_ptr<CollisionEvents> events_;  ///< null without planes or spheres
   std::unique_ptr<IntegratorProbe> probe_;
   VectorXd y_prev_;  ///< the state at the start of the step (collisions only)
+  std::int32_t pending_evaluations_ = 0;  ///< start-up evaluations, charged to the first solver row
   std::int64_t events_in_a_row_ = 0;  ///< adaptive: consecutive steps ended by an event at their start
   double initial_energy_content_ = 0.0;  ///< KE + sum |U| at t = 0, for the energy watch
   bool watch_energy_ = true;             ///< off when kinematic fixed particles can feed energy
