@@ -17,3 +17,8 @@ else()
   target_compile_definitions(adaptive_bench PRIVATE PHYSIM_BENCH_HAVE_ODEINT=0)
   message(STATUS "adaptive_bench: boost/numeric/odeint.hpp not found; the Odeint comparison is skipped")
 endif()
+
+# Collision pass per step for 10^3 .. 10^5 spheres in a box (tools/bench/run_collisions).
+add_executable(collision_bench collision_bench.cpp)
+target_compile_options(collision_bench PRIVATE ${PHYSIM_CXX_FLAGS})
+target_link_libraries(collision_bench PRIVATE physim_lib)

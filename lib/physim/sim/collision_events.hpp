@@ -103,6 +103,13 @@ class CollisionEvents {
   /// Contacts at state y (touching or penetrating pairs).
   int contact_count(const VectorXd& y);
 
+  /// Detection alone (planes, broad phase, swept spheres, slip reversals) over
+  /// the step (y0 -> y1): the number of candidate events. For benchmarks.
+  std::size_t detect(double t0, const VectorXd& y0, double t1, const VectorXd& y1) {
+    collect_candidates(t0, y0, t1, y1);
+    return candidates_.size();
+  }
+
   const std::vector<collision::RestingContact>& resting() const { return resting_; }
   /// Every event is appended to `log` (may be null).
   void set_log(std::vector<CollisionRecord>* log) { log_ = log; }
