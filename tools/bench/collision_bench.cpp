@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
 
       // Detection alone: one pass over planes, the grid and the swept tests.
       start = Clock::now();
-      candidates += events.detect(t, y0, t + h, y1);
+      candidates += events.detect(y0, y1);
       detect.push_back(std::chrono::duration<double>(Clock::now() - start).count());
 
       // The collision pass: resolve, re-step to the end, until no event is left

@@ -157,9 +157,7 @@ Status CollisionEvents::start(double t, VectorXd& y, StepProbe& probe) {
   return Status::ok();
 }
 
-void CollisionEvents::collect_candidates(double t0, const VectorXd& y0, double t1, const VectorXd& y1) {
-  (void)t0;
-  (void)t1;
+void CollisionEvents::collect_candidates(const VectorXd& y0, const VectorXd& y1) {
   candidates_.clear();
   const ConstParticleView p0(model_.layout, y0), p1(model_.layout, y1);
   const ParticleSet& ps = model_.particles;
@@ -343,7 +341,7 @@ Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, Vecto
                                 StepProbe& probe, bool& changed, ContactTotals& totals) {
   changed = false;
   if (settings_.response == ContactResponse::kPenalty) return Status::ok();
-  collect_candidates(t0, y0, t1, y1);
+  collect_candidates(y0, y1);
   if (candidates_.empty()) return Status::ok();
   if (settings_.overshoot == Overshoot::kProject) return resolve_project(t1, y1, h, probe, changed, totals);
 

@@ -105,8 +105,8 @@ class CollisionEvents {
 
   /// Detection alone (planes, broad phase, swept spheres, slip reversals) over
   /// the step (y0 -> y1): the number of candidate events. For benchmarks.
-  std::size_t detect(double t0, const VectorXd& y0, double t1, const VectorXd& y1) {
-    collect_candidates(t0, y0, t1, y1);
+  std::size_t detect(const VectorXd& y0, const VectorXd& y1) {
+    collect_candidates(y0, y1);
     return candidates_.size();
   }
 
@@ -127,7 +127,7 @@ class CollisionEvents {
     bool rest_now = false;  ///< a bounce below the contact tolerance: rest from the step start
     double t_est = 0.0;   ///< [s] event time on the Hermite path
   };
-  void collect_candidates(double t0, const VectorXd& y0, double t1, const VectorXd& y1);
+  void collect_candidates(const VectorXd& y0, const VectorXd& y1);
   /// Root of the candidate's gap on the cubic Hermite path of the positions
   /// (x0, v0, x1, v1): the event time estimate; false when the event is not on it.
   bool estimate_time(Candidate& c, double t0, const VectorXd& y0, double t1, const VectorXd& y1) const;

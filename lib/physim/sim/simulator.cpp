@@ -356,7 +356,7 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
     if (events_) {
       const double t_end = state_.t;
       const std::int32_t before = row.rhs_evaluations;
-      const Status status = resolve_collisions(t_prev, t_end - t_prev, dense, collided, row);
+      const Status status = resolve_collisions(t_prev, t_end - t_prev, collided, row);
       result.stats.rhs_evaluations += row.rhs_evaluations - before;
       if (!status.is_ok()) {
         fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
@@ -405,9 +405,7 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
   return result;
 }
 
-Status Simulator::resolve_collisions(double t_prev, double h, bool use_dense, bool& changed,
-                                     output::SolverRow& row) {
-  (void)use_dense;  // the probe knows whether to interpolate or re-step
+Status Simulator::resolve_collisions(double t_prev, double h, bool& changed, output::SolverRow& row) {
   probe_->begin(t_prev, y_prev_);
   double t1 = state_.t;
   ContactTotals totals;

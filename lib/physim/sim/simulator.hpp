@@ -133,7 +133,7 @@ class Simulator {
   /// Collision events of the step just taken from (t_prev, y_prev_) to
   /// state_: may end it early (backtrack) or fix it (project). `changed`: the
   /// state is no longer the integrator's result.
-  Status resolve_collisions(double t_prev, double h, bool use_dense, bool& changed, output::SolverRow& row);
+  Status resolve_collisions(double t_prev, double h, bool& changed, output::SolverRow& row);
   /// Fixed steps: resolves every event of the step (t_prev, y_prev_) -> t_end
   /// and re-steps from each event to t_end.
   Status resolve_fixed_step(double t_prev, double t_end, output::SolverRow& row);
