@@ -65,3 +65,15 @@ def test_gas_box_keeps_every_sphere_inside_and_its_energy(tmp_path):
 def test_overshoot_and_response_can_be_overridden(tmp_path):
     for setting in ["collisions.overshoot=project", "collisions.response=penalty"]:
         run(SRC / "scenes/bouncing_ball.yaml", tmp_path, "--set", setting)
+
+
+def test_collision_runs_are_byte_identical(tmp_path):
+    for name in ["bouncing_ball", "newtons_cradle"]:
+        outputs = []
+        for k in range(2):
+            out = tmp_path / f"{name}{k}.h5"
+            proc = subprocess.run([BIN, "run", str(SRC / "scenes" / f"{name}.yaml"), "-o", str(out), "--quiet"],
+                                  capture_output=True, text=True, timeout=300)
+            assert proc.returncode == 0, proc.stderr
+            outputs.append(out.read_bytes())
+        assert outputs[0] == outputs[1], name
