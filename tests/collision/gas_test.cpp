@@ -19,7 +19,8 @@ constexpr double kRadius = 0.01;
 
 /// 10 x 10 x 10 spheres on a 0.1 m lattice in the unit box, velocities uniform
 /// in [-3, 3]^3 m/s from a fixed 64-bit LCG.
-std::string gas_scene(const std::string& solver, double duration, int per_side = 10) {
+std::string gas_scene(const std::string& solver, double duration, int per_side = 10,
+                      const std::string& overshoot = "backtrack") {
   std::uint64_t state = 12345;
   auto uniform = [&state] {
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -41,7 +42,7 @@ std::string gas_scene(const std::string& solver, double duration, int per_side =
       }
     }
   }
-  yaml += "planes:\n"
+  yaml += "collisions: {overshoot: " + overshoot + "}\nplanes:\n"
           "  - {point: [0, 0, 0], normal: [1, 0, 0]}\n  - {point: [1, 0, 0], normal: [-1, 0, 0]}\n"
           "  - {point: [0, 0, 0], normal: [0, 1, 0]}\n  - {point: [0, 1, 0], normal: [0, -1, 0]}\n"
           "  - {point: [0, 0, 0], normal: [0, 0, 1]}\n  - {point: [0, 0, 1], normal: [0, 0, -1]}\n";
@@ -95,6 +96,14 @@ TEST_CASE("gas of 1000 elastic spheres in a box, fixed steps: conservation and c
 TEST_CASE("gas in a box, adaptive dopri5 with dense output: conservation and containment", "[collision]") {
   const test::CollisionRun run = test::run_yaml(gas_scene("{integrator: dopri5}", 0.5, 6));
   check_gas(run, 500);
+}
+
+TEST_CASE("gas in a box, project: conservation and containment", "[collision]") {
+  // project moves penetrating spheres back (walls, pairs apart along the centre
+  // line, then walls again): positions change, velocities only by elastic
+  // impulses, so energy is kept as tightly and nobody is outside at any sample.
+  const test::CollisionRun run = test::run_yaml(gas_scene("{integrator: rk4, dt: 1.0e-2}", 0.4, 10, "project"));
+  check_gas(run, 2000);
 }
 
 TEST_CASE("collision runs are deterministic", "[collision]") {

@@ -173,7 +173,10 @@ void CollisionEvents::collect_candidates(const VectorXd& y0, const VectorXd& y1)
       const double g1 = plane_gap(plane, x1, r);
       if (!(g1 < 0.0)) continue;
       const double g0 = plane_gap(plane, x0, r);
-      if (g0 < -contact_slop(x0.norm(), r) || !(plane.normal.dot(x1 - x0) < 0.0)) continue;
+      // A particle behind an infinite plane is always wrong: project puts it back
+      // wherever it came from; otherwise it must have crossed from the front.
+      const bool behind_ok = settings_.overshoot == Overshoot::kProject && !plane.finite;
+      if ((!behind_ok && g0 < -contact_slop(x0.norm(), r)) || !(plane.normal.dot(x1 - x0) < 0.0)) continue;
       if (is_resting(static_cast<int>(i), static_cast<int>(k))) continue;
       Candidate c;
       c.kind = CollisionRecord::Kind::kPlane;
@@ -453,6 +456,19 @@ Status CollisionEvents::resolve_project(double t1, VectorXd& y1, double h, StepP
         stops_.push_back(c.j);
         changed = true;
         break;
+    }
+  }
+  // Pairs pushed apart may have been pushed into an infinite plane: back out.
+  if (settings_.spheres) {
+    for (Index i = 0; i < model_.particle_count(); ++i) {
+      const auto si = static_cast<size_t>(i);
+      if (ps.inv_mass[si] == 0.0) continue;
+      for (const Plane& plane : model_.planes) {
+        const double gap = plane_gap(plane, p.x.col(i), ps.radius[si]);
+        if (plane.finite || !(gap < 0.0)) continue;
+        p.x.col(i) -= gap * plane.normal;
+        changed = true;
+      }
     }
   }
   return apply_impulses(t1, y1, h, probe, totals);
