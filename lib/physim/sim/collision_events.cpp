@@ -387,7 +387,7 @@ Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, Vecto
   if (!status.is_ok()) return status;
   if (std::abs(g_star) > g_tol && c.s_hi > c.s_lo) {
     double a = t0 + c.s_lo * (t1 - t0);
-    double ga = c.s_lo == 0.0 ? c.g0 : g_true(a);
+    double ga = c.s_lo == 0.0 ? std::max(c.g0, 0.0) : g_true(a);
     double b = t0 + c.s_hi * (t1 - t0);
     double gb = c.s_hi == 1.0 ? gap_of(c, y1) : g_true(b);
     if (g_star >= 0.0 && t_star > a) {
