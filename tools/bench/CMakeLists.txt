@@ -33,3 +33,8 @@ target_link_libraries(render_bench PRIVATE physim_lib)
 add_executable(cloth_bench cloth_bench.cpp)
 target_compile_options(cloth_bench PRIVATE ${PHYSIM_CXX_FLAGS})
 target_link_libraries(cloth_bench PRIVATE physim_lib)
+
+# Collision pass per step for 10^3 .. 10^5 spheres in a box (tools/bench/run_collisions).
+add_executable(collision_bench collision_bench.cpp)
+target_compile_options(collision_bench PRIVATE ${PHYSIM_CXX_FLAGS})
+target_link_libraries(collision_bench PRIVATE physim_lib)

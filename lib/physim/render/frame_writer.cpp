@@ -67,8 +67,18 @@ SceneGeometry scene_geometry(const Model& model) {
     if (on_mesh[static_cast<std::size_t>(a)] && on_mesh[static_cast<std::size_t>(b)]) continue;
     geometry.springs.push_back({a, b});
   }
-  // TODO(#4): one RenderPlane per Model plane (point, unit normal; finite ones
-  // with their in-plane axes and half sizes) once the Model has planes.
+  // Collision planes, as the collision pass sees them (axis_u x axis_v = normal).
+  for (const Plane& plane : model.planes) {
+    RenderPlane shape;
+    shape.point = plane.point;
+    shape.normal = plane.normal;
+    shape.finite = plane.finite;
+    shape.axis_u = plane.axis_u;
+    shape.axis_v = plane.axis_v;
+    shape.half_u = plane.half_u;
+    shape.half_v = plane.half_v;
+    geometry.planes.push_back(shape);
+  }
   return geometry;
 }
 

@@ -24,8 +24,7 @@ struct SceneGeometry {
   std::vector<RenderPlane> planes;
 };
 
-/// The geometry of a Model: radii, springs and cloth triangles (planes join
-/// when the Model has them, issue #4).
+/// The geometry of a Model: radii, springs, cloth triangles and collision planes.
 SceneGeometry scene_geometry(const Model& model);
 
 /// `output.frames` resolved.

@@ -41,6 +41,8 @@ extern const KeyTable kFramesKeys;
 extern const KeyTable kCameraKeys;
 extern const KeyTable kParticleKeys;
 extern const KeyTable kSpringKeys;
+extern const KeyTable kPlaneKeys;
+extern const KeyTable kCollisionsKeys;
 extern const KeyTable kGravitationKeys;
 extern const KeyTable kCoulombKeys;
 // Generators (generator_keys.cpp).
