@@ -234,6 +234,7 @@ void GeneratorReader::append(Generated& generated, const YAML::Mark& name_mark, 
     }
   }
   for (ParticleDesc& p : generated.particles) desc_.particles.push_back(std::move(p));
+  origins_.insert(origins_.end(), generated.particles.size(), Origin{name_mark, name_path});
   springs_.insert(springs_.end(), generated.springs.begin(), generated.springs.end());
   desc_.triangles.insert(desc_.triangles.end(), generated.triangles.begin(), generated.triangles.end());
 }

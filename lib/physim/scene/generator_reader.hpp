@@ -23,6 +23,13 @@ class GeneratorReader {
 
   /// The generated springs, for the caller to append after the scene's own.
   const std::vector<SpringDesc>& springs() const { return springs_; }
+  /// Where each generated particle comes from, in generation order: the
+  /// generator's `name` key, for messages about a generated particle.
+  struct Origin {
+    YAML::Mark mark;
+    std::string path;
+  };
+  const std::vector<Origin>& origins() const { return origins_; }
 
   /// True when `particle` would have been made by a generator that had errors
   /// ("NAME[..." of a failed generator): references to it are not reported again.
@@ -39,6 +46,7 @@ class GeneratorReader {
   SceneDesc& desc_;
   std::map<std::string, std::size_t>& index_of_name_;
   std::size_t explicit_particles_;
+  std::vector<Origin> origins_;
   std::vector<SpringDesc> springs_;
   std::vector<std::string> failed_;  ///< names of generators that had errors
 };

@@ -85,7 +85,7 @@ constexpr KeySpec kCircleSpecs[] = {
     {"radius", KeyShape::kValue, nullptr, true, true, "the radius of the wire [m], > 0",
      "radius: 1.0"},
 };
-constexpr KeySpec kPlaneSpecs[] = {
+constexpr KeySpec kPlaneConstraintSpecs[] = {
     kConstraintTypeSpec,
     kConstrainedParticleSpec,
     {"point", KeyShape::kValue, nullptr, true, true, "a point of the plane [m], 3 numbers",
@@ -101,7 +101,7 @@ constexpr KeySpec optional(KeySpec spec) {
 constexpr KeySpec kConstraintSpecs[] = {
     kConstraintTypeSpec,       kDistanceSpecs[2],          kDistanceSpecs[1],
     kPinPointSpec,             kDistanceSpecs[4],          optional(kCircleSpecs[2]),
-    optional(kCircleSpecs[3]), optional(kCircleSpecs[4]),  optional(kPlaneSpecs[3]),
+    optional(kCircleSpecs[3]), optional(kCircleSpecs[4]),  optional(kPlaneConstraintSpecs[3]),
 };
 
 constexpr KeySpec kOutputSpecs[] = {
@@ -252,7 +252,7 @@ const KeyTable kFeedbackKeys{"in solver.constraint_feedback", kFeedbackSpecs};
 const KeyTable kPinKeys{"in a pin constraint", kPinSpecs};
 const KeyTable kDistanceKeys{"in a distance constraint", kDistanceSpecs};
 const KeyTable kCircleKeys{"in a circle constraint", kCircleSpecs};
-const KeyTable kPlaneKeys{"in a plane constraint", kPlaneSpecs};
+const KeyTable kPlaneConstraintKeys{"in a plane constraint", kPlaneConstraintSpecs};
 const KeyTable kConstraintKeys{"in a constraint", kConstraintSpecs};
 
 namespace {
@@ -318,7 +318,7 @@ const KeyTable& constraint_keys(std::string_view type) {
   if (type == "pin") return kPinKeys;
   if (type == "distance") return kDistanceKeys;
   if (type == "circle") return kCircleKeys;
-  if (type == "plane") return kPlaneKeys;
+  if (type == "plane") return kPlaneConstraintKeys;
   return kConstraintKeys;
 }
 

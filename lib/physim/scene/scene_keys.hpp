@@ -58,7 +58,7 @@ extern const KeyTable kFeedbackKeys;
 extern const KeyTable kPinKeys;
 extern const KeyTable kDistanceKeys;
 extern const KeyTable kCircleKeys;
-extern const KeyTable kPlaneKeys;
+extern const KeyTable kPlaneConstraintKeys;
 /// Every key any constraint type accepts: used when the type is unknown.
 extern const KeyTable kConstraintKeys;
 

@@ -39,7 +39,8 @@ constexpr std::array<std::string_view, 0> kPlannedIntegrators{};
 /// What the validator learnt about one particle, for springs and name checks.
 struct ParticleInfo {
   bool position_ok = false;  ///< `position` present and valid
-  YAML::Mark mark;           ///< where the particle's mapping starts
+  YAML::Mark mark;           ///< where the particle's mapping starts (a generator's name)
+  std::string path;          ///< "particles[i]", or the generator's "cloth[k].name"
   bool restitution_given = false;
   bool friction_given = false;
 };
@@ -101,7 +102,9 @@ void SceneValidator::validate(const YAML::Node& root) {
   GeneratorReader generators(sink_, desc_, index_of_name_);
   generators.read(top);
   generators_ = &generators;
-  info_.resize(desc_.particles.size(), ParticleInfo{true});
+  for (const GeneratorReader::Origin& origin : generators.origins()) {
+    info_.push_back(ParticleInfo{true, origin.mark, origin.path});
+  }
   if (const Field* f = top.find("springs")) read_springs(*f, top.path_of("springs"));
   desc_.springs.insert(desc_.springs.end(), generators.springs().begin(), generators.springs().end());
   generators_ = nullptr;
@@ -250,7 +253,7 @@ void SceneValidator::check_collision_scene(const MapReader& top) {
                                                   plane.size_v, plane.axis);
         if (centre < 0.0 || !collision::within_extent(shape, p.position)) continue;
       }
-      sink_.error(info_[i].mark, indexed("particles", i),
+      sink_.error(info_[i].mark, info_[i].path,
                   "particle '" + p.name + "' starts inside planes[" + std::to_string(k) + "] (gap " +
                       format_number(gap) + " m)",
                   "move it to the free side of the plane (n.(x - point) >= radius), or flip the normal");
@@ -274,7 +277,7 @@ void SceneValidator::check_collision_scene(const MapReader& top) {
       if (!(gap < -collision::contact_slop(a.position.norm(), rs))) continue;
       const std::size_t later = std::max(spheres[m], spheres[q]);
       const std::size_t earlier = std::min(spheres[m], spheres[q]);
-      sink_.error(info_[later].mark, indexed("particles", later),
+      sink_.error(info_[later].mark, info_[later].path,
                   "particle '" + desc_.particles[later].name + "' starts overlapping particle '" +
                       desc_.particles[earlier].name + "' by " + format_number(-gap) + " m",
                   "spheres must start apart or just touching: move one, or reduce a radius");
@@ -417,6 +420,7 @@ void SceneValidator::read_particles(const Field& field, const std::string& path)
     ParticleDesc p;
     p.name = std::string("p") + std::to_string(i);
     ParticleInfo info;
+    info.path = item_path;
 
     if (!item.IsMap()) {
       sink_.error(item.Mark(), item_path, "expected a particle mapping, got " + describe(item),
