@@ -15,6 +15,8 @@ StepResult PositionBasedIntegrator::step(const OdeSystem& system, double& t, dou
   const Index n = system.position_size;
   if (dydt_.size() != y.size()) dydt_.resize(y.size());
   if (x_start_.size() != n) x_start_.resize(n);
+  const bool velocity_pass = projector_ != nullptr && projector_->has_velocity_pass();
+  if (velocity_pass && v_start_.size() != n) v_start_.resize(n);
   const bool kinematic_known = system.inverse_mass.size() == n;
 
   // CAUTION: a derivative failure after the first substep leaves y part-way
@@ -29,6 +31,7 @@ StepResult PositionBasedIntegrator::step(const OdeSystem& system, double& t, dou
       result.accepted = false;
       return result;
     }
+    if (velocity_pass) v_start_ = y.tail(n);
     y.tail(n) += hs * dydt_.tail(n);
     if (projector_ == nullptr) {
       y.head(n) += hs * y.tail(n);
@@ -42,6 +45,7 @@ StepResult PositionBasedIntegrator::step(const OdeSystem& system, double& t, dou
         if (kinematic_known && system.inverse_mass[c] == 0.0) continue;
         y[n + c] = (y[c] - x_start_[c]) * inv_hs;
       }
+      if (velocity_pass) projector_->correct_velocities(v_start_.data(), y.data());
     }
     time = s + 1 == substeps_ ? t + h : time + hs;
   }

@@ -10,6 +10,8 @@
 ///   2. projects p onto the constraints (PositionProjector, implemented in pbd/)
 ///   3. updates:    v <- (p - x) / h_s,  x <- p   (coordinates with inverse mass
 ///                  0 keep their velocity: they move kinematically)
+///   4. corrects velocities when the projector has a velocity pass (contact
+///      restitution, pbd/contact_projector.hpp)
 ///
 /// This is not a first-order ODE method: the constraints act only through the
 /// projection, which the Simulator binds (set_projector). Without a projector
@@ -29,6 +31,11 @@ class PositionProjector {
   /// `x_start`: positions at the start of the substep, `p`: predicted positions
   /// (both 3 N, particle-major), projected in place; h [s] is the substep.
   virtual void project(double h, const double* x_start, double* p) = 0;
+  /// Whether correct_velocities() has anything to do (contacts with restitution).
+  virtual bool has_velocity_pass() const { return false; }
+  /// After the velocity update of a substep: `v_start` the velocities at the
+  /// substep's start (before the kick), `y` = [x; v] the updated state (3 N + 3 N).
+  virtual void correct_velocities(const double* /*v_start*/, double* /*y*/) {}
 };
 
 class PositionBasedIntegrator final : public Integrator {
@@ -52,6 +59,7 @@ class PositionBasedIntegrator final : public Integrator {
   PositionProjector* projector_ = nullptr;
   VectorXd dydt_;     ///< derivative buffer, sized once
   VectorXd x_start_;  ///< positions at the start of the substep
+  VectorXd v_start_;  ///< velocities at the start of the substep (for the projector's velocity pass)
 };
 
 }  // namespace physim::integrators

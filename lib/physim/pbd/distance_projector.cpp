@@ -11,7 +11,8 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
       iterations_(iterations),
       pool_(pool),
       parallel_minimum_(parallel_minimum),
-      inv_mass_(model.particles.inv_mass) {
+      inv_mass_(model.particles.inv_mass),
+      contacts_(model, pool, parallel_minimum) {
   // Constraints: the springs with stiffness > 0, in spring order, then coloured.
   std::vector<int> spring_of, a, b;
   for (Index k = 0; k < model.springs.size(); ++k) {
@@ -89,7 +90,9 @@ void DistanceProjector::sweep(int begin, int end, const double* x_start, double*
 
 void DistanceProjector::project(double h, const double* x_start, double* p) {
   const std::size_t count = a_.size();
-  if (count == 0) return;
+  const bool contacts = contacts_.active();
+  if (count == 0 && !contacts) return;
+  if (contacts) contacts_.begin_substep(h, x_start, p);
 
   // Per-substep constants, recomputed only when the substep changes.
   if (h != cached_h_) {
@@ -130,6 +133,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
         job.self->sweep(lo, hi, job.x_start, job.p);
       });
     }
+    if (contacts) contacts_.project(x_start, p);
   }
 }
 

@@ -27,15 +27,15 @@
 /// Springs with stiffness 0 are not constraints here (their dampers are dropped).
 /// Particles with inverse mass 0 (fixed, pinned) are not moved.
 ///
-/// TODO(#4): planes and particle spheres as inequality constraints
-/// C = n.(p - q) - radius >= 0 (projected only when violated, lambda >= 0) go into
-/// project() after the distance sweep of each iteration, once Model has planes.
+/// Contacts (planes, particle spheres: pbd/contact_projector.hpp) are projected
+/// after the distance sweep of every iteration, so each iteration ends on them.
 #include <vector>
 
 #include "physim/core/thread_pool.hpp"
 #include "physim/integrators/position_based_integrator.hpp"
 #include "physim/model/model.hpp"
 #include "physim/pbd/constraint_colouring.hpp"
+#include "physim/pbd/contact_projector.hpp"
 
 namespace physim::pbd {
 
@@ -54,6 +54,9 @@ class DistanceProjector final : public integrators::PositionProjector {
                     int parallel_minimum = kDefaultParallelMinimum);
 
   void project(double h, const double* x_start, double* p) override;
+  bool has_velocity_pass() const override { return contacts_.active(); }
+  void correct_velocities(const double* v_start, double* y) override { contacts_.correct_velocities(v_start, y); }
+  const ContactProjector& contacts() const { return contacts_; }
 
   int constraint_count() const { return static_cast<int>(a_.size()); }
   int colour_count() const { return colouring_offsets_.empty() ? 0 : static_cast<int>(colouring_offsets_.size()) - 1; }
@@ -77,6 +80,7 @@ class DistanceProjector final : public integrators::PositionProjector {
   std::vector<double> gamma_;        ///< alpha beta / h
   std::vector<double> inv_denominator_;  ///< 1 / ((1 + gamma)(w_a + w_b) + alpha~); 0 when both ends are fixed
   double cached_h_ = 0.0;
+  ContactProjector contacts_;
 };
 
 }  // namespace physim::pbd

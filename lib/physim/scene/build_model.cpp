@@ -100,7 +100,11 @@ Model build_model(const SceneDesc& scene) {
   }
   const auto spheres = std::count_if(scene.particles.begin(), scene.particles.end(),
                                      [](const ParticleDesc& p) { return p.radius > 0.0; });
-  if (!model.planes.empty() || spheres >= 2) {
+  // Position-based steps also project radius-0 points against a single sphere
+  // (cloth over a ball: pbd/contact_projector), which the event pass does not model.
+  const bool position_based = scene.solver.integrator == "pbd" || scene.solver.integrator == "xpbd";
+  const bool point_on_sphere = position_based && spheres >= 1 && scene.particles.size() >= 2;
+  if (!model.planes.empty() || spheres >= 2 || point_on_sphere) {
     const CollisionsDesc& c = scene.collisions;
     CollisionModel& collisions = model.collisions.emplace();
     collisions.overshoot = c.project ? Overshoot::kProject : Overshoot::kBacktrack;

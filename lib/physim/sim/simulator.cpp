@@ -100,7 +100,9 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
     return dynamics::eval_derivative(model_, t, y, dydt, workspace_);
   };
   // Collisions: contact forces join f(t, y); events are resolved between steps.
-  if (model.collisions) {
+  // Position-based methods project their contacts instead (pbd/contact_projector).
+  const integrators::IntegratorInfo* info = integrators::find_integrator(settings.integrator);
+  if (model.collisions && !(info != nullptr && info->position_based)) {
     events_ = std::make_unique<CollisionEvents>(model);
     const bool adaptive = settings.control != StepControl::kFixed;
     probe_ = std::make_unique<IntegratorProbe>(*integrator_, system_, adaptive && integrator_->has_dense_output(),
@@ -119,7 +121,6 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   system_.inverse_mass = dynamics::coordinate_inverse_mass(model);
 
   // Position-based methods: springs become constraints, the rest drives the prediction.
-  const integrators::IntegratorInfo* info = integrators::find_integrator(settings.integrator);
   if (info != nullptr && info->position_based) {
     position_based_ = std::make_unique<pbd::PositionBasedSystem>(
         model, settings.integrator == "xpbd" ? pbd::Method::kXpbd : pbd::Method::kPbd, settings.iterations,
@@ -145,6 +146,8 @@ bool Simulator::record_sample(Recorder* recorder, std::int64_t step, double t, c
     observables.total_energy += contact_energy;
     content += contact_energy;
     observables.contact_count = events_->contact_count(y);
+  } else if (position_based_ && model_.collisions) {
+    observables.contact_count = position_based_->projector().contacts().contact_count(y.data());
   }
   if (result.samples == 0) {
     result.initial_energy = observables.total_energy;
