@@ -60,24 +60,37 @@ def test_position_based_runs_are_byte_identical_for_any_thread_count(physim_bin,
         assert one.read_bytes() == two.read_bytes()
 
 
-def test_jelly_cube_centre_of_mass_falls_exactly_as_the_discrete_free_fall(physim_bin, source_dir, tmp_path):
-    # Projections move equal masses by equal and opposite amounts, so the centre
-    # of mass sees only gravity: after n substeps of h (symplectic Euler from rest)
-    # z = z0 - g h^2 n (n + 1) / 2. Rounding over ~1000 substeps of 216 particles
-    # stays near 1e-11 m; 1e-9 m leaves a margin and still fails on any
-    # momentum the projection creates (a one-sided correction moves it by mm).
+def test_jelly_cube_falls_exactly_as_the_discrete_free_fall_then_lands_on_the_floor(physim_bin, source_dir, tmp_path):
+    # Projections move equal masses by equal and opposite amounts, so until the
+    # cube touches the floor its centre of mass sees only gravity: after n
+    # substeps of h (symplectic Euler from rest) z = z0 - g h^2 n (n + 1) / 2.
+    # Rounding over ~1000 substeps of 216 particles stays near 1e-11 m; 1e-9 m
+    # leaves a margin and still fails on any momentum the projection creates (a
+    # one-sided correction moves it by mm).
     out = run(physim_bin, source_dir / "scenes" / "jelly_cube.yaml", tmp_path / "jelly.h5")
     with h5py.File(out) as f:
         x = f["particles/points/position/value"][:]
         t = f["particles/points/position/time"][:]
         h = float(f["parameters"].attrs["dt"]) / 2  # 2 substeps
+        contacts = f["observables/contact_count/value"][:]
         assert len(f["connectivity/springs"]) > 0 and "triangles" not in f["connectivity"]
     n = np.round(t / h)
     z0 = x[0, :, 2].mean()
-    np.testing.assert_allclose(x[:, :, 2].mean(axis=1), z0 - 9.81 * h * h * n * (n + 1) / 2, rtol=0, atol=1e-9)
+    airborne = contacts == 0
+    airborne[np.argmin(airborne):] = False  # only up to the first contact
+    assert airborne.sum() > 20  # free fall until about 0.5 s, sampled at 60 Hz
+    com = x[:, :, 2].mean(axis=1)
+    np.testing.assert_allclose(com[airborne], (z0 - 9.81 * h * h * n * (n + 1) / 2)[airborne], rtol=0, atol=1e-9)
     # The cube is not a point: it keeps its size (within 5%) while falling.
-    extent = x[-1, :, 2].max() - x[-1, :, 2].min()
+    last = np.flatnonzero(airborne)[-1]
+    extent = x[last, :, 2].max() - x[last, :, 2].min()
     assert abs(extent - 0.4) < 0.02
+    # Then the floor (a contact constraint of the projection): no particle below
+    # it in any sample (round-off only: the projection ends on the contacts),
+    # a bounce (the centre of mass rises again) and the cube on the floor at the end.
+    assert x[:, :, 2].min() >= -1e-12
+    assert np.diff(com[last:]).max() > 0
+    assert contacts[-1] >= 30 and x[-1, :, 2].min() < 1e-6
 
 
 def test_the_parallel_passes_give_the_same_file_on_1_and_2_threads(physim_bin, source_dir, tmp_path):

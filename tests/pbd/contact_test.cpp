@@ -301,3 +301,33 @@ TEST_CASE("xpbd: contacts give the same bits on 1 and 2 threads", "[pbd]") {
 }
 
 }  // namespace physim
+
+namespace physim {
+
+TEST_CASE("xpbd: two spheres collide head-on: momentum kept, e sets the rebound", "[pbd]") {
+  // Masses 1 and 3 kg at 1 and -1 m/s, radii 0.1 m, restitution e = 0.5, no
+  // gravity. The projection separates them mass-weighted (no momentum change)
+  // and the velocity pass sets the relative normal speed to -e times the
+  // approach before the contact substep, 2 m/s, split by inverse mass: the 1D
+  // impulse law v_a' = v_cm - e u m_b/(m_a + m_b), v_b' = v_cm + e u m_a/(m_a + m_b),
+  // exactly, since nothing changes the approach speed before the contact.
+  // Round-off only: 1e-12 m/s.
+  const std::string yaml = R"(duration: 1.0
+solver: {integrator: xpbd, dt: 1.0e-3}
+collisions: {restitution: 0.5}
+particles:
+  - {name: a, position: [-0.5, 0, 0], velocity: [1, 0, 0], radius: 0.1, mass: 1}
+  - {name: b, position: [0.5, 0, 0], velocity: [-1, 0, 0], radius: 0.1, mass: 3}
+)";
+  const Run run = run_scene(yaml, nullptr, 1, 4);
+  REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+  const ConstParticleView p(run.model.layout, run.final_state.y);
+  const double ma = 1.0, mb = 3.0, u = 2.0, e = 0.5;
+  const double v_cm = (ma * 1.0 + mb * -1.0) / (ma + mb);  // -0.5 m/s
+  CHECK(p.v(0, 0) == Approx(v_cm - e * u * mb / (ma + mb)).margin(1e-12));  // -1.25
+  CHECK(p.v(0, 1) == Approx(v_cm + e * u * ma / (ma + mb)).margin(1e-12));  // -0.25
+  CHECK(std::abs(ma * p.v(0, 0) + mb * p.v(0, 1) - (ma - mb)) < 1e-12);
+  CHECK(p.x(0, 1) - p.x(0, 0) >= 0.2 - kRoundOff);  // apart
+}
+
+}  // namespace physim

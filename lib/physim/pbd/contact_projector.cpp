@@ -39,14 +39,15 @@ ContactProjector::ContactProjector(const Model& model, ThreadPool* pool, int par
   restitution_ = c.restitution;
   friction_ = c.friction;
 
-  // Sphere pairs: every particle that can meet a sphere goes into the grid
-  // (radius-0 points too: cloth over a ball), except when no particle has a radius.
-  const bool any_radius = std::any_of(radius_.begin(), radius_.end(), [](double r) { return r > 0.0; });
-  pairs_enabled_ = any_radius && n_ >= 2;
+  // Sphere pairs: particles with a radius go into the grid; radius-0 points
+  // (cloth over a ball) are tested against each sphere's box directly, since
+  // two points never collide and a grid would test every point pair sharing
+  // the (sphere-sized) cells.
+  for (int i = 0; i < n_; ++i) (radius_[static_cast<std::size_t>(i)] > 0.0 ? collidable_ : points_).push_back(i);
+  pairs_enabled_ = !collidable_.empty() && n_ >= 2;
   if (pairs_enabled_) {
-    for (int i = 0; i < n_; ++i) collidable_.push_back(i);
-    lo_.resize(3, static_cast<Index>(collidable_.size()));
-    hi_.resize(3, static_cast<Index>(collidable_.size()));
+    lo_.resize(3, static_cast<Index>(n_));
+    hi_.resize(3, static_cast<Index>(n_));
   }
   plane_hit_.assign(static_cast<std::size_t>(n_) * planes_.size(), 0);
   plane_front_.assign(static_cast<std::size_t>(n_) * planes_.size(), 1);
@@ -72,22 +73,42 @@ void ContactProjector::begin_substep(double h, const double* x_start, const doub
   // the order of the predicted ones) rarely carry a pair into reach unseen; a
   // pair missed that way is caught at the next substep.
   double margin = 0.0;
-  for (const int i : collidable_) margin = std::max(margin, (load(p, i) - load(x_start, i)).lpNorm<Eigen::Infinity>());
-  for (std::size_t b = 0; b < collidable_.size(); ++b) {
-    const int i = collidable_[b];
+  for (int i = 0; i < n_; ++i) margin = std::max(margin, (load(p, i) - load(x_start, i)).lpNorm<Eigen::Infinity>());
+  for (int i = 0; i < n_; ++i) {
     const Vec3 xi = load(x_start, i), pi = load(p, i);
     const double grow = radius_[static_cast<std::size_t>(i)] + margin;
-    lo_.col(static_cast<Index>(b)) = xi.cwiseMin(pi).array() - grow;
-    hi_.col(static_cast<Index>(b)) = xi.cwiseMax(pi).array() + grow;
+    lo_.col(i) = xi.cwiseMin(pi).array() - grow;
+    hi_.col(i) = xi.cwiseMax(pi).array() + grow;
   }
-  broad_phase_.find_pairs(lo_, hi_, candidates_);
-  // Keep the pairs that can touch and move: at least one radius, at least one free particle.
+  // Sphere-sphere pairs from the grid over the spheres' boxes (in its order),
+  // then point-sphere pairs by point, then sphere.
+  const auto spheres = static_cast<Index>(collidable_.size());
+  sphere_lo_.resize(3, spheres);
+  sphere_hi_.resize(3, spheres);
+  for (Index b = 0; b < spheres; ++b) {
+    sphere_lo_.col(b) = lo_.col(collidable_[static_cast<std::size_t>(b)]);
+    sphere_hi_.col(b) = hi_.col(collidable_[static_cast<std::size_t>(b)]);
+  }
+  broad_phase_.find_pairs(sphere_lo_, sphere_hi_, candidates_);
+  for (auto& [a, b] : candidates_) {
+    a = collidable_[static_cast<std::size_t>(a)];
+    b = collidable_[static_cast<std::size_t>(b)];
+    if (a > b) std::swap(a, b);
+  }
+  for (const int i : points_) {
+    for (const int j : collidable_) {
+      const bool overlap = (lo_.col(i).array() <= hi_.col(j).array()).all() &&
+                           (lo_.col(j).array() <= hi_.col(i).array()).all();
+      if (overlap) candidates_.emplace_back(std::min(i, j), std::max(i, j));
+    }
+  }
+  // Keep the pairs that can move: at least one free particle.
   std::size_t kept = 0;
-  for (const auto& [bi, bj] : candidates_) {
-    const int a = collidable_[static_cast<std::size_t>(bi)], b = collidable_[static_cast<std::size_t>(bj)];
-    const auto sa = static_cast<std::size_t>(a), sb = static_cast<std::size_t>(b);
-    if (!(radius_[sa] + radius_[sb] > 0.0) || inv_mass_[sa] + inv_mass_[sb] == 0.0) continue;
-    candidates_[kept++] = {a, b};
+  for (const auto& pair : candidates_) {
+    if (inv_mass_[static_cast<std::size_t>(pair.first)] + inv_mass_[static_cast<std::size_t>(pair.second)] == 0.0) {
+      continue;
+    }
+    candidates_[kept++] = pair;
   }
   candidates_.resize(kept);
   pair_e_.resize(kept);

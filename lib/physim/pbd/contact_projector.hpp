@@ -5,9 +5,11 @@
 /// between steps that a projection does not have.
 ///
 /// Per substep h (x the substep's start, p the predicted positions):
-///   begin_substep: sphere-pair candidates from the broad-phase grid, once, with
-///     boxes around x and p grown by the radius and a margin (the largest
-///     predicted move of the substep), in the grid's deterministic order;
+///   begin_substep: pair candidates, once, from boxes around x and p grown by
+///     the radius and a margin (the largest predicted move of the substep):
+///     sphere-sphere pairs from the broad-phase grid (in its deterministic
+///     order), then every radius-0 point against every sphere's box (by point,
+///     then sphere: O(points x spheres), cheap for cloth over a few balls);
 ///   project (after every distance sweep, compliance 0: hard contact):
 ///     pairs, serially in candidate order: C = |p_a - p_b| - (r_a + r_b) >= 0,
 ///       corrected only when violated, mass-weighted (w the inverse masses; a
@@ -81,13 +83,15 @@ class ContactProjector {
   std::vector<Plane> planes_;
   std::vector<double> inv_mass_, radius_, restitution_, friction_;
   bool pairs_enabled_ = false;  ///< some particle has a radius and another can meet it
-  std::vector<int> collidable_;  ///< particles in the broad phase (box index -> particle)
+  std::vector<int> collidable_;  ///< particles with a radius: the grid's boxes (box index -> particle)
+  std::vector<int> points_;      ///< particles without one, tested against each sphere's box
 
   // Per-substep scratch, sized once.
   std::vector<std::uint8_t> plane_hit_;  ///< [particle * planes + plane]: corrected this substep
   std::vector<std::uint8_t> plane_front_;  ///< [particle * planes + plane]: started in front (finite planes)
   collision::BroadPhase broad_phase_;
-  Matrix3Xd lo_, hi_;
+  Matrix3Xd lo_, hi_;                ///< per particle: the substep's box
+  Matrix3Xd sphere_lo_, sphere_hi_;  ///< the spheres' boxes, for the grid
   std::vector<std::pair<int, int>> candidates_;  ///< particle pairs (a < b)
   std::vector<double> pair_e_, pair_mu_;
   std::vector<std::uint8_t> pair_hit_;
