@@ -60,6 +60,11 @@ SceneGeometry scene_geometry(const Model& model) {
   for (const std::array<int, 3>& t : model.triangles) {
     for (const int v : t) on_mesh[static_cast<std::size_t>(v)] = true;
   }
+  geometry.markers_listed = true;
+  for (Index k = 0; k < model.particle_count(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (!on_mesh[i] || model.particles.radius[i] > 0.0) geometry.markers.push_back(static_cast<int>(k));
+  }
   for (Index k = 0; k < model.springs.size(); ++k) {
     const auto i = static_cast<std::size_t>(k);
     const int a = model.springs.i[i];
@@ -120,16 +125,20 @@ FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const Frame
 
 void FrameWriter::fill_draw_list(const Matrix3Xd& x) {
   list_.planes = geometry_.planes;
-  const Index n = x.cols();
-  list_.spheres.centers = x;
+  // Every particle, or the listed ones (scene_geometry(): mesh vertices are drawn by their mesh).
+  const bool all = !geometry_.markers_listed;
+  const Index n = all ? x.cols() : static_cast<Index>(geometry_.markers.size());
+  list_.spheres.centers.resize(3, n);
   list_.spheres.radius.resize(static_cast<std::size_t>(n));
   list_.spheres.shadow.resize(static_cast<std::size_t>(n));
   for (Index k = 0; k < n; ++k) {
     // Radius-less particles are markers: they cast no shadow.
-    const auto i = static_cast<std::size_t>(k);
+    const auto slot = static_cast<std::size_t>(k);
+    const auto i = all ? slot : static_cast<std::size_t>(geometry_.markers[slot]);
+    list_.spheres.centers.col(k) = x.col(static_cast<Index>(i));
     const double r = i < geometry_.radius.size() ? geometry_.radius[i] : 0.0;
-    list_.spheres.radius[i] = r > 0.0 ? r : point_radius_;
-    list_.spheres.shadow[i] = r > 0.0 ? 1 : 0;
+    list_.spheres.radius[slot] = r > 0.0 ? r : point_radius_;
+    list_.spheres.shadow[slot] = r > 0.0 ? 1 : 0;
   }
   list_.lines.ends.resize(3, 2 * static_cast<Index>(geometry_.springs.size()));
   for (std::size_t s = 0; s < geometry_.springs.size(); ++s) {

@@ -21,6 +21,10 @@ struct SceneGeometry {
   std::vector<double> radius;                 ///< [m] per particle; 0: a point
   std::vector<std::array<int, 2>> springs;    ///< particle index pairs, drawn as lines
   std::vector<std::array<int, 3>> triangles;  ///< particle index triples, one two-sided mesh
+  /// With markers_listed, the particles drawn as spheres (scene_geometry(): all but
+  /// the radius-less mesh vertices); otherwise every particle is.
+  std::vector<int> markers;
+  bool markers_listed = false;
   std::vector<RenderPlane> planes;
 };
 
