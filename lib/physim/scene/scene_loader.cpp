@@ -215,6 +215,19 @@ void SceneValidator::read_collisions(const Field& field, const std::string& path
   r.number("resting_speed", Bound::kPositive, c.resting_speed);
   read_restitution(r, "restitution", c.restitution);
   r.number("friction", Bound::kNonNegative, c.friction);
+  // pbd and xpbd project their contacts (pbd/contact_projector): the keys of
+  // the event pass and of penalty contacts would be silently ignored.
+  const std::string& integrator = desc_.solver.integrator;
+  if (integrator == "pbd" || integrator == "xpbd") {
+    for (const std::string_view key : {"overshoot", "response", "stiffness", "damping"}) {
+      if (const Field* f = r.find(key)) {
+        sink_.error(f->key.Mark(), r.path_of(key),
+                    "'" + std::string(key) + "' has no effect with integrator " + integrator +
+                        ", whose contacts are hard constraints of the position projection",
+                    "remove it, or use a force-based integrator (dopri5, rk4, symplectic_euler) for it");
+      }
+    }
+  }
 }
 
 void SceneValidator::check_collision_scene(const MapReader& top) {
