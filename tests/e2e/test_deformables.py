@@ -105,3 +105,22 @@ def test_the_parallel_passes_give_the_same_file_on_1_and_2_threads(physim_bin, s
         assert files[0].read_bytes() == files[1].read_bytes(), method
         with h5py.File(files[0]) as f:
             assert f["parameters"].attrs["integrator"] == method
+
+
+def test_cloth_on_sphere_never_enters_the_ball_and_is_the_same_on_1_and_2_threads(physim_bin, source_dir, tmp_path):
+    # The scene's sheet (radius-0 points) falls onto a fixed ball of radius 0.3 m
+    # at the origin: after every sample no point is inside it beyond round-off
+    # (the contact is the last correction of each iteration), and the file is
+    # byte-identical for 1 and 2 threads.
+    scene = source_dir / "scenes" / "cloth_on_sphere.yaml"
+    files = [run(physim_bin, scene, tmp_path / f"c{threads}.h5", "--threads", threads, "--set", "duration=0.4")
+             for threads in (1, 2)]
+    assert files[0].read_bytes() == files[1].read_bytes()
+    with h5py.File(files[0]) as f:
+        x = f["particles/points/position/value"][:]
+        names = [n.decode() for n in f["particles/points/name"][:]]
+        contacts = f["observables/contact_count/value"][:]
+    assert names[0] == "ball"
+    gap = np.linalg.norm(x[:, 1:, :] - x[:, :1, :], axis=2) - 0.3
+    assert gap.min() >= -1e-12
+    assert contacts.max() > 50  # it did land on the ball (the middle of the sheet drapes it)

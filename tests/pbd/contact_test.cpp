@@ -132,6 +132,26 @@ TEST_CASE("xpbd: a jelly cube dropped on a floor comes to rest on it and does no
   CHECK(touching_at_end == 16);
 }
 
+TEST_CASE("pbd: the same contacts hold under pbd", "[pbd]") {
+  // The contact pass does not depend on the method (compliance 0 either way):
+  // the jelly lands without penetrating under pbd too, and comes to rest.
+  std::string yaml = kJellyOnFloor;
+  yaml.replace(yaml.find("integrator: xpbd"), 16, "integrator: pbd");
+  double lowest = std::numeric_limits<double>::infinity(), peak = 0.0, late = 0.0;
+  EveryStep recorder([&](const Model& model, double t, const VectorXd& y, const output::Observables&) {
+    const ConstParticleView p(model.layout, y);
+    lowest = std::min(lowest, p.x.row(2).minCoeff());
+    peak = std::max(peak, kinetic_energy(model, y));
+    if (t > 4.0) late = std::max(late, kinetic_energy(model, y));
+  });
+  const Run run = run_scene(yaml, &recorder, 4, 10);
+  REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+  CAPTURE(lowest, peak, late);
+  CHECK(lowest >= -kRoundOff);
+  CHECK(peak > 1.5);
+  CHECK(late < 1.0e-6 * peak);  // as for xpbd above
+}
+
 TEST_CASE("xpbd: a block sliding on a floor stops within v0^2/(2 mu g)", "[pbd]") {
   // A cube of 8 particles, 0.1 m wide and 0.125 kg each, every pair joined by a
   // stiff spring, resting on the floor and sliding at v0 along x. Each substep
