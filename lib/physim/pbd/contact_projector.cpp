@@ -54,8 +54,7 @@ ContactProjector::ContactProjector(const Model& model, ThreadPool* pool, int par
   active_ = !planes_.empty() || pairs_enabled_;
 }
 
-void ContactProjector::begin_substep(double h, const double* x_start, const double* p) {
-  h_ = h;
+void ContactProjector::begin_substep(const double* x_start, const double* p) {
   std::fill(plane_hit_.begin(), plane_hit_.end(), 0);
   const std::size_t plane_count = planes_.size();
   for (std::size_t k = 0; k < plane_count; ++k) {
@@ -102,7 +101,7 @@ void ContactProjector::begin_substep(double h, const double* x_start, const doub
       if (overlap) candidates_.emplace_back(std::min(i, j), std::max(i, j));
     }
   }
-  // Keep the pairs that can move: at least one free particle.
+  // Keep the pairs that can move: at least one free particle (two fixed spheres stay as they are).
   std::size_t kept = 0;
   for (const auto& pair : candidates_) {
     if (inv_mass_[static_cast<std::size_t>(pair.first)] + inv_mass_[static_cast<std::size_t>(pair.second)] == 0.0) {

@@ -60,7 +60,8 @@ class ContactProjector {
   /// Whether there is anything to project (planes, or spheres that can meet).
   bool active() const { return active_; }
 
-  void begin_substep(double h, const double* x_start, const double* p);
+  /// Per substep, before the sweeps: `x_start` the substep's start, `p` the prediction.
+  void begin_substep(const double* x_start, const double* p);
   /// One pass over the contacts (call after each distance sweep).
   void project(const double* x_start, double* p);
   /// Restitution pass; `v_start` the velocities before the substep, `y` = [x; v].
@@ -78,7 +79,6 @@ class ContactProjector {
   ThreadPool* pool_;
   int parallel_minimum_;
   int n_ = 0;
-  double h_ = 0.0;
   double resting_speed_ = 0.0;
   std::vector<Plane> planes_;
   std::vector<double> inv_mass_, radius_, restitution_, friction_;

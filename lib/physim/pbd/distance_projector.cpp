@@ -92,7 +92,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
   const std::size_t count = a_.size();
   const bool contacts = contacts_.active();
   if (count == 0 && !contacts) return;
-  if (contacts) contacts_.begin_substep(h, x_start, p);
+  if (contacts) contacts_.begin_substep(x_start, p);
 
   // Per-substep constants, recomputed only when the substep changes.
   if (h != cached_h_) {

@@ -1,7 +1,8 @@
 #pragma once
 /// What a position-based run needs besides the integrator: the forces that are
 /// not constraints (gravity, drag, all-pairs interactions: the Model without its
-/// springs) and the projector of the springs as constraints. The Simulator makes
+/// springs) and the projector of the springs as constraints, with the contacts
+/// of planes and particle spheres (contact_projector.hpp). The Simulator makes
 /// one for pbd and xpbd and binds it to the PositionBasedIntegrator.
 #include <memory>
 
