@@ -351,3 +351,41 @@ particles:
 }
 
 }  // namespace physim
+
+namespace physim {
+
+TEST_CASE("xpbd: a finite rectangle blocks only over its extent and from its front", "[pbd]") {
+  // A 1 m x 1 m table at z = 0 (inelastic). Point a falls onto it inside its
+  // extent and rests on it; b falls past its edge (x = 0.8 m, outside the half
+  // size 0.5 m); c starts 0.5 m under it moving up at 5 m/s and passes through
+  // from behind (the rectangle blocks only what starts a substep in front), to
+  // an apex of 5^2/(2 g) - 0.5 = 0.77 m above it, then lands on it from the front.
+  const std::string yaml = R"(duration: 1.5
+solver: {integrator: xpbd, dt: 1.0e-3}
+gravity: [0, 0, -9.81]
+planes: [{point: [0, 0, 0], normal: [0, 0, 1], size: [1, 1], axis: [1, 0, 0], restitution: 0}]
+particles:
+  - {name: a, position: [0, 0, 0.5], mass: 1}
+  - {name: b, position: [0.8, 0, 0.5], mass: 1}
+  - {name: c, position: [0.2, 0.2, -0.5], velocity: [0, 0, 5], mass: 1}
+)";
+  double c_top = -1.0;
+  EveryStep recorder([&](const Model& model, double, const VectorXd& y, const output::Observables&) {
+    const ConstParticleView p(model.layout, y);
+    c_top = std::max(c_top, p.x(2, 2));
+  });
+  const std::string every_step = yaml + "output: {rate: 1000}\n";
+  const Run run = run_scene(every_step, &recorder, 1, 4);
+  REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+  const ConstParticleView p(run.model.layout, run.final_state.y);
+  CHECK(std::abs(p.x(2, 0)) <= kRoundOff);  // a on the table
+  CHECK(p.v(2, 0) == 0.0);
+  // b fell freely for 1.5 s: 0.5 - g t^2/2 = -10.5 m, to first order in h (g t h/2 = 7 mm).
+  CHECK(p.x(2, 1) == Approx(0.5 - 0.5 * kG * 1.5 * 1.5).margin(0.5 * kG * 1.5 * 1.0e-3 + 1.0e-9));
+  // c went through from behind (its apex, 0.77 m, first order in h: 5 m/s x 1 ms)
+  // and rests on the table after falling back onto it.
+  CHECK(c_top == Approx(5.0 * 5.0 / (2.0 * kG) - 0.5).margin(5.0e-3));
+  CHECK(std::abs(p.x(2, 2)) <= kRoundOff);
+}
+
+}  // namespace physim
