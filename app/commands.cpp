@@ -7,6 +7,8 @@
 #include <iostream>
 
 #include "json_writer.hpp"
+#include "resume.hpp"
+#include "signals.hpp"
 #include "physim/core/errors.hpp"
 #include "physim/core/format.hpp"
 #include "physim/core/sha256.hpp"
@@ -123,7 +125,20 @@ int run_command(const RunOptions& options) {
                   " s (" + std::to_string(grid.steps_per_interval) + " steps per sample)");
   }
 
-  const std::string output_path = options.output_path.empty() ? default_output_path(scene) : options.output_path;
+  std::string output_path = options.output_path.empty() ? default_output_path(scene) : options.output_path;
+
+  // Checkpoints and signals (sim/checkpoint.hpp); --resume continues a partial file.
+  output::ResumePoint resume;
+  if (!options.resume.empty()) {
+    if (const int code = load_resume_point(options.resume, scene, resume, output_path); code != 0) return code;
+    try {
+      simulator.resume_from(resume.checkpoint);
+    } catch (const std::runtime_error& e) {
+      print_error("cannot resume '" + options.resume + "': " + e.what());
+      return to_int(ExitCode::kUsage);
+    }
+  }
+  simulator.set_checkpoint_policy({options.checkpoint_every, install_interrupt_handlers()});
   output::RunInfo info;
   info.scene_name = scene.name;
   info.scene_path = scene.source_path;
@@ -155,7 +170,13 @@ int run_command(const RunOptions& options) {
   try {
     output::WriterOptions writer_options;
     writer_options.flush_interval_seconds = options.flush_interval;
-    output::TrajectoryWriter writer(output_path, info, topology, writer_options);
+    std::unique_ptr<output::TrajectoryWriter> writer_storage =
+        options.resume.empty()
+            ? std::make_unique<output::TrajectoryWriter>(output_path, info, topology, writer_options)
+            : std::make_unique<output::TrajectoryWriter>(
+                  output_path, output::ResumeRows{resume.checkpoint.sample_rows, resume.checkpoint.solver_rows},
+                  writer_options);
+    output::TrajectoryWriter& writer = *writer_storage;
     sim::WriterRecorder recorder(writer);
     result = simulator.run(&recorder);
     writer.finish(result.status, result.exit_code, result.reason, result.stats);
@@ -165,7 +186,10 @@ int run_command(const RunOptions& options) {
     return to_int(ExitCode::kIo);
   }
 
-  if (result.exit_code != ExitCode::kSuccess) {
+  if (result.status == output::RunStatus::kInterrupted) {
+    print_error(result.reason + "; continue with: physim run " + options.scene_path + " --resume " + final_file +
+                (scene.overrides.empty() ? "" : " (and the same --set options)"));
+  } else if (result.exit_code != ExitCode::kSuccess) {
     print_error("numerical failure: " + result.reason + "; the samples written so far are in '" + final_file + "'");
   }
 

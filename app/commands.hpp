@@ -17,6 +17,8 @@ struct RunOptions {
   int threads = 0;                        ///< 0: one per hardware thread
   double flush_interval = 1.0;            ///< [s] of wall time
   bool quiet = false;
+  double checkpoint_every = 0.0;          ///< [s] of simulated time between checkpoints; 0: none
+  std::string resume;                     ///< --resume OUT.h5.partial; empty: a fresh run
 };
 
 /// `physim study`: a work-precision table of integrators on one scene.

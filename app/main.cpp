@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--flush-interval", run.flush_interval, "seconds of wall time between output flushes (0: every sample)")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_flag("-q,--quiet", run.quiet, "no warnings or progress on stderr (errors still print)");
+  run_cmd->add_option("--checkpoint-every", run.checkpoint_every,
+                      "seconds of simulated time between checkpoints in the output (0: only on SIGINT/SIGTERM/SIGUSR1)")
+      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--resume", run.resume, "continue the interrupted run in OUT.h5.partial from its checkpoint");
 
   std::vector<std::string> validate_scenes;
   std::vector<std::string> validate_overrides;

@@ -182,3 +182,32 @@ void EmbeddedRungeKuttaIntegrator::dense_output(double t, VectorXd& y) const {
 }
 
 }  // namespace physim::integrators
+
+namespace physim::integrators {
+namespace {
+constexpr double kEmbeddedInternalsTag = 1.0;  ///< InternalsArchive tag of the embedded pairs
+}  // namespace
+
+void EmbeddedRungeKuttaIntegrator::save_internals(InternalsArchive& archive) const {
+  archive.put(kEmbeddedInternalsTag);
+  archive.put(static_cast<double>(method_.step_stages));
+  archive.put(static_cast<double>(y_stage_.size()));
+  controller_.save(archive);
+  start_key_.save(archive);
+  archive.put(k_[0]);
+  archive.put(static_cast<double>(worst_));
+}
+
+void EmbeddedRungeKuttaIntegrator::restore_internals(InternalsArchive& archive) {
+  archive.expect(kEmbeddedInternalsTag, "an embedded Runge-Kutta pair");
+  archive.expect(static_cast<double>(method_.step_stages), "this embedded pair");
+  const double n = archive.get();
+  if (n > 0.0) resize(static_cast<Index>(n));  // sizes the buffers; invalidates the key
+  controller_.restore(archive);
+  start_key_.restore(archive);
+  archive.get(k_[0]);
+  worst_ = static_cast<Index>(archive.get());
+  dense_valid_ = false;
+}
+
+}  // namespace physim::integrators

@@ -99,6 +99,11 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
   void dense_output(double t, VectorXd& y) const final;
   Index worst_component() const final { return worst_; }
 
+  /// Controller memory, the cached first stage k_0 and the (t, y) it belongs to.
+  /// The dense output is not kept: a checkpoint follows the samples it served.
+  void save_internals(InternalsArchive& archive) const final;
+  void restore_internals(InternalsArchive& archive) final;
+
  protected:
   /// `method` must satisfy: c.size() == a.size() > step_stages >= 1 (stage m exists
   /// unless end_slope is kNone, then c.size() >= step_stages), b.size() == step_stages.

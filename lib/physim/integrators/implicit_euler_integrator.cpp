@@ -226,4 +226,22 @@ StepResult ImplicitEulerIntegrator::step(const OdeSystem& system, double& t, dou
   return result;
 }
 
+namespace {
+constexpr double kImplicitEulerInternalsTag = 3.0;  ///< InternalsArchive tag of implicit Euler
+}  // namespace
+
+void ImplicitEulerIntegrator::save_internals(InternalsArchive& archive) const {
+  archive.put(kImplicitEulerInternalsTag);
+  archive.put(z_);
+}
+
+void ImplicitEulerIntegrator::restore_internals(InternalsArchive& archive) {
+  archive.expect(kImplicitEulerInternalsTag, "implicit_euler");
+  archive.get(z_);
+  // step() sizes its buffers only when z_ has the wrong size: size them here.
+  for (VectorXd* buffer : {&force_, &scale_, &stiff_v_, &rhs_, &guess_, &residual_, &z_trial_}) {
+    buffer->resize(z_.size());
+  }
+}
+
 }  // namespace physim::integrators

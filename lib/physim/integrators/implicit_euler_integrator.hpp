@@ -124,6 +124,10 @@ class ImplicitEulerIntegrator final : public Integrator {
   /// Drops the warm start (the next solve starts from z = 0).
   void reset() override { z_.setZero(); }
 
+  /// The warm start z (the last accepted solve's solution).
+  void save_internals(InternalsArchive& archive) const override;
+  void restore_internals(InternalsArchive& archive) override;
+
   void set_settings(const ImplicitEulerSettings& settings) { settings_ = settings; }
   const ImplicitEulerSettings& settings() const { return settings_; }
   const LinearSolveReport& last_solve() const { return last_solve_; }

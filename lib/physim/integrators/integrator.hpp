@@ -9,6 +9,7 @@
 #include "physim/core/sparse.hpp"
 #include "physim/core/status.hpp"
 #include "physim/core/types.hpp"
+#include "physim/integrators/internals_archive.hpp"
 
 namespace physim::integrators {
 
@@ -105,6 +106,17 @@ class Integrator {
   /// Component of y with the largest weighted error in the last attempted
   /// step, or -1 when unknown (names "the fastest component" on underflow).
   virtual Index worst_component() const { return -1; }
+
+  // --- Checkpoints (issue #9). Stateless methods keep the defaults. ---
+
+  /// Appends what the next step depends on beyond (t, y): controller memory, a
+  /// cached first stage, a warm start. restore_internals() on a fresh instance of
+  /// the same method with the same error control then continues bit for bit,
+  /// derivative counts included.
+  virtual void save_internals(InternalsArchive& /*archive*/) const {}
+  /// Reads what save_internals() wrote. @throws std::runtime_error for a record
+  /// written by another method.
+  virtual void restore_internals(InternalsArchive& /*archive*/) {}
 };
 
 }  // namespace physim::integrators

@@ -82,6 +82,16 @@ class StepSizeController {
   /// accepted step may not grow beyond its own size (like a rejection).
   void note_failed_attempt() { rejected_ = true; }
 
+  /// The memory (facold, reject flag), for checkpoints.
+  void save(InternalsArchive& archive) const {
+    archive.put(facold_);
+    archive.put_flag(rejected_);
+  }
+  void restore(InternalsArchive& archive) {
+    facold_ = archive.get();
+    rejected_ = archive.get_flag();
+  }
+
   /// Forgets the memory: facold = 1e-4, no previous rejection.
   void reset() {
     facold_ = kInitialFacold;
@@ -139,6 +149,18 @@ class DerivativeKey {
     valid_ = true;
   }
   void invalidate() { valid_ = false; }
+
+  /// Validity, t and y, for checkpoints.
+  void save(InternalsArchive& archive) const {
+    archive.put_flag(valid_);
+    archive.put(t_);
+    archive.put(y_);
+  }
+  void restore(InternalsArchive& archive) {
+    valid_ = archive.get_flag();
+    t_ = archive.get();
+    archive.get(y_);
+  }
 
  private:
   double t_ = 0.0;  ///< [s]

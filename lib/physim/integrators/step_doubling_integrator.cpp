@@ -47,6 +47,29 @@ void StepDoublingIntegrator::set_error_control(const ErrorControl& control) {
   controller_.set_control(control);
 }
 
+namespace {
+constexpr double kStepDoublingInternalsTag = 4.0;  ///< InternalsArchive tag of step doubling
+}  // namespace
+
+void StepDoublingIntegrator::save_internals(InternalsArchive& archive) const {
+  archive.put(kStepDoublingInternalsTag);
+  archive.put(static_cast<double>(y_one_.size()));
+  controller_.save(archive);
+  base_end_.save(archive);
+  archive.put(static_cast<double>(worst_));
+  base_->save_internals(archive);
+}
+
+void StepDoublingIntegrator::restore_internals(InternalsArchive& archive) {
+  archive.expect(kStepDoublingInternalsTag, "step doubling");
+  const double n = archive.get();
+  if (n > 0.0) resize(static_cast<Index>(n));  // sizes the buffers; invalidates the key
+  controller_.restore(archive);
+  base_end_.restore(archive);
+  worst_ = static_cast<Index>(archive.get());
+  base_->restore_internals(archive);
+}
+
 double StepDoublingIntegrator::initial_step(const OdeSystem& system, double t, const VectorXd& y,
                                             double h_max, int& evaluations) {
   resize(y.size());

@@ -65,6 +65,10 @@ class StepDoublingIntegrator final : public Integrator {
                       int& evaluations) override;
   Index worst_component() const override { return worst_; }
 
+  /// Controller memory, where the base's last step ended, and the base's own internals.
+  void save_internals(InternalsArchive& archive) const override;
+  void restore_internals(InternalsArchive& archive) override;
+
   const Integrator& base() const { return *base_; }
   bool extrapolates() const { return extrapolate_; }
   /// The last attempt's error estimate (y2 - y1)/(2^p - 1) (units of y; minus the local

@@ -66,4 +66,27 @@ StepResult VelocityVerletIntegrator::step(const OdeSystem& system, double& t, do
   return result;
 }
 
+namespace {
+constexpr double kVerletInternalsTag = 2.0;  ///< InternalsArchive tag of velocity Verlet
+}  // namespace
+
+void VelocityVerletIntegrator::save_internals(InternalsArchive& archive) const {
+  archive.put(kVerletInternalsTag);
+  archive.put_flag(cache_valid_);
+  archive.put(t_cache_);
+  archive.put(y_cache_);
+  archive.put(dydt_start_);
+}
+
+void VelocityVerletIntegrator::restore_internals(InternalsArchive& archive) {
+  archive.expect(kVerletInternalsTag, "velocity Verlet");
+  cache_valid_ = archive.get_flag();
+  t_cache_ = archive.get();
+  archive.get(y_cache_);
+  archive.get(dydt_start_);
+  // step() keeps the cache only while the stage buffers have the state's size.
+  y_stage_.resize(y_cache_.size());
+  dydt_end_.resize(y_cache_.size());
+}
+
 }  // namespace physim::integrators

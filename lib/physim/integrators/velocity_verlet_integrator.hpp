@@ -66,6 +66,10 @@ class VelocityVerletIntegrator final : public Integrator {
   /// Drops the cached end-of-step acceleration.
   void reset() override { cache_valid_ = false; }
 
+  /// The cached start-of-step derivative and the (t, y) it belongs to.
+  void save_internals(InternalsArchive& archive) const override;
+  void restore_internals(InternalsArchive& archive) override;
+
  private:
   VectorXd dydt_start_;  ///< f at the start of the step (its tail is a_n)
   VectorXd dydt_end_;    ///< f at (t_n + h, [q_{n+1} | v_pred]) (its tail is a_{n+1})

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
 
 namespace physim::output::h5 {
 namespace {
@@ -65,6 +66,42 @@ SeriesDataset::SeriesDataset(hid_t parent, const char* name, hid_t file_type, hi
   dataset_ = Dataset(check_id(H5Dcreate2(parent, name, file_type, space, H5P_DEFAULT, dcpl, dapl),
                               "H5Dcreate2", name_));
   name_ = object_path(dataset_);
+}
+
+SeriesDataset::SeriesDataset(hid_t parent, const char* name, hid_t memory_type, hsize_t keep_rows)
+    : memory_type_(memory_type), name_(name), chunk_rows_(1) {
+  // The same zero-byte chunk cache as a new series.
+  PropertyList dapl(check_id(H5Pcreate(H5P_DATASET_ACCESS), "H5Pcreate", name_));
+  check(H5Pset_chunk_cache(dapl, 0, 0, 1.0), "H5Pset_chunk_cache", name_);
+  dataset_ = Dataset(check_id(H5Dopen2(parent, name, dapl), "H5Dopen2", name_));
+  name_ = object_path(dataset_);
+
+  // Shape and chunk rows as stored.
+  {
+    Dataspace space(check_id(H5Dget_space(dataset_), "H5Dget_space", name_));
+    const int rank = H5Sget_simple_extent_ndims(space);
+    if (rank < 1) throw_call_error("H5Sget_simple_extent_ndims", name_);
+    shape_.resize(static_cast<std::size_t>(rank));
+    check(H5Sget_simple_extent_dims(space, shape_.data(), nullptr), "H5Sget_simple_extent_dims", name_);
+    PropertyList dcpl(check_id(H5Dget_create_plist(dataset_), "H5Dget_create_plist", name_));
+    std::vector<hsize_t> chunk(shape_.size());
+    if (H5Pget_chunk(dcpl, rank, chunk.data()) != rank) throw_call_error("H5Pget_chunk", name_);
+    chunk_rows_ = chunk[0];
+  }
+  row_bytes_ = H5Tget_size(memory_type);
+  for (std::size_t d = 1; d < shape_.size(); ++d) row_bytes_ *= static_cast<std::size_t>(shape_[d]);
+  pending_.reserve(static_cast<std::size_t>(chunk_rows_) * row_bytes_);
+
+  // Drop the rows after keep_rows (chunks wholly beyond the extent are freed).
+  if (shape_[0] < keep_rows) {
+    throw H5CallError("truncate " + name_ + ": it has " + std::to_string(shape_[0]) + " rows, fewer than the " +
+                      std::to_string(keep_rows) + " the checkpoint needs");
+  }
+  if (shape_[0] != keep_rows) {
+    shape_[0] = keep_rows;
+    check(H5Dset_extent(dataset_, shape_.data()), "H5Dset_extent", name_);
+  }
+  appended_ = written_ = keep_rows;
 }
 
 void SeriesDataset::append(const void* row) {

@@ -33,6 +33,12 @@ class SeriesDataset {
   SeriesDataset(hid_t parent, const char* name, hid_t file_type, hid_t memory_type,
                 std::vector<hsize_t> row_shape, const std::vector<hsize_t>& chunk_shape);
 
+  /// Opens the existing series `name` under `parent` (written by the
+  /// constructor above) and keeps only its first `keep_rows` rows, so that
+  /// appending continues from there (a resumed run). @throws H5CallError, also
+  /// when the dataset has fewer than keep_rows rows.
+  SeriesDataset(hid_t parent, const char* name, hid_t memory_type, hsize_t keep_rows);
+
   /// Appends one row of `row_bytes()` bytes. @throws H5CallError.
   void append(const void* row);
   /// Writes every buffered row and sets the extent to all appended rows.

@@ -61,6 +61,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/core/sha256.hpp"
 #include "physim/core/version.hpp"
+#include "physim/output/checkpoint_group.hpp"
 #include "physim/output/h5_handles.hpp"
 #include "physim/output/h5_series.hpp"
 
@@ -159,6 +160,7 @@ struct TrajectoryWriter::Impl {
   }
 
   void create_file();
+  void reopen_file(const ResumeRows& rows);
   void write_layout(const RunInfo& info, const ParticleTopology& topology);
   void write_particles(const ParticleTopology& topology);
   void write_observables();
@@ -479,6 +481,70 @@ void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::s
                     "': " + error.message());
     }
   }
+}
+
+// Resuming (checkpoint_io.hpp): the partial file as the interrupted run left
+// it, its series cut back to the checkpoint. The layout was written by the
+// constructor above, so every object is found where write_layout() put it.
+void TrajectoryWriter::Impl::reopen_file(const ResumeRows& rows) {
+  h5::silence_hdf5_errors();
+  std::error_code error;
+  if (fs::is_directory(final_path, error)) throw IoError("cannot create '" + final_path + "': Is a directory");
+  guarded("reopen", partial_path, [&] {
+    h5::PropertyList fapl = file_access_list();
+    const hid_t id = H5Fopen(partial_path.c_str(), H5F_ACC_RDWR, fapl);
+    if (id < 0) throw h5::H5CallError(h5::take_error_detail());
+    file = h5::File(id);
+  });
+  guarded("resume", partial_path, [&] {
+    physim = h5::Group(h5::check_id(H5Gopen2(file, "/physim", H5P_DEFAULT), "H5Gopen2", "/physim"));
+    const auto samples = static_cast<hsize_t>(rows.sample_rows);
+    const auto steps = static_cast<hsize_t>(rows.solver_rows);
+    const bool has_particles = h5::has_link(file, "/particles/points/position");
+    clock_path = has_particles ? "/particles/points/position" : "/observables/kinetic_energy";
+    step.emplace(file, (clock_path + "/step").c_str(), H5T_NATIVE_INT64, samples);
+    time.emplace(file, (clock_path + "/time").c_str(), H5T_NATIVE_DOUBLE, samples);
+    if (has_particles) {
+      position.emplace(file, "/particles/points/position/value", H5T_NATIVE_DOUBLE, samples);
+      velocity.emplace(file, "/particles/points/velocity/value", H5T_NATIVE_DOUBLE, samples);
+      particle_count = static_cast<Index>(h5::dataset_dims(file, "/particles/points/mass").at(0));
+    }
+    kinetic_energy.emplace(file, "/observables/kinetic_energy/value", H5T_NATIVE_DOUBLE, samples);
+    potential_energy.emplace(file, "/observables/potential_energy/value", H5T_NATIVE_DOUBLE, samples);
+    total_energy.emplace(file, "/observables/total_energy/value", H5T_NATIVE_DOUBLE, samples);
+    linear_momentum.emplace(file, "/observables/linear_momentum/value", H5T_NATIVE_DOUBLE, samples);
+    angular_momentum.emplace(file, "/observables/angular_momentum/value", H5T_NATIVE_DOUBLE, samples);
+    solver_time.emplace(file, "/physim/solver/time", H5T_NATIVE_DOUBLE, steps);
+    solver_dt.emplace(file, "/physim/solver/dt", H5T_NATIVE_DOUBLE, steps);
+    solver_error.emplace(file, "/physim/solver/error_estimate", H5T_NATIVE_DOUBLE, steps);
+    solver_rejected.emplace(file, "/physim/solver/rejected", H5T_NATIVE_INT32, steps);
+    solver_rhs.emplace(file, "/physim/solver/rhs_evaluations", H5T_NATIVE_INT32, steps);
+
+    h5::set_attribute(physim, "status", std::string_view(to_string(RunStatus::kRunning)));
+    h5::set_attribute(physim, "exit_code", std::int32_t{0});
+    h5::set_attribute(physim, "failure_reason", std::string_view());
+    flush_file();
+  });
+}
+
+TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const ResumeRows& rows,
+                                   const WriterOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& impl = *impl_;
+  impl.final_path = final_path;
+  impl.partial_path = final_path + ".partial";
+  impl.options = options;
+  impl.reopen_file(rows);
+}
+
+void TrajectoryWriter::write_checkpoint(const CheckpointRecord& record) {
+  Impl& impl = *impl_;
+  PHYSIM_DEMAND(impl.file.valid());
+  guarded("write", impl.partial_path, [&] {
+    impl.write_pending_rows();
+    write_checkpoint_group(impl.physim, record);
+    impl.flush_file();
+  });
 }
 
 const std::string& TrajectoryWriter::partial_path() const { return impl_->partial_path; }

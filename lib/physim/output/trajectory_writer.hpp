@@ -14,6 +14,7 @@
 
 #include "physim/core/status.hpp"
 #include "physim/core/types.hpp"
+#include "physim/output/checkpoint_io.hpp"
 
 namespace physim::output {
 
@@ -78,6 +79,12 @@ struct WriterOptions {
   double flush_interval_seconds = 1.0;  ///< wall time between flushes; 0 flushes every sample
 };
 
+/// Where a resumed run continues an existing partial file (checkpoint_io.hpp).
+struct ResumeRows {
+  std::int64_t sample_rows = 0;  ///< rows kept in every sampled series
+  std::int64_t solver_rows = 0;  ///< rows kept in /physim/solver
+};
+
 class TrajectoryWriter {
  public:
   /// Creates `final_path + ".partial"` (truncating any old partial file) and
@@ -85,6 +92,11 @@ class TrajectoryWriter {
   /// @throws IoError naming the path when the file cannot be created.
   TrajectoryWriter(const std::string& final_path, const RunInfo& info,
                    const ParticleTopology& topology, const WriterOptions& options = {});
+  /// Reopens the existing `final_path + ".partial"` of an interrupted run,
+  /// keeps the first `rows` of its series (dropping what was written after the
+  /// checkpoint) and sets /physim @status=running again.
+  /// @throws IoError naming the path when it cannot be opened or is too short.
+  TrajectoryWriter(const std::string& final_path, const ResumeRows& rows, const WriterOptions& options);
   ~TrajectoryWriter();  // closes without renaming if finish() was not called
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
@@ -96,6 +108,10 @@ class TrajectoryWriter {
 
   /// Appends one row to /physim/solver. @throws IoError.
   void write_solver_row(const SolverRow& row);
+
+  /// Writes every buffered row, then /physim/checkpoint (checkpoint_io.hpp), and
+  /// flushes the file. @throws IoError.
+  void write_checkpoint(const CheckpointRecord& record);
 
   /// Flushes if flush_interval_seconds of wall time passed since the last flush.
   void flush_if_due();

@@ -152,7 +152,12 @@ std::string Simulator::stiffness_hint() const {
 
 RunResult Simulator::run(Recorder* recorder) {
   RunResult result;
-  record_sample(recorder, 0, state_.t, state_.y, result);
+  // A resumed run has its first samples already (sim/checkpoint.cpp).
+  if (resume_) {
+    restore_result(result);
+  } else {
+    record_sample(recorder, 0, state_.t, state_.y, result);
+  }
   if (settings_.control == StepControl::kFixed) {
     if (const std::string unstable = predict_instability(); !unstable.empty()) {
       fail(result, unstable);
@@ -190,10 +195,10 @@ std::string Simulator::stiffness_hint_subject() const {
 }
 
 RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
-  std::int64_t step = 0;
+  std::int64_t step = resume_ ? resume_->step : 0;
   const double interval = 1.0 / settings_.rate;
   const std::int64_t intervals = grid_.full_intervals + (grid_.final_partial ? 1 : 0);
-  for (std::int64_t k = 0; k < intervals; ++k) {
+  for (std::int64_t k = resume_ ? resume_->sample_rows - 1 : 0; k < intervals; ++k) {
     // Each interval ends exactly on a sample time: k/rate, or the duration.
     const bool last_partial = grid_.final_partial && k == grid_.full_intervals;
     const double t_end = sample_time(grid_, settings_, k + 1);
@@ -227,6 +232,9 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       if (recorder != nullptr) recorder->solver_row({state_.t, h, r.error_norm, 0, r.rhs_evaluations});
     }
     if (!record_sample(recorder, step, state_.t, state_.y, result)) return result;
+
+    // Checkpoint / interrupt boundary (sim/checkpoint.cpp).
+    if (k + 1 < intervals && checkpoint_boundary(recorder, result, step, 0.0)) return result;
   }
   result.stats.final_time = state_.t;
   return result;
@@ -245,13 +253,19 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
   // Its evaluations are charged to the first step's solver row.
   double h = settings_.dt;
   std::int32_t evaluations_this_step = 0;
-  if (!settings_.dt_given) {
+  if (!settings_.dt_given && !resume_) {
     int evaluations = 0;
     h = integrator_->initial_step(system_, state_.t, state_.y, std::min(settings_.dt_max, duration), evaluations);
     result.stats.rhs_evaluations += evaluations;
     evaluations_this_step = evaluations;
   }
   h = std::min(h, settings_.dt_max);
+  // Resumed: continue the counters and the step size (sim/checkpoint.cpp).
+  if (resume_) {
+    step = resume_->step;
+    next_sample = resume_->sample_rows;
+    h = resume_->h_next;
+  }
 
   std::int32_t rejected_in_row = 0;
   while (next_sample < sample_count) {
@@ -331,6 +345,9 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
     // A step shortened only to land on a sample does not shrink the next one.
     h = clipped ? std::max(r.h_next, h_wanted) : r.h_next;
     h = std::min(h, settings_.dt_max);
+
+    // Checkpoint / interrupt boundary (sim/checkpoint.cpp).
+    if (next_sample < sample_count && checkpoint_boundary(recorder, result, step, h)) return result;
   }
   result.stats.final_time = state_.t;
   return result;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,8 @@
 #include "physim/dynamics/workspace.hpp"
 #include "physim/integrators/integrator.hpp"
 #include "physim/model/model.hpp"
+#include "physim/output/checkpoint_io.hpp"
+#include "physim/sim/checkpoint.hpp"
 #include "physim/output/trajectory_writer.hpp"
 #include "physim/state/state.hpp"
 
@@ -67,6 +70,8 @@ class Recorder {
   virtual void solver_row(const output::SolverRow& row) = 0;
   /// Called after every sample; a writer flushes here when due.
   virtual void tick() {}
+  /// A checkpoint (sim/checkpoint.hpp), after the samples and rows it covers.
+  virtual void checkpoint(const output::CheckpointRecord& /*record*/) {}
 };
 
 /// Writes samples and solver rows into a TrajectoryWriter.
@@ -77,6 +82,7 @@ class WriterRecorder : public Recorder {
               const output::Observables& observables) override;
   void solver_row(const output::SolverRow& row) override { writer_.write_solver_row(row); }
   void tick() override { writer_.flush_if_due(); }
+  void checkpoint(const output::CheckpointRecord& record) override { writer_.write_checkpoint(record); }
 
  private:
   output::TrajectoryWriter& writer_;
@@ -103,6 +109,13 @@ class Simulator {
   /// Stops at the first non-finite state with status failed and exit code 5.
   RunResult run(Recorder* recorder);
 
+  /// Checkpoints and interruption (sim/checkpoint.hpp); default: none.
+  void set_checkpoint_policy(const CheckpointPolicy& policy);
+  /// Makes run() continue from `record` instead of starting at t = 0 (the
+  /// samples and rows it covers are already in the recorder's file).
+  /// @throws std::runtime_error when it does not fit this model and integrator.
+  void resume_from(const output::CheckpointRecord& record);
+
   const State& state() const { return state_; }
   const TimeGrid& grid() const { return grid_; }
   const Model& model() const { return model_; }
@@ -125,6 +138,15 @@ class Simulator {
   /// The stiffest spring and its stable explicit step, for failure hints.
   std::string stiffness_hint() const;
 
+  // Checkpoints (sim/checkpoint.cpp).
+  /// At a checkpoint boundary: writes a checkpoint when one is due or an
+  /// interrupt is pending; true when the run must stop (result interrupted).
+  bool checkpoint_boundary(Recorder* recorder, RunResult& result, std::int64_t step, double h_next);
+  /// The totals of the run so far, from the checkpoint being resumed.
+  void restore_result(RunResult& result) const;
+  /// The first multiple of checkpoint_policy_.every after t (infinity: none).
+  double next_checkpoint_after(double t) const;
+
   const Model& model_;
   State state_;
   SimulationSettings settings_;
@@ -135,6 +157,9 @@ class Simulator {
   VectorXd dense_;  ///< scratch for dense-output samples
   double initial_energy_content_ = 0.0;  ///< KE + sum |U| at t = 0, for the energy watch
   bool watch_energy_ = true;             ///< off when kinematic fixed particles can feed energy
+  CheckpointPolicy checkpoint_policy_;
+  double next_checkpoint_time_ = 0.0;    ///< [s] when the next periodic checkpoint is due
+  std::optional<output::CheckpointRecord> resume_;  ///< set by resume_from()
 };
 
 }  // namespace physim::sim

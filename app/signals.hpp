@@ -1,0 +1,18 @@
+#pragma once
+/// SIGINT, SIGTERM and SIGUSR1 (what `sbatch --signal=B:USR1@120` sends two
+/// minutes before the time limit) ask a run to checkpoint and stop
+/// (sim/checkpoint.hpp). The handler only sets a flag (async-signal-safe);
+/// the simulator polls it at its checkpoint boundaries.
+#include <csignal>
+
+namespace physim::app {
+
+/// Installs the handlers (once per process) and returns the flag they set.
+/// Each handler is one-shot (SA_RESETHAND): a second signal of the same kind
+/// kills the process at once, for a user who does not want to wait.
+const volatile std::sig_atomic_t* install_interrupt_handlers();
+
+/// The signal number that set the flag, 0 when none has arrived.
+int interrupt_signal();
+
+}  // namespace physim::app

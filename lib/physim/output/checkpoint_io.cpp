@@ -1,0 +1,112 @@
+#include "physim/output/checkpoint_io.hpp"
+
+#include "physim/core/errors.hpp"
+#include "physim/output/checkpoint_group.hpp"
+#include "physim/output/h5_handles.hpp"
+
+namespace physim::output {
+namespace {
+
+constexpr const char* kGroup = "checkpoint";
+constexpr const char* kClockCandidates[] = {"/particles/points/position/time",
+                                            "/observables/kinetic_energy/time"};
+
+/// Writes `values` into 1-D dataset `name` under `group`: in place when it
+/// exists with that length, else (re)created.
+void write_vector(hid_t group, const char* name, const std::vector<double>& values) {
+  if (h5::has_link(group, name)) {
+    const std::vector<hsize_t> dims = h5::dataset_dims(group, name);
+    if (dims.size() == 1 && dims[0] == values.size()) {
+      if (values.empty()) return;
+      h5::Dataset dataset(h5::check_id(H5Dopen2(group, name, H5P_DEFAULT), "H5Dopen2", name));
+      h5::check(H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+                "H5Dwrite", name);
+      return;
+    }
+    h5::check(H5Ldelete(group, name, H5P_DEFAULT), "H5Ldelete", name);
+  }
+  h5::write_fixed_dataset(group, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {values.size()},
+                          values.empty() ? nullptr : values.data());
+}
+
+std::int64_t rows_of(hid_t file, const char* path) {
+  if (!h5::has_link(file, path)) return 0;
+  const std::vector<hsize_t> dims = h5::dataset_dims(file, path);
+  return dims.empty() ? 0 : static_cast<std::int64_t>(dims[0]);
+}
+
+}  // namespace
+
+void write_checkpoint_group(hid_t physim, const CheckpointRecord& record) {
+  const bool exists = h5::has_link(physim, kGroup);
+  h5::Group group = exists ? h5::Group(h5::check_id(H5Gopen2(physim, kGroup, H5P_DEFAULT), "H5Gopen2", kGroup))
+                           : h5::create_group(physim, kGroup);
+  h5::set_attribute(group, "time", record.time);
+  h5::set_attribute(group, "h_next", record.h_next);
+  h5::set_attribute(group, "initial_energy", record.initial_energy);
+  h5::set_attribute(group, "final_energy", record.final_energy);
+  h5::set_attribute(group, "initial_energy_content", record.initial_energy_content);
+  h5::set_attribute(group, "next_checkpoint_time", record.next_checkpoint_time);
+  h5::set_attribute(group, "sample_rows", record.sample_rows);
+  h5::set_attribute(group, "solver_rows", record.solver_rows);
+  h5::set_attribute(group, "step", record.step);
+  h5::set_attribute(group, "rejected_steps", record.rejected_steps);
+  h5::set_attribute(group, "rhs_evaluations", record.rhs_evaluations);
+  h5::set_attribute(group, "integrator", std::string_view(record.integrator));
+  write_vector(group, "state", record.state);
+  write_vector(group, "integrator_internals", record.integrator_internals);
+}
+
+ResumePoint read_resume_point(const std::string& path) {
+  h5::silence_hdf5_errors();
+  h5::PropertyList fapl(h5::check_id(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate", "file access"));
+  h5::check(H5Pset_file_locking(fapl, 0, 1), "H5Pset_file_locking", "file access");
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
+  if (id < 0) throw IoError("cannot open '" + path + "': " + h5::take_error_detail());
+  h5::File file(id);
+
+  ResumePoint point;
+  try {
+    if (!h5::has_link(file, "/physim") || !h5::has_link(file, "/parameters")) {
+      throw IoError("cannot read '" + path + "': not a physim trajectory (no /physim group)");
+    }
+    h5::Group physim(h5::check_id(H5Gopen2(file, "/physim", H5P_DEFAULT), "H5Gopen2", "/physim"));
+    h5::Group parameters(h5::check_id(H5Gopen2(file, "/parameters", H5P_DEFAULT), "H5Gopen2", "/parameters"));
+    point.status = h5::read_string_attribute(physim, "status");
+    point.scene_sha256 = h5::read_string_attribute(parameters, "scene_sha256");
+    point.overrides = h5::read_string_array_attribute(parameters, "overrides");
+    point.physim_version = h5::read_string_attribute(parameters, "physim_version");
+    point.compiler = h5::read_string_attribute(parameters, "compiler");
+    for (const char* clock : kClockCandidates) {
+      if (h5::has_link(file, clock)) {
+        point.file_sample_rows = rows_of(file, clock);
+        break;
+      }
+    }
+    point.file_solver_rows = rows_of(file, "/physim/solver/time");
+
+    if (!h5::has_link(physim, kGroup)) return point;
+    h5::Group group(h5::check_id(H5Gopen2(physim, kGroup, H5P_DEFAULT), "H5Gopen2", "/physim/checkpoint"));
+    CheckpointRecord& c = point.checkpoint;
+    c.time = h5::read_double_attribute(group, "time");
+    c.h_next = h5::read_double_attribute(group, "h_next");
+    c.initial_energy = h5::read_double_attribute(group, "initial_energy");
+    c.final_energy = h5::read_double_attribute(group, "final_energy");
+    c.initial_energy_content = h5::read_double_attribute(group, "initial_energy_content");
+    c.next_checkpoint_time = h5::read_double_attribute(group, "next_checkpoint_time");
+    c.sample_rows = h5::read_int_attribute(group, "sample_rows");
+    c.solver_rows = h5::read_int_attribute(group, "solver_rows");
+    c.step = h5::read_int_attribute(group, "step");
+    c.rejected_steps = h5::read_int_attribute(group, "rejected_steps");
+    c.rhs_evaluations = h5::read_int_attribute(group, "rhs_evaluations");
+    c.integrator = h5::read_string_attribute(group, "integrator");
+    c.state = h5::read_doubles(group, "state");
+    c.integrator_internals = h5::read_doubles(group, "integrator_internals");
+    point.has_checkpoint = true;
+  } catch (const h5::H5CallError& error) {
+    throw IoError("cannot read '" + path + "': " + error.what());
+  }
+  return point;
+}
+
+}  // namespace physim::output
