@@ -62,6 +62,7 @@
 #include "physim/core/sha256.hpp"
 #include "physim/core/version.hpp"
 #include "physim/output/checkpoint_group.hpp"
+#include "physim/output/crash_safe_flush.hpp"
 #include "physim/output/h5_handles.hpp"
 #include "physim/output/h5_series.hpp"
 
@@ -131,6 +132,7 @@ const char* to_string(RunStatus status) {
 struct TrajectoryWriter::Impl {
   std::string final_path;
   std::string partial_path;
+  std::string creating_path;  ///< partial_path + ".creating" until the layout is flushed
   WriterOptions options;
   Index particle_count = 0;
   std::size_t sample_rows = 0;  ///< expected samples, for chunk sizes
@@ -172,7 +174,9 @@ struct TrajectoryWriter::Impl {
   void write_pending_rows() {
     for_each_series([](h5::SeriesDataset& series) { series.write_pending(); });
   }
-  void flush_file();
+  /// Writes pending rows and flushes; out_of_process: crash_safe_flush(), else
+  /// a plain H5Fflush (for the file still under its temporary name).
+  void flush_file(bool out_of_process = true);
   void close_objects() {
     for_each_series([](h5::SeriesDataset& series) { series.close(); });
     physim.reset();
@@ -193,11 +197,15 @@ void TrajectoryWriter::Impl::create_file() {
   fs::remove(partial_path, error);
   if (error) throw IoError("cannot remove stale '" + partial_path + "': " + error.message());
 
+  // The file is created under a temporary name and takes the partial name once
+  // its layout is flushed (the constructor), so that a run killed while
+  // creating it never leaves a .partial file HDF5 cannot open.
+  fs::remove(creating_path, error);
   guarded("create", partial_path, [&] {
     h5::PropertyList fapl = file_access_list();
     h5::PropertyList fcpl(h5::check_id(H5Pcreate(H5P_FILE_CREATE), "H5Pcreate", "file creation"));
     h5::check(H5Pset_obj_track_times(fcpl, 0), "H5Pset_obj_track_times", "file creation");
-    const hid_t id = H5Fcreate(partial_path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+    const hid_t id = H5Fcreate(creating_path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
     // The message already names the path: add only the system's reason.
     if (id < 0) throw h5::H5CallError(h5::take_error_detail());
     file = h5::File(id);
@@ -354,9 +362,13 @@ void TrajectoryWriter::Impl::write_run_groups(const RunInfo& info) {
   h5::set_attribute(parameters, "compiler", std::string_view(kCompiler));
 }
 
-void TrajectoryWriter::Impl::flush_file() {
+void TrajectoryWriter::Impl::flush_file(bool out_of_process) {
   write_pending_rows();
-  h5::check(H5Fflush(file, H5F_SCOPE_LOCAL), "H5Fflush", partial_path);
+  if (out_of_process) {
+    crash_safe_flush(file, partial_path);  // a SIGKILL cannot stop it halfway (crash_safe_flush.hpp)
+  } else {
+    h5::check(H5Fflush(file, H5F_SCOPE_LOCAL), "H5Fflush", partial_path);
+  }
   last_flush = Clock::now();
 }
 
@@ -372,6 +384,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const RunInfo&
   Impl& impl = *impl_;
   impl.final_path = final_path;
   impl.partial_path = final_path + ".partial";
+  impl.creating_path = impl.partial_path + ".creating";
   impl.options = options;
   impl.particle_count = static_cast<Index>(n);
   impl.sample_rows = expected_samples(info);
@@ -382,8 +395,13 @@ TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const RunInfo&
   impl.create_file();
   guarded("write", impl.partial_path, [&] {
     impl.write_layout(info, topology);
-    impl.flush_file();
+    impl.flush_file(/*out_of_process=*/false);  // nobody sees the file before the rename
   });
+  std::error_code error;
+  fs::rename(impl.creating_path, impl.partial_path, error);
+  if (error) {
+    throw IoError("cannot rename '" + impl.creating_path + "' to '" + impl.partial_path + "': " + error.message());
+  }
 }
 
 TrajectoryWriter::~TrajectoryWriter() {
@@ -463,6 +481,9 @@ void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::s
     h5::set_attribute(impl.physim, "accepted_steps", stats.accepted_steps);
     h5::set_attribute(impl.physim, "rejected_steps", stats.rejected_steps);
     h5::set_attribute(impl.physim, "rhs_evaluations", stats.rhs_evaluations);
+    // Out of process first, so that a SIGKILL during the close below only
+    // interrupts rewriting bytes already on disk (crash_safe_flush.hpp).
+    impl.flush_file();
   });
 
   // Close; H5Fclose writes the metadata and fails if an object leaked.
