@@ -126,11 +126,27 @@ int run_command(const RunOptions& options) {
   }
 
   std::string output_path = options.output_path.empty() ? default_output_path(scene) : options.output_path;
+  if (options.output_path.empty() && !options.output_dir.empty()) {
+    // Scene paths are relative without '..' (the loader checks), so they stay under the directory.
+    const std::filesystem::path resolved = std::filesystem::path(options.output_dir) / output_path;
+    std::error_code error;
+    std::filesystem::create_directories(resolved.parent_path(), error);
+    if (error) {
+      print_error("cannot create '" + resolved.parent_path().string() + "' (--output-dir): " + error.message());
+      return to_int(ExitCode::kIo);
+    }
+    output_path = resolved.string();
+  }
 
   // Checkpoints and signals (sim/checkpoint.hpp); --resume continues a partial file.
   output::ResumePoint resume;
   if (!options.resume.empty()) {
+    const std::string asked = options.output_path;
     if (const int code = load_resume_point(options.resume, scene, resume, output_path); code != 0) return code;
+    if (!asked.empty() && asked != output_path) {
+      print_error("-o '" + asked + "' does not match --resume '" + options.resume + "': a resumed run keeps its file");
+      return to_int(ExitCode::kUsage);
+    }
     try {
       simulator.resume_from(resume.checkpoint);
     } catch (const std::runtime_error& e) {

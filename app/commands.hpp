@@ -19,6 +19,7 @@ struct RunOptions {
   bool quiet = false;
   double checkpoint_every = 0.0;          ///< [s] of simulated time between checkpoints; 0: none
   std::string resume;                     ///< --resume OUT.h5.partial; empty: a fresh run
+  std::string output_dir;                 ///< --output-dir: where scene-derived output paths resolve
 };
 
 /// `physim study`: a work-precision table of integrators on one scene.

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
                       "seconds of simulated time between checkpoints in the output (0: only on SIGINT/SIGTERM/SIGUSR1)")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--resume", run.resume, "continue the interrupted run in OUT.h5.partial from its checkpoint");
+  run_cmd->add_option("--output-dir", run.output_dir, "directory for the scene's output.path or default name (created; -o is used as given)");
 
   std::vector<std::string> validate_scenes;
   std::vector<std::string> validate_overrides;

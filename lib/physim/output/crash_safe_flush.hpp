@@ -34,8 +34,17 @@
 namespace physim::output {
 
 /// Flushes `file` out of process, then in process, as described above (only in
-/// process when fork fails); the in-process flush reports a failure with its
-/// detail (say, "No space left on device"). @throws h5::H5CallError naming `path`.
+/// process when fork fails). The child first reserves the file's allocated
+/// space (posix_fallocate up to HDF5's end of allocation), so that a full disk
+/// stops the flush before it writes anything: the file keeps its last flushed
+/// state. @throws h5::H5CallError naming `path` and the reason ("No space left
+/// on device").
 void crash_safe_flush(hid_t file, const std::string& path);
+
+/// Before closing a file whose writes failed (or that is closed unfinished):
+/// sends every later write of `file` to an anonymous in-memory file, so that
+/// the close cannot write half of its metadata over the last flushed state.
+/// The file on disk stays as the last successful crash_safe_flush() left it.
+void abandon_file_writes(hid_t file);
 
 }  // namespace physim::output

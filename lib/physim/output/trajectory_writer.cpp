@@ -134,6 +134,20 @@ struct TrajectoryWriter::Impl {
   std::string partial_path;
   std::string creating_path;  ///< partial_path + ".creating" until the layout is flushed
   WriterOptions options;
+  /// A write failed: nothing more is written, so the file keeps its last
+  /// flushed state (crash_safe_flush.hpp, abandon_file_writes).
+  bool broken = false;
+
+  /// guarded(), remembering a failure in `broken`.
+  template <typename Body>
+  void guard(const char* verb, Body&& body) {
+    try {
+      guarded(verb, partial_path, std::forward<Body>(body));
+    } catch (...) {
+      broken = true;
+      throw;
+    }
+  }
   Index particle_count = 0;
   std::size_t sample_rows = 0;  ///< expected samples, for chunk sizes
   std::size_t solver_rows = 0;  ///< expected solver rows, for chunk sizes
@@ -393,7 +407,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const RunInfo&
   // Create the file, write everything known up front and flush, so that even
   // a run killed before its first sample leaves a readable file.
   impl.create_file();
-  guarded("write", impl.partial_path, [&] {
+  impl.guard("write", [&] {
     impl.write_layout(info, topology);
     impl.flush_file(/*out_of_process=*/false);  // nobody sees the file before the rename
   });
@@ -406,11 +420,17 @@ TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const RunInfo&
 
 TrajectoryWriter::~TrajectoryWriter() {
   if (!impl_ || !impl_->file.valid()) return;
-  // Keep every row passed in so far; a failure here has nowhere to go.
-  try {
-    impl_->write_pending_rows();
-  } catch (const h5::H5CallError&) {
+  // Keep every row passed in so far, unless a write failed (then the file stays
+  // as last flushed); a failure here has nowhere to go. Then close without
+  // writing: everything worth keeping is on disk, and a close that fails
+  // halfway (a full disk) must not overwrite the last consistent state.
+  if (!impl_->broken) {
+    try {
+      impl_->flush_file();
+    } catch (const h5::H5CallError&) {
+    }
   }
+  abandon_file_writes(impl_->file);
   impl_->close_objects();
   impl_->file.close();
 }
@@ -420,7 +440,7 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
   Impl& impl = *impl_;
   PHYSIM_DEMAND(impl.file.valid());
   PHYSIM_DEMAND(position.cols() == impl.particle_count && velocity.cols() == impl.particle_count);
-  guarded("write", impl.partial_path, [&] {
+  impl.guard("write", [&] {
     // A 3 x N column-major matrix is already the row-major [N][3] row.
     impl.step->append(&step);
     impl.time->append(&t);
@@ -439,7 +459,7 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
 void TrajectoryWriter::write_solver_row(const SolverRow& row) {
   Impl& impl = *impl_;
   PHYSIM_DEMAND(impl.file.valid());
-  guarded("write", impl.partial_path, [&] {
+  impl.guard("write", [&] {
     impl.solver_time->append(&row.time);
     impl.solver_dt->append(&row.dt);
     impl.solver_error->append(&row.error_estimate);
@@ -460,7 +480,7 @@ void TrajectoryWriter::flush_if_due() {
 void TrajectoryWriter::flush() {
   Impl& impl = *impl_;
   PHYSIM_DEMAND(impl.file.valid());
-  guarded("write", impl.partial_path, [&] { impl.flush_file(); });
+  impl.guard("write", [&] { impl.flush_file(); });
 }
 
 void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::string& reason,
@@ -472,7 +492,7 @@ void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::s
 
   // Rows, status and totals. On failure the file stays open, so a second
   // finish() (say, with kFailed) may still record why.
-  guarded("write", impl.partial_path, [&] {
+  impl.guard("write", [&] {
     impl.write_pending_rows();
     h5::set_attribute(impl.physim, "status", std::string_view(to_string(status)));
     h5::set_attribute(impl.physim, "exit_code", std::int32_t{to_int(exit_code)});
@@ -561,7 +581,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const ResumeRo
 void TrajectoryWriter::write_checkpoint(const CheckpointRecord& record) {
   Impl& impl = *impl_;
   PHYSIM_DEMAND(impl.file.valid());
-  guarded("write", impl.partial_path, [&] {
+  impl.guard("write", [&] {
     impl.write_pending_rows();
     write_checkpoint_group(impl.physim, record);
     impl.flush_file();

@@ -180,6 +180,18 @@ void SceneValidator::report_unknown_integrator(const Field& integrator, const st
   }
 }
 
+bool output_path_is_contained(const std::string& path) {
+  if (path.empty()) return true;
+  if (path.front() == '/') return false;
+  std::size_t start = 0;
+  while (start <= path.size()) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    if (path.compare(start, end - start, "..") == 0 && end - start == 2) return false;
+    start = end + 1;
+  }
+  return true;
+}
+
 void SceneValidator::read_output(const Field& field, const std::string& path) {
   if (!field.value.IsMap()) {
     report_shape(sink_, field, path, "a mapping", *kSceneKeys.find("output"));
@@ -188,6 +200,15 @@ void SceneValidator::read_output(const Field& field, const std::string& path) {
   MapReader output(sink_, field.value, path, kOutputKeys);
   output.string("path", desc_.output.path);
   output.number("rate", Bound::kPositive, desc_.output.rate);
+
+  // A scene's output stays under the working directory (or --output-dir): no
+  // absolute path, no ".." segment. A path elsewhere is the command line's (-o).
+  if (const Field* f = output.find("path"); f != nullptr && !output_path_is_contained(desc_.output.path)) {
+    sink_.error(f->mark(), output.path_of("path"),
+                "must be a relative path without '..' segments (got '" + desc_.output.path + "')",
+                "a scene writes under the working directory or --output-dir; give -o on the command line "
+                "to write elsewhere");
+  }
 }
 
 void SceneValidator::read_particles(const Field& field, const std::string& path) {

@@ -22,4 +22,8 @@ SceneDesc load_scene_text(const std::string& text, const std::string& file,
 /// @throws UsageError, SceneError as load_scene_text()
 SceneDesc load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 
+/// True when `path` (a scene's output.path) is relative and has no ".." segment,
+/// so that it stays under the directory it is resolved against.
+bool output_path_is_contained(const std::string& path);
+
 }  // namespace physim::scene
