@@ -16,6 +16,7 @@
 #include "physim/core/thread_pool.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/output/trajectory_writer.hpp"
+#include "physim/output/xdmf_sidecar.hpp"
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
 #include "physim/scene/schema_text.hpp"
@@ -197,6 +198,8 @@ int run_command(const RunOptions& options) {
     result = simulator.run(&recorder);
     writer.finish(result.status, result.exit_code, result.reason, result.stats);
     final_file = result.status == output::RunStatus::kComplete ? writer.final_path() : writer.partial_path();
+    // The ParaView sidecar of a complete run (output/xdmf_sidecar.hpp).
+    if (result.status == output::RunStatus::kComplete) output::write_xdmf_sidecar(final_file);
   } catch (const IoError& e) {
     print_error(e.what());
     return to_int(ExitCode::kIo);

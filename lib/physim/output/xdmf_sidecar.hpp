@@ -1,0 +1,34 @@
+#pragma once
+/// The XDMF 2 sidecar of DESIGN.md section 4: OUT.xmf beside a complete OUT.h5,
+/// so that ParaView (or any XDMF reader) opens the particle trajectory as a time
+/// series without copying data. It is plain XML pointing at HDF5 hyperslabs:
+///
+///   Domain
+///     Grid "particles": Collection, Temporal
+///       Grid per sample k: Time = time[k], Polyvertex topology of the N particles,
+///         Geometry XYZ = hyperslab (k, 0, 0) x (1, N, 3) of position/value,
+///         Attributes: velocity (Vector, the same slab of velocity/value),
+///         mass, radius, charge (Scalar, when the file has them)
+///     Grid "springs" (when there are springs): Collection, Temporal, the same
+///       geometry with Polyline topology (2 nodes per element) from
+///       /connectivity/springs
+///
+/// The HDF5 file is referenced by its file name only, so the pair can be moved
+/// together. Each time step costs about 1 KB of XML per grid (XDMF 2 has no
+/// compact form for a temporal collection), e.g. 6 MB for 6000 samples with springs.
+#include <string>
+
+namespace physim::output {
+
+/// Writes `h5_path` with ".h5" replaced by ".xmf" (or ".xmf" appended), reading
+/// the sample times and sizes from the complete trajectory `h5_path`; does
+/// nothing for a file without particles. The sidecar is written as
+/// `OUT.xmf.partial` and renamed, so a reader never sees half of it.
+/// @throws IoError naming the path on any failure. Returns the sidecar's path
+/// ("" when none was written).
+std::string write_xdmf_sidecar(const std::string& h5_path);
+
+/// The sidecar path for `h5_path`: "out.h5" -> "out.xmf", "out" -> "out.xmf".
+std::string xdmf_path_for(const std::string& h5_path);
+
+}  // namespace physim::output
