@@ -108,8 +108,13 @@ int load_scene_or_report(const std::string& path, const std::vector<std::string>
 void print_error(const std::string& message) { std::cerr << "physim: error: " << message << '\n'; }
 void print_warning(const std::string& message) { std::cerr << "physim: warning: " << message << '\n'; }
 
-int run_command(const RunOptions& options) {
+int run_command(const RunOptions& given) {
   const auto wall_start = std::chrono::steady_clock::now();
+  // One point of a sweep: the manifest supplies overrides and output (sweep_command.cpp).
+  RunOptions options = given;
+  if (!options.sweep.empty() || options.index >= 0) {
+    if (const int code = apply_sweep_point(options); code != 0) return code;
+  }
   scene::SceneDesc scene;
   if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene); code != 0) return code;
 

@@ -20,6 +20,20 @@ struct RunOptions {
   double checkpoint_every = 0.0;          ///< [s] of simulated time between checkpoints; 0: none
   std::string resume;                     ///< --resume OUT.h5.partial; empty: a fresh run
   std::string output_dir;                 ///< --output-dir: where scene-derived output paths resolve
+  std::string sweep;                      ///< --sweep MANIFEST: run one point of a sweep
+  long long index = -1;                   ///< --index I: which point
+};
+
+/// `physim sweep`: write a manifest, or collect the outputs of one (sweep/manifest.hpp).
+struct SweepOptions {
+  std::string scene_path;                 ///< empty with --collect
+  std::vector<std::string> grid;          ///< --grid KEY=V1,V2,...
+  std::vector<std::string> overrides;     ///< --set PATH=VALUE, applied to every point
+  std::string manifest;                   ///< -o: the manifest to write (default <stem>.sweep.tsv)
+  std::string output_dir;                 ///< --output-dir for the points (default <stem>_sweep)
+  std::string collect;                    ///< --collect MANIFEST
+  std::string csv = "-";                  ///< --csv PATH or "-": the collected table
+  bool quiet = false;
 };
 
 /// `physim study`: a work-precision table of integrators on one scene.
@@ -40,6 +54,10 @@ struct StudyOptions {
 
 int run_command(const RunOptions& options);
 int study_command(const StudyOptions& options);
+int sweep_command(const SweepOptions& options);
+/// run --sweep M --index I: fills `options` (overrides, output, resume) from the
+/// manifest's point. Returns 0 or the exit code after printing why.
+int apply_sweep_point(RunOptions& options);
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
                      bool quiet);
 int info_command(const std::string& path, bool json);

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
                       "seconds of simulated time between checkpoints in the output (0: only on SIGINT/SIGTERM/SIGUSR1)")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--resume", run.resume, "continue the interrupted run in OUT.h5.partial from its checkpoint");
+  run_cmd->add_option("--sweep", run.sweep, "run one point of the sweep manifest MANIFEST (physim sweep)");
+  run_cmd->add_option("--index", run.index, "the point of --sweep to run, 0-based (e.g. $SLURM_ARRAY_TASK_ID)");
   run_cmd->add_option("--output-dir", run.output_dir, "directory for the scene's output.path or default name (created; -o is used as given)");
 
   std::vector<std::string> validate_scenes;
@@ -63,6 +65,17 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   study_cmd->add_flag("-q,--quiet", study.quiet, "no notes, warnings or progress on stderr (errors still print)");
 
+  SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "write a parameter-sweep manifest (runs nothing), or --collect its results");
+  sweep_cmd->add_option("scene", sweep.scene_path, "scene file (YAML)");
+  sweep_cmd->add_option("--grid", sweep.grid, "a sweep axis KEY=V1,V2,... (repeatable; the product is swept)");
+  sweep_cmd->add_option("--set", sweep.overrides, "override for every point: PATH=VALUE (repeatable)");
+  sweep_cmd->add_option("-o,--manifest", sweep.manifest, "manifest to write (default <scene stem>.sweep.tsv)");
+  sweep_cmd->add_option("--output-dir", sweep.output_dir, "directory of the points' outputs (default <scene stem>_sweep)");
+  sweep_cmd->add_option("--collect", sweep.collect, "gather the runs of MANIFEST into one table instead");
+  sweep_cmd->add_option("--csv", sweep.csv, "--collect: write the table to PATH, or - for stdout (the default)");
+  sweep_cmd->add_flag("-q,--quiet", sweep.quiet, "no notes on stderr");
+
   auto* schema_cmd = app.add_subcommand("schema", "print the JSON Schema of the scene format");
 
   bool integrators_json = false;
@@ -79,6 +92,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run_command(run);
     if (*study_cmd) return study_command(study);
+    if (*sweep_cmd) return sweep_command(sweep);
     if (*validate_cmd) return validate_command(validate_scenes, validate_overrides, validate_quiet);
     if (*info_cmd) return info_command(info_path, info_json);
     if (*schema_cmd) return schema_command();
