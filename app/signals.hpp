@@ -1,5 +1,5 @@
 #pragma once
-/// SIGINT, SIGTERM and SIGUSR1 (what `sbatch --signal=B:USR1@120` sends two
+/// SIGINT, SIGTERM and SIGUSR1 (what `sbatch --signal=USR1@120` sends two
 /// minutes before the time limit) ask a run to checkpoint and stop
 /// (sim/checkpoint.hpp). The handler only sets a flag (async-signal-safe);
 /// the simulator polls it at its checkpoint boundaries.
