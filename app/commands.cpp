@@ -118,8 +118,17 @@ int run_command(const RunOptions& given) {
   scene::SceneDesc scene;
   if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene); code != 0) return code;
 
-  const Model model = scene::build_model(scene);
+  // Resource limits, before anything large is allocated (resource_check.cpp).
   const sim::SimulationSettings settings = simulation_settings(scene, options.threads);
+  sim::ResourceEstimate estimate;
+  {
+    std::string planned = options.output_path.empty() ? default_output_path(scene) : options.output_path;
+    if (options.output_path.empty() && !options.output_dir.empty()) planned = options.output_dir + "/" + planned;
+    if (!options.resume.empty()) planned = options.resume;
+    if (const int code = check_resources(scene, settings, options.max_memory, planned, estimate); code != 0) return code;
+  }
+
+  const Model model = scene::build_model(scene);
   sim::Simulator simulator(model, scene::initial_state(scene, model), settings);
 
   const sim::TimeGrid& grid = simulator.grid();
@@ -236,7 +245,9 @@ int run_command(const RunOptions& given) {
       .key("wall_seconds").value(wall)
       .key("initial_energy").value(result.initial_energy)
       .key("final_energy").value(result.final_energy)
-      .key("relative_energy_drift").value(relative_drift(result.initial_energy, result.final_energy));
+      .key("relative_energy_drift").value(relative_drift(result.initial_energy, result.final_energy))
+      .key("estimated_memory_bytes").value(estimate.memory_bytes)
+      .key("estimated_output_bytes").value(estimate.output_bytes);
   if (!result.reason.empty()) json.key("failure_reason").value(result.reason);
   json.end_object();
   try {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "physim/scene/scene_desc.hpp"
+#include "physim/sim/resources.hpp"
 #include "physim/sim/simulator.hpp"
 
 namespace physim::app {
@@ -22,6 +23,7 @@ struct RunOptions {
   std::string output_dir;                 ///< --output-dir: where scene-derived output paths resolve
   std::string sweep;                      ///< --sweep MANIFEST: run one point of a sweep
   long long index = -1;                   ///< --index I: which point
+  std::string max_memory;                 ///< --max-memory SIZE; empty: the machine's memory
 };
 
 /// `physim sweep`: write a manifest, or collect the outputs of one (sweep/manifest.hpp).
@@ -58,6 +60,13 @@ int sweep_command(const SweepOptions& options);
 /// run --sweep M --index I: fills `options` (overrides, output, resume) from the
 /// manifest's point. Returns 0 or the exit code after printing why.
 int apply_sweep_point(RunOptions& options);
+
+/// "2G" -> 2e9, "512Mi" -> 536870912, "1e9" -> 1e9. @throws UsageError.
+double parse_byte_size(const std::string& text);
+/// Exit 6, with the estimate, when the run would exceed the memory limit or the
+/// free space where `output_path` goes (resource_check.cpp); else 0.
+int check_resources(const scene::SceneDesc& scene, const sim::SimulationSettings& settings,
+                    const std::string& max_memory, const std::string& output_path, sim::ResourceEstimate& estimate);
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
                      bool quiet);
 int info_command(const std::string& path, bool json);

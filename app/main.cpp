@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
                       "seconds of simulated time between checkpoints in the output (0: only on SIGINT/SIGTERM/SIGUSR1)")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--resume", run.resume, "continue the interrupted run in OUT.h5.partial from its checkpoint");
+  run_cmd->add_option("--max-memory", run.max_memory, "refuse (exit 6) a run estimated to need more memory, e.g. 2G, 512Mi");
   run_cmd->add_option("--sweep", run.sweep, "run one point of the sweep manifest MANIFEST (physim sweep)");
   run_cmd->add_option("--index", run.index, "the point of --sweep to run, 0-based (e.g. $SLURM_ARRAY_TASK_ID)");
   run_cmd->add_option("--output-dir", run.output_dir, "directory for the scene's output.path or default name (created; -o is used as given)");

@@ -1,0 +1,84 @@
+#include "physim/sim/resources.hpp"
+
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+
+namespace physim::sim {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kFixedBytes = 24.0 * 1024 * 1024;
+constexpr double kBytesPerSceneByte = 100.0;
+constexpr double kWriterBytes = 16.0 * 1024 * 1024;
+
+/// State-sized vectors a method keeps (stages, scratch, dense output, caches).
+double state_vectors(const std::string& integrator) {
+  if (integrator == "euler") return 2;
+  if (integrator == "midpoint") return 3;
+  if (integrator == "rk4") return 6;
+  if (integrator == "symplectic_euler") return 3;
+  if (integrator == "verlet") return 6;
+  if (integrator == "heun_euler") return 7;
+  if (integrator == "bs32") return 10;
+  if (integrator == "dopri5") return 16;
+  if (integrator == "dop853") return 28;
+  if (integrator == "implicit_euler") return 10;
+  return 32;  // an unknown method: generous
+}
+
+}  // namespace
+
+ResourceEstimate estimate_resources(const ResourceInputs& in) {
+  ResourceEstimate e;
+  const double n = 6.0 * in.particles;
+  const double vectors = state_vectors(in.integrator) + (in.doubling ? 6.0 : 0.0) + 2.0 /* state, scratch */;
+  const double per_particle = 96.0 + 48.0 + 24.0 * (1.0 + (in.pairwise ? in.threads : 0.0));
+  double per_spring = 40.0;
+  if (in.integrator == "implicit_euler") per_spring += 36.0 * 3.0 * 12.0 + 36.0 * 8.0;
+  e.memory_bytes = kFixedBytes + kWriterBytes + kBytesPerSceneByte * in.scene_bytes + in.particles * per_particle + 8.0 * n * vectors + in.springs * per_spring;
+
+  const double sample_bytes = in.particles * 48.0 + 104.0;
+  e.output_bytes = 98304.0 + in.scene_bytes + in.samples * sample_bytes + in.solver_rows * 32.0 +
+                   in.particles * 80.0 + in.springs * 8.0;
+  return e;
+}
+
+double machine_memory_bytes() {
+  double bytes = kInfinity;
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGESIZE);
+  if (pages > 0 && page > 0) bytes = static_cast<double>(pages) * static_cast<double>(page);
+  // A container's limit (cgroup v2, then v1); "max" means none.
+  for (const char* path : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream file(path);
+    double limit = 0.0;
+    if (file >> limit && limit > 0.0) bytes = std::min(bytes, limit);
+  }
+  return bytes;
+}
+
+double free_disk_bytes(const std::string& directory) {
+  struct statvfs fs {};
+  if (statvfs(directory.empty() ? "." : directory.c_str(), &fs) != 0) return kInfinity;
+  return static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+}
+
+std::string format_bytes(double bytes) {
+  if (!std::isfinite(bytes)) return "unbounded";
+  const char* units[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};
+  int unit = 0;
+  while (bytes >= 1000.0 && unit < 6) {
+    bytes /= 1000.0;
+    ++unit;
+  }
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.3g %s", bytes, units[unit]);
+  return buffer;
+}
+
+}  // namespace physim::sim
