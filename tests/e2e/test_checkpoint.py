@@ -21,11 +21,14 @@ SRC = pathlib.Path(os.environ.get("PHYSIM_SOURCE_DIR", pathlib.Path(__file__).re
 CHAIN = SRC / "scenes" / "hanging_chain.yaml"
 EXIT_USAGE, EXIT_INTERRUPTED = 2, 75
 
-# The signal is sent after half the wall time of the uninterrupted run, so it
-# lands mid-run; the scenes below take 0.4-1.5 s on the 2-core CI machine. A run
-# that finishes first fails the test with a message saying so, rather than
-# passing vacuously. SIGNAL_DELAY is the fixed delay of the refusal test.
+# A signal is sent once the run's partial file shows SIGNAL_AT of its samples
+# (the run flushes every 20 ms for this), so it lands mid-run however loaded the
+# machine is; a run that finishes first fails the test with a message saying so,
+# rather than passing vacuously. SIGNAL_DELAY is the fixed delay of the SIGKILL
+# of a run without checkpoints.
+SIGNAL_AT = 0.2
 SIGNAL_DELAY = 0.2
+RATE = 30  # output.rate of hanging_chain.yaml
 
 # (integrator, adaptive, simulated duration [s], signal): each method is stopped
 # by a different one of the three signals physim handles.
@@ -85,6 +88,25 @@ def wait_until_closed(path, timeout=10.0):
     raise AssertionError(f"{path} is still open {timeout} s after the kill")
 
 
+def signal_mid_run(args, cwd, sig, partial, total_samples):
+    """Starts `physim run ARGS`, sends `sig` once the partial file holds
+    SIGNAL_AT of total_samples, and returns (exit code, stderr)."""
+    proc = subprocess.Popen([BIN, *map(str, args), "--flush-interval", "0.02"], cwd=cwd, stderr=subprocess.PIPE,
+                            text=True)
+    while proc.poll() is None:
+        try:
+            with h5py.File(partial, "r") as f:
+                rows = f["particles/points/position/time"].shape[0]
+        except (OSError, KeyError):  # not created yet, or caught mid-flush
+            rows = 0
+        if rows >= SIGNAL_AT * total_samples:
+            proc.send_signal(sig)
+            break
+        time.sleep(0.005)
+    _, stderr = proc.communicate(timeout=120)
+    return proc.returncode, stderr
+
+
 def run_attrs(path):
     with h5py.File(path, "r") as f:
         return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f["physim"].attrs.items()}
@@ -93,19 +115,13 @@ def run_attrs(path):
 @pytest.mark.parametrize("integrator,adaptive,duration,sig", CASES, ids=[c[0] for c in CASES])
 def test_signal_checkpoint_and_resume_equal_the_uninterrupted_run(tmp_path, integrator, adaptive, duration, sig):
     extra = settings(integrator, adaptive, duration)
-    start = time.monotonic()
     physim("run", CHAIN, "-o", tmp_path / "whole.h5", "-q", *extra, cwd=tmp_path, code=0)
-    wall = time.monotonic() - start
 
     # Stop a second run with the signal: checkpoint, status interrupted, exit 75.
-    proc = subprocess.Popen([BIN, "run", str(CHAIN), "-o", "cut.h5", *extra], cwd=tmp_path,
-                            stderr=subprocess.PIPE, text=True)
-    time.sleep(0.5 * wall)
-    proc.send_signal(sig)
-    _, stderr = proc.communicate(timeout=120)
-    assert proc.returncode == EXIT_INTERRUPTED, (
-        f"exit {proc.returncode} (the run may have finished before the signal: lengthen it)\n{stderr}")
     partial = tmp_path / "cut.h5.partial"
+    code, stderr = signal_mid_run(["run", CHAIN, "-o", "cut.h5", *extra], tmp_path, sig, partial,
+                                  duration * RATE + 1)
+    assert code == EXIT_INTERRUPTED, f"exit {code} (the run may have finished before the signal: lengthen it)\n{stderr}"
     assert partial.exists() and not (tmp_path / "cut.h5").exists()
     assert "--resume cut.h5.partial" in stderr
     attrs = run_attrs(partial)
@@ -130,12 +146,10 @@ def test_signal_checkpoint_and_resume_equal_the_uninterrupted_run(tmp_path, inte
 
 def test_resume_refuses_another_scene_other_overrides_and_no_checkpoint(tmp_path):
     extra = settings("rk4", "none", 600)
-    proc = subprocess.Popen([BIN, "run", str(CHAIN), "-o", "cut.h5", *extra], cwd=tmp_path,
-                            stderr=subprocess.DEVNULL)
-    time.sleep(SIGNAL_DELAY)
-    proc.send_signal(signal.SIGTERM)
-    assert proc.wait(timeout=120) == EXIT_INTERRUPTED
     partial = tmp_path / "cut.h5.partial"
+    code, stderr = signal_mid_run(["run", CHAIN, "-o", "cut.h5", *extra], tmp_path, signal.SIGTERM, partial,
+                                  600 * RATE + 1)
+    assert code == EXIT_INTERRUPTED, stderr
 
     other = tmp_path / "other.yaml"
     other.write_text(CHAIN.read_text() + "\n# edited\n")
@@ -165,9 +179,14 @@ KILL_DURATION = 250  # [s] simulated, rk4 at 1 ms: about 0.6 s of wall time here
 
 def test_sigkill_at_random_moments_leaves_readable_prefixes_that_resume(tmp_path):
     extra = settings("rk4", "none", KILL_DURATION) + ["--flush-interval", "0.01", "--checkpoint-every", "20"]
-    start = time.monotonic()
-    physim("run", CHAIN, "-o", tmp_path / "whole.h5", "-q", *extra, cwd=tmp_path, code=0)
-    wall = time.monotonic() - start
+    # The kill moments span the faster of two uninterrupted runs, so that a busy
+    # machine during the first one does not push most kills past the end.
+    walls = []
+    for _ in range(2):
+        start = time.monotonic()
+        physim("run", CHAIN, "-o", tmp_path / "whole.h5", "-q", *extra, cwd=tmp_path, code=0)
+        walls.append(time.monotonic() - start)
+    wall = min(walls)
     whole = datasets(tmp_path / "whole.h5")
     with h5py.File(tmp_path / "whole.h5", "r") as f:
         total_samples = f["particles/points/position/time"].shape[0]
