@@ -102,6 +102,9 @@ int load_scene_or_report(const std::string& path, const std::vector<std::string>
   } catch (const IoError& e) {
     print_error(e.what());
     return to_int(ExitCode::kIo);
+  } catch (const ResourceError& e) {
+    print_error(std::string("resource limit: ") + e.what());
+    return to_int(ExitCode::kResource);
   }
 }
 

@@ -37,6 +37,13 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A resource limit (exit code 6): an input too large to handle, a run that
+/// would exceed the memory or the disk. The message says the limit and the size.
+class ResourceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// File-system or HDF5 failure (exit code 4). The message names the path.
 class IoError : public std::runtime_error {
  public:

@@ -3,6 +3,7 @@
 // collecting diagnostics, and throw them all together.
 #include "physim/scene/scene_loader.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/scene/did_you_mean.hpp"
+#include "physim/scene/yaml_limits.hpp"
 #include "physim/scene/overrides.hpp"
 #include "physim/scene/scene_keys.hpp"
 #include "physim/scene/yaml_reader.hpp"
@@ -482,6 +484,10 @@ SceneDesc load_scene_text(const std::string& text, const std::string& file,
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw SceneError({located(file, e.mark, "nesting deeper than " + std::to_string(e.depth()) + " levels",
+                              "a scene nests a few levels deep (particles, an item, its position): "
+                              "look for unbalanced or runaway [ and {")});
   } catch (const YAML::Exception& e) {
     // yaml-cpp reports a tab-indented line at a later token: name the tab instead.
     if (const std::optional<YAML::Mark> tab = indentation_tab(text, e.mark.line)) {
@@ -505,6 +511,20 @@ SceneDesc load_scene_text(const std::string& text, const std::string& file,
     origins = apply_overrides(root, overrides);
   } else {
     for (const std::string& o : overrides) check_override_syntax(o);
+  }
+
+  // Aliases may expand the tree far beyond the text: refuse before walking it (yaml_limits.hpp).
+  std::size_t bytes = text.size();
+  for (const std::string& o : overrides) bytes += o.size();
+  YAML::Mark where;
+  const std::size_t budget = node_budget(bytes);
+  if (count_nodes(root, budget, where) > budget) {
+    throw SceneError({located(file, where,
+                              "the document expands to more than " + std::to_string(budget) +
+                                  " nodes through aliases (*name), " + std::to_string(kNodesPerByte) +
+                                  " per byte of text: an alias bomb",
+                              "a scene needs no nested repetition: write the values out, or alias only "
+                              "small values")});
   }
 
   // Validate everything, then report everything.
@@ -531,12 +551,26 @@ SceneDesc load_scene_file(const std::string& path, const std::vector<std::string
   if (std::filesystem::is_directory(path, ec)) {
     throw IoError("cannot read scene '" + path + "': it is a directory");
   }
+  // The size cap, before reading (yaml_limits.hpp); a pipe or device is cut there too.
+  const auto too_large = [&](const std::string& size) {
+    return ResourceError("scene '" + path + "' is " + size + ": physim reads at most " +
+                         std::to_string(kMaxSceneBytes / (1024 * 1024)) +
+                         " MiB of scene (its YAML tree takes about 80 times the text in memory)");
+  };
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxSceneBytes) throw too_large(std::to_string(size) + " bytes");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot read scene '" + path + "': " + std::strerror(errno));
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
+  std::string bytes;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    bytes.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (bytes.size() > kMaxSceneBytes) throw too_large("longer than that (reading stopped there)");
+  }
   if (in.bad()) throw IoError("cannot read scene '" + path + "': read failed");
-  return load_scene_text(bytes.str(), path, overrides);
+  return load_scene_text(bytes, path, overrides);
 }
 
 }  // namespace physim::scene
