@@ -36,3 +36,12 @@ endif()
 # Benchmarks: built with everything else, run only on demand (tools/bench/run),
 # never timed by CI.
 add_subdirectory(tools/bench)
+
+# The libFuzzer target on the scene loader: clang only (tools/sanitize.sh).
+option(PHYSIM_FUZZ "Build the libFuzzer target tools/fuzz (needs clang)" OFF)
+if(PHYSIM_FUZZ)
+  add_executable(scene_loader_fuzz tools/fuzz/scene_loader_fuzz.cpp)
+  target_compile_options(scene_loader_fuzz PRIVATE ${PHYSIM_CXX_FLAGS} -fsanitize=fuzzer)
+  target_link_options(scene_loader_fuzz PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(scene_loader_fuzz PRIVATE physim_lib)
+endif()

@@ -7,7 +7,7 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libyaml-cpp-dev libhdf5-dev
           libcli11-dev libosmesa6-dev libpng-dev catch2 python3 python3-venv
-          parallel)  # parallel: tests/e2e/test_sweep.py drives a sweep with GNU parallel
+          parallel clang libclang-rt-14-dev)  # parallel: tests/e2e/test_sweep.py; clang + runtime: tools/sanitize.sh
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

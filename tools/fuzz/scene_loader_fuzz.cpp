@@ -1,0 +1,31 @@
+// libFuzzer target on the scene loader: any bytes, as a scene file, must end in
+// a loaded scene or one of the loader's documented errors (SceneError, with
+// every diagnostic located; UsageError; ResourceError), never a crash, a hang,
+// a sanitizer report or another exception. A loaded scene must also build its
+// model. Built by tools/sanitize.sh with clang, AddressSanitizer and
+// UndefinedBehaviorSanitizer; seeded with scenes/ and tests/data/bad_scenes/.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "physim/core/errors.hpp"
+#include "physim/scene/build_model.hpp"
+#include "physim/scene/scene_loader.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const physim::scene::SceneDesc scene = physim::scene::load_scene_text(text, "fuzz.yaml");
+    const physim::Model model = physim::scene::build_model(scene);
+    (void)model;
+  } catch (const physim::SceneError& e) {
+    // Every diagnostic has a place and a message.
+    for (const physim::Diagnostic& d : e.diagnostics()) {
+      if (d.line < 1 || d.column < 1 || d.message.empty()) std::abort();
+    }
+  } catch (const physim::UsageError&) {
+  } catch (const physim::ResourceError&) {
+  }
+  return 0;
+}
