@@ -158,7 +158,7 @@ class Simulator {
   double initial_energy_content_ = 0.0;  ///< KE + sum |U| at t = 0, for the energy watch
   bool watch_energy_ = true;             ///< off when kinematic fixed particles can feed energy
   CheckpointPolicy checkpoint_policy_;
-  double next_checkpoint_time_ = 0.0;    ///< [s] when the next periodic checkpoint is due
+  double next_checkpoint_time_ = std::numeric_limits<double>::infinity();  ///< [s] next periodic checkpoint
   std::optional<output::CheckpointRecord> resume_;  ///< set by resume_from()
 };
 
