@@ -24,6 +24,7 @@ cmake --build "$build" -- -j"$(nproc)"
 # The suite. detect_leaks: a leak is a failure too.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export PHYSIM_SANITIZED=1  # tests/e2e/test_resources.py: ASan's shadow memory is not physim's
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -LE bench
 
 # Fuzz the loader from the scenes we ship and the bad-scene corpus.

@@ -62,7 +62,9 @@ def test_estimates_bound_the_real_memory_and_output(tmp_path, n, integrator, ada
     rss = peak_rss(args, tmp_path)
     size = (tmp_path / "s.h5").stat().st_size
     memory, output = summary["estimated_memory_bytes"], summary["estimated_output_bytes"]
-    assert rss <= memory <= MEMORY_SLACK * rss, f"memory: measured {rss}, estimated {memory}"
+    # A sanitized binary (tools/sanitize.sh) carries ASan's shadow memory: its RSS says nothing about physim's.
+    if not os.environ.get("PHYSIM_SANITIZED"):
+        assert rss <= memory <= MEMORY_SLACK * rss, f"memory: measured {rss}, estimated {memory}"
     assert size <= output <= OUTPUT_SLACK * size + OUTPUT_FIXED, f"output: written {size}, estimated {output}"
 
 
