@@ -250,7 +250,8 @@ int run_command(const RunOptions& given) {
       .key("final_energy").value(result.final_energy)
       .key("relative_energy_drift").value(relative_drift(result.initial_energy, result.final_energy))
       .key("estimated_memory_bytes").value(estimate.memory_bytes)
-      .key("estimated_output_bytes").value(estimate.output_bytes);
+      .key("estimated_output_bytes").value(estimate.output_bytes)
+      .key("peak_memory_bytes").value(sim::peak_resident_bytes());
   if (!result.reason.empty()) json.key("failure_reason").value(result.reason);
   json.end_object();
   try {

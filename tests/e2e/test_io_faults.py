@@ -19,10 +19,17 @@ SRC = pathlib.Path(os.environ.get("PHYSIM_SOURCE_DIR", pathlib.Path(__file__).re
 CHAIN = SRC / "scenes" / "hanging_chain.yaml"
 EXIT_SCENE, EXIT_IO = 3, 4
 
-# 200 simulated seconds of the chain write about 10 MB; the tmpfs holds 1 MiB,
-# so the disk fills after a few hundred samples, mid-run.
-LONG = ["--set", "duration=200", "-q"]
+# The tmpfs holds 1 MiB. 40 simulated seconds of the chain with dopri5 at 1e-10
+# write about 2.2 MB, most of it solver rows: an adaptive run's row count is
+# unknown in advance (the resource check counts none without dt_max), so the
+# estimate (0.9 MB) passes the free-space check and the disk fills mid-run.
+# 200 s with rk4 (10 MB, all of it predictable) is refused up front (exit 6).
+LONG = ["--set", "duration=40", "--set", "solver.integrator=dopri5", "--set", "solver.adaptive=embedded",
+        "--set", "solver.rtol=1e-10", "--set", "solver.atol=1e-10", "-q"]
+PREDICTABLE = ["--set", "duration=200", "-q"]
+SHORT = ["--set", "duration=1", "-q"]
 TMPFS_SIZE = "1m"
+EXIT_RESOURCE = 6
 
 
 def physim(*args, cwd, code=None):
@@ -76,9 +83,16 @@ def test_disk_full_exits_4_and_leaves_a_readable_incomplete_file(tmp_path, flush
         assert x.tobytes() == whole_x[: len(x)].tobytes()
 
 
+def test_an_output_that_cannot_fit_is_refused_before_writing(tmp_path):
+    with tmpfs(tmp_path / "small", f"size={TMPFS_SIZE}") as mnt:
+        proc = physim("run", CHAIN, "-o", mnt / "out.h5", *PREDICTABLE, cwd=tmp_path, code=EXIT_RESOURCE)
+        assert "the output would take about" in proc.stderr and "are free in" in proc.stderr
+        assert list(mnt.iterdir()) == []
+
+
 def test_read_only_directory_exits_4_naming_the_path(tmp_path):
     with tmpfs(tmp_path / "ro", f"ro,size={TMPFS_SIZE}") as mnt:
-        proc = physim("run", CHAIN, "-o", mnt / "out.h5", "-q", cwd=tmp_path, code=EXIT_IO)
+        proc = physim("run", CHAIN, "-o", mnt / "out.h5", *SHORT, cwd=tmp_path, code=EXIT_IO)
         assert "Read-only file system" in proc.stderr and str(mnt / "out.h5") in proc.stderr
         assert list(mnt.iterdir()) == []
 

@@ -1,5 +1,6 @@
 """End-to-end: resource limits (sim/resources.hpp). The estimates are checked
-against what the run really takes: peak resident memory (wait4's ru_maxrss) and
+against what the run really takes: peak resident memory (VmHWM, reported as
+`peak_memory_bytes` in the summary) and
 the size of the file written. Limits that would be exceeded stop the run with
 exit code 6 and the estimate, before anything is written.
 """
@@ -36,19 +37,6 @@ def chain(n, duration=0.05):
 
 
 
-def peak_rss(args, cwd):
-    pid = os.fork()
-    if pid == 0:  # pragma: no cover - the child becomes physim
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, 1)
-        os.dup2(devnull, 2)
-        os.chdir(cwd)
-        os.execv(BIN, [BIN, *map(str, args)])
-    _, status, usage = os.wait4(pid, 0)
-    assert os.waitstatus_to_exitcode(status) == 0
-    return usage.ru_maxrss * 1024  # kB on Linux
-
-
 @pytest.mark.parametrize("n,integrator,adaptive", [(2, "rk4", "none"), (10000, "rk4", "none"),
                                                     (10000, "dopri5", "embedded"),
                                                     (10000, "implicit_euler", "none")])
@@ -59,7 +47,9 @@ def test_estimates_bound_the_real_memory_and_output(tmp_path, n, integrator, ada
     proc = subprocess.run([BIN, *args, "--summary-json", "-"], cwd=tmp_path, capture_output=True, text=True,
                           timeout=300, check=True)
     summary = json.loads(proc.stdout)
-    rss = peak_rss(args, tmp_path)
+    # physim's own VmHWM: wait4's ru_maxrss would count the forking Python process
+    # that it was before its exec.
+    rss = summary["peak_memory_bytes"]
     size = (tmp_path / "s.h5").stat().st_size
     memory, output = summary["estimated_memory_bytes"], summary["estimated_output_bytes"]
     # A sanitized binary (tools/sanitize.sh) carries ASan's shadow memory: its RSS says nothing about physim's.

@@ -68,6 +68,20 @@ double free_disk_bytes(const std::string& directory) {
   return static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
 }
 
+double peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kilobytes = 0.0;
+      if (status >> kilobytes) return kilobytes * 1024.0;
+      break;
+    }
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return std::nan("");
+}
+
 std::string format_bytes(double bytes) {
   if (!std::isfinite(bytes)) return "unbounded";
   const char* units[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};

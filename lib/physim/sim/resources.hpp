@@ -57,6 +57,11 @@ double machine_memory_bytes();
 /// infinity when unknown.
 double free_disk_bytes(const std::string& directory);
 
+/// This process's peak resident memory (VmHWM of /proc/self/status, which, unlike
+/// getrusage's ru_maxrss, does not count what the process held before its exec);
+/// NaN when unknown.
+double peak_resident_bytes();
+
 /// "1.5 GB", "820 MB", "12 kB" (decimal units).
 std::string format_bytes(double bytes);
 
