@@ -160,6 +160,8 @@ struct TrajectoryWriter::Impl {
 
   // Time series, in the order write_sample() appends to them. Absent when the
   // scene lacks what they describe (no particles: no position or velocity).
+  // CAUTION: a series added here must also be reopened in reopen_file(), or a
+  // resumed run (--resume) stops appending to it.
   std::optional<h5::SeriesDataset> step, time, position, velocity;
   std::optional<h5::SeriesDataset> kinetic_energy, potential_energy, total_energy;
   std::optional<h5::SeriesDataset> linear_momentum, angular_momentum;
