@@ -9,6 +9,8 @@
 #include "frames_pipeline.hpp"
 #include "json_writer.hpp"
 #include "physim/constraints/constraint_solver.hpp"
+#include "resume.hpp"
+#include "signals.hpp"
 #include "physim/core/errors.hpp"
 #include "physim/core/format.hpp"
 #include "physim/core/sha256.hpp"
@@ -16,6 +18,7 @@
 #include "physim/core/thread_pool.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/output/trajectory_writer.hpp"
+#include "physim/output/xdmf_sidecar.hpp"
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
 #include "physim/scene/schema_text.hpp"
@@ -105,19 +108,36 @@ int load_scene_or_report(const std::string& path, const std::vector<std::string>
   } catch (const IoError& e) {
     print_error(e.what());
     return to_int(ExitCode::kIo);
+  } catch (const ResourceError& e) {
+    print_error(std::string("resource limit: ") + e.what());
+    return to_int(ExitCode::kResource);
   }
 }
 
 void print_error(const std::string& message) { std::cerr << "physim: error: " << message << '\n'; }
 void print_warning(const std::string& message) { std::cerr << "physim: warning: " << message << '\n'; }
 
-int run_command(const RunOptions& options) {
+int run_command(const RunOptions& given) {
   const auto wall_start = std::chrono::steady_clock::now();
+  // One point of a sweep: the manifest supplies overrides and output (sweep_command.cpp).
+  RunOptions options = given;
+  if (!options.sweep.empty() || options.index >= 0) {
+    if (const int code = apply_sweep_point(options); code != 0) return code;
+  }
   scene::SceneDesc scene;
   if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene); code != 0) return code;
 
-  const Model model = scene::build_model(scene);
+  // Resource limits, before anything large is allocated (resource_check.cpp).
   const sim::SimulationSettings settings = simulation_settings(scene, options.threads);
+  sim::ResourceEstimate estimate;
+  {
+    std::string planned = options.output_path.empty() ? default_output_path(scene) : options.output_path;
+    if (options.output_path.empty() && !options.output_dir.empty()) planned = options.output_dir + "/" + planned;
+    if (!options.resume.empty()) planned = options.resume;
+    if (const int code = check_resources(scene, settings, options.max_memory, planned, estimate); code != 0) return code;
+  }
+
+  const Model model = scene::build_model(scene);
   sim::Simulator simulator(model, scene::initial_state(scene, model), settings);
   if (!options.quiet && !model.constraints.empty()) {
     const ConstParticleView p(model.layout, simulator.state().y);
@@ -134,7 +154,36 @@ int run_command(const RunOptions& options) {
                   " s (" + std::to_string(grid.steps_per_interval) + " steps per sample)");
   }
 
-  const std::string output_path = options.output_path.empty() ? default_output_path(scene) : options.output_path;
+  std::string output_path = options.output_path.empty() ? default_output_path(scene) : options.output_path;
+  if (options.output_path.empty() && !options.output_dir.empty()) {
+    // Scene paths are relative without '..' (the loader checks), so they stay under the directory.
+    const std::filesystem::path resolved = std::filesystem::path(options.output_dir) / output_path;
+    std::error_code error;
+    std::filesystem::create_directories(resolved.parent_path(), error);
+    if (error) {
+      print_error("cannot create '" + resolved.parent_path().string() + "' (--output-dir): " + error.message());
+      return to_int(ExitCode::kIo);
+    }
+    output_path = resolved.string();
+  }
+
+  // Checkpoints and signals (sim/checkpoint.hpp); --resume continues a partial file.
+  output::ResumePoint resume;
+  if (!options.resume.empty()) {
+    const std::string asked = options.output_path;
+    if (const int code = load_resume_point(options.resume, scene, resume, output_path); code != 0) return code;
+    if (!asked.empty() && asked != output_path) {
+      print_error("-o '" + asked + "' does not match --resume '" + options.resume + "': a resumed run keeps its file");
+      return to_int(ExitCode::kUsage);
+    }
+    try {
+      simulator.resume_from(resume.checkpoint);
+    } catch (const std::runtime_error& e) {
+      print_error("cannot resume '" + options.resume + "': " + e.what());
+      return to_int(ExitCode::kUsage);
+    }
+  }
+  simulator.set_checkpoint_policy({options.checkpoint_every, install_interrupt_handlers()});
   output::RunInfo info;
   info.scene_name = scene.name;
   info.scene_path = scene.source_path;
@@ -178,7 +227,13 @@ int run_command(const RunOptions& options) {
     }
     output::WriterOptions writer_options;
     writer_options.flush_interval_seconds = options.flush_interval;
-    output::TrajectoryWriter writer(output_path, info, topology, writer_options);
+    std::unique_ptr<output::TrajectoryWriter> writer_storage =
+        options.resume.empty()
+            ? std::make_unique<output::TrajectoryWriter>(output_path, info, topology, writer_options)
+            : std::make_unique<output::TrajectoryWriter>(
+                  output_path, output::ResumeRows{resume.checkpoint.sample_rows, resume.checkpoint.solver_rows},
+                  writer_options);
+    output::TrajectoryWriter& writer = *writer_storage;
     sim::WriterRecorder recorder(writer);
     std::optional<sim::FramesRecorder> framed;
     if (frames) framed.emplace(&recorder, frames->sequencer());
@@ -186,6 +241,8 @@ int run_command(const RunOptions& options) {
     if (frames) frames->finish();
     writer.finish(result.status, result.exit_code, result.reason, result.stats);
     final_file = result.status == output::RunStatus::kComplete ? writer.final_path() : writer.partial_path();
+    // The ParaView sidecar of a complete run (output/xdmf_sidecar.hpp).
+    if (result.status == output::RunStatus::kComplete) output::write_xdmf_sidecar(final_file);
   } catch (const IoError& e) {
     if (frames) frames->finish();
     print_error(e.what());
@@ -195,7 +252,10 @@ int run_command(const RunOptions& options) {
     return to_int(ExitCode::kIo);
   }
 
-  if (result.exit_code != ExitCode::kSuccess) {
+  if (result.status == output::RunStatus::kInterrupted) {
+    print_error(result.reason + "; continue with: physim run " + options.scene_path + " --resume " + final_file +
+                (scene.overrides.empty() ? "" : " (and the same --set options)"));
+  } else if (result.exit_code != ExitCode::kSuccess) {
     print_error("numerical failure: " + result.reason + "; the samples written so far are in '" + final_file + "'");
   }
 
@@ -218,7 +278,10 @@ int run_command(const RunOptions& options) {
       .key("wall_seconds").value(wall)
       .key("initial_energy").value(result.initial_energy)
       .key("final_energy").value(result.final_energy)
-      .key("relative_energy_drift").value(relative_drift(result.initial_energy, result.final_energy));
+      .key("relative_energy_drift").value(relative_drift(result.initial_energy, result.final_energy))
+      .key("estimated_memory_bytes").value(estimate.memory_bytes)
+      .key("estimated_output_bytes").value(estimate.output_bytes)
+      .key("peak_memory_bytes").value(sim::peak_resident_bytes());
   if (!result.reason.empty()) json.key("failure_reason").value(result.reason);
   if (frames) json.key("frames").value(frames->frames_written()).key("render_seconds").value(frames->render_seconds());
   json.end_object();

@@ -8,6 +8,7 @@
 
 #include "physim/render/frame_clock.hpp"
 #include "physim/scene/scene_desc.hpp"
+#include "physim/sim/resources.hpp"
 #include "physim/sim/simulator.hpp"
 
 namespace physim::app {
@@ -21,6 +22,12 @@ struct RunOptions {
   double flush_interval = 1.0;            ///< [s] of wall time
   std::string frames_dir;                 ///< --frames DIR: write PNG frames there (enables output.frames)
   bool quiet = false;
+  double checkpoint_every = 0.0;          ///< [s] of simulated time between checkpoints; 0: none
+  std::string resume;                     ///< --resume OUT.h5.partial; empty: a fresh run
+  std::string output_dir;                 ///< --output-dir: where scene-derived output paths resolve
+  std::string sweep;                      ///< --sweep MANIFEST: run one point of a sweep
+  long long index = -1;                   ///< --index I: which point
+  std::string max_memory;                 ///< --max-memory SIZE; empty: the machine's memory
 };
 
 /// `physim render`: PNG frames from a saved trajectory.
@@ -28,6 +35,18 @@ struct RenderOptions {
   std::string trajectory;                 ///< OUT.h5 (or .partial)
   std::string frames_dir;                 ///< --frames DIR (required)
   std::string range;                      ///< --range A-B or A; empty: every frame
+  bool quiet = false;
+};
+
+/// `physim sweep`: write a manifest, or collect the outputs of one (sweep/manifest.hpp).
+struct SweepOptions {
+  std::string scene_path;                 ///< empty with --collect
+  std::vector<std::string> grid;          ///< --grid KEY=V1,V2,...
+  std::vector<std::string> overrides;     ///< --set PATH=VALUE, applied to every point
+  std::string manifest;                   ///< -o: the manifest to write (default <stem>.sweep.tsv)
+  std::string output_dir;                 ///< --output-dir for the points (default <stem>_sweep)
+  std::string collect;                    ///< --collect MANIFEST
+  std::string csv = "-";                  ///< --csv PATH or "-": the collected table
   bool quiet = false;
 };
 
@@ -50,6 +69,17 @@ struct StudyOptions {
 int run_command(const RunOptions& options);
 int study_command(const StudyOptions& options);
 int render_command(const RenderOptions& options);
+int sweep_command(const SweepOptions& options);
+/// run --sweep M --index I: fills `options` (overrides, output, resume) from the
+/// manifest's point. Returns 0 or the exit code after printing why.
+int apply_sweep_point(RunOptions& options);
+
+/// "2G" -> 2e9, "512Mi" -> 536870912, "1e9" -> 1e9. @throws UsageError.
+double parse_byte_size(const std::string& text);
+/// Exit 6, with the estimate, when the run would exceed the memory limit or the
+/// free space where `output_path` goes (resource_check.cpp); else 0.
+int check_resources(const scene::SceneDesc& scene, const sim::SimulationSettings& settings,
+                    const std::string& max_memory, const std::string& output_path, sim::ResourceEstimate& estimate);
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
                      bool quiet);
 int info_command(const std::string& path, bool json);

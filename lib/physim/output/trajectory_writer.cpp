@@ -61,6 +61,8 @@
 #include "physim/core/errors.hpp"
 #include "physim/core/sha256.hpp"
 #include "physim/core/version.hpp"
+#include "physim/output/checkpoint_group.hpp"
+#include "physim/output/crash_safe_flush.hpp"
 #include "physim/output/h5_handles.hpp"
 #include "physim/output/h5_series.hpp"
 
@@ -130,7 +132,22 @@ const char* to_string(RunStatus status) {
 struct TrajectoryWriter::Impl {
   std::string final_path;
   std::string partial_path;
+  std::string creating_path;  ///< partial_path + ".creating" until the layout is flushed
   WriterOptions options;
+  /// A write failed: nothing more is written, so the file keeps its last
+  /// flushed state (crash_safe_flush.hpp, abandon_file_writes).
+  bool broken = false;
+
+  /// guarded(), remembering a failure in `broken`.
+  template <typename Body>
+  void guard(const char* verb, Body&& body) {
+    try {
+      guarded(verb, partial_path, std::forward<Body>(body));
+    } catch (...) {
+      broken = true;
+      throw;
+    }
+  }
   Index particle_count = 0;
   std::size_t sample_rows = 0;  ///< expected samples, for chunk sizes
   std::size_t solver_rows = 0;  ///< expected solver rows, for chunk sizes
@@ -143,6 +160,8 @@ struct TrajectoryWriter::Impl {
 
   // Time series, in the order write_sample() appends to them. Absent when the
   // scene lacks what they describe (no particles: no position or velocity).
+  // CAUTION: a series added here must also be reopened in reopen_file(), or a
+  // resumed run (--resume) stops appending to it.
   std::optional<h5::SeriesDataset> step, time, position, velocity;
   std::optional<h5::SeriesDataset> kinetic_energy, potential_energy, total_energy;
   std::optional<h5::SeriesDataset> linear_momentum, angular_momentum;
@@ -163,6 +182,7 @@ struct TrajectoryWriter::Impl {
   }
 
   void create_file();
+  void reopen_file(const ResumeRows& rows);
   void write_layout(const RunInfo& info, const ParticleTopology& topology);
   void write_particles(const ParticleTopology& topology);
   void write_observables(const RunInfo& info, bool constraints);
@@ -175,7 +195,9 @@ struct TrajectoryWriter::Impl {
   void write_pending_rows() {
     for_each_series([](h5::SeriesDataset& series) { series.write_pending(); });
   }
-  void flush_file();
+  /// Writes pending rows and flushes; out_of_process: crash_safe_flush(), else
+  /// a plain H5Fflush (for the file still under its temporary name).
+  void flush_file(bool out_of_process = true);
   void close_objects() {
     for_each_series([](h5::SeriesDataset& series) { series.close(); });
     physim.reset();
@@ -196,11 +218,15 @@ void TrajectoryWriter::Impl::create_file() {
   fs::remove(partial_path, error);
   if (error) throw IoError("cannot remove stale '" + partial_path + "': " + error.message());
 
+  // The file is created under a temporary name and takes the partial name once
+  // its layout is flushed (the constructor), so that a run killed while
+  // creating it never leaves a .partial file HDF5 cannot open.
+  fs::remove(creating_path, error);
   guarded("create", partial_path, [&] {
     h5::PropertyList fapl = file_access_list();
     h5::PropertyList fcpl(h5::check_id(H5Pcreate(H5P_FILE_CREATE), "H5Pcreate", "file creation"));
     h5::check(H5Pset_obj_track_times(fcpl, 0), "H5Pset_obj_track_times", "file creation");
-    const hid_t id = H5Fcreate(partial_path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+    const hid_t id = H5Fcreate(creating_path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
     // The message already names the path: add only the system's reason.
     if (id < 0) throw h5::H5CallError(h5::take_error_detail());
     file = h5::File(id);
@@ -377,9 +403,13 @@ void TrajectoryWriter::Impl::write_run_groups(const RunInfo& info) {
   h5::set_attribute(parameters, "compiler", std::string_view(kCompiler));
 }
 
-void TrajectoryWriter::Impl::flush_file() {
+void TrajectoryWriter::Impl::flush_file(bool out_of_process) {
   write_pending_rows();
-  h5::check(H5Fflush(file, H5F_SCOPE_LOCAL), "H5Fflush", partial_path);
+  if (out_of_process) {
+    crash_safe_flush(file, partial_path);  // a SIGKILL cannot stop it halfway (crash_safe_flush.hpp)
+  } else {
+    h5::check(H5Fflush(file, H5F_SCOPE_LOCAL), "H5Fflush", partial_path);
+  }
   last_flush = Clock::now();
 }
 
@@ -395,6 +425,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const RunInfo&
   Impl& impl = *impl_;
   impl.final_path = final_path;
   impl.partial_path = final_path + ".partial";
+  impl.creating_path = impl.partial_path + ".creating";
   impl.options = options;
   impl.particle_count = static_cast<Index>(n);
   impl.sample_rows = expected_samples(info);
@@ -403,19 +434,30 @@ TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const RunInfo&
   // Create the file, write everything known up front and flush, so that even
   // a run killed before its first sample leaves a readable file.
   impl.create_file();
-  guarded("write", impl.partial_path, [&] {
+  impl.guard("write", [&] {
     impl.write_layout(info, topology);
-    impl.flush_file();
+    impl.flush_file(/*out_of_process=*/false);  // nobody sees the file before the rename
   });
+  std::error_code error;
+  fs::rename(impl.creating_path, impl.partial_path, error);
+  if (error) {
+    throw IoError("cannot rename '" + impl.creating_path + "' to '" + impl.partial_path + "': " + error.message());
+  }
 }
 
 TrajectoryWriter::~TrajectoryWriter() {
   if (!impl_ || !impl_->file.valid()) return;
-  // Keep every row passed in so far; a failure here has nowhere to go.
-  try {
-    impl_->write_pending_rows();
-  } catch (const h5::H5CallError&) {
+  // Keep every row passed in so far, unless a write failed (then the file stays
+  // as last flushed); a failure here has nowhere to go. Then close without
+  // writing: everything worth keeping is on disk, and a close that fails
+  // halfway (a full disk) must not overwrite the last consistent state.
+  if (!impl_->broken) {
+    try {
+      impl_->flush_file();
+    } catch (const h5::H5CallError&) {
+    }
   }
+  abandon_file_writes(impl_->file);
   impl_->close_objects();
   impl_->file.close();
 }
@@ -425,7 +467,7 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
   Impl& impl = *impl_;
   PHYSIM_DEMAND(impl.file.valid());
   PHYSIM_DEMAND(position.cols() == impl.particle_count && velocity.cols() == impl.particle_count);
-  guarded("write", impl.partial_path, [&] {
+  impl.guard("write", [&] {
     // A 3 x N column-major matrix is already the row-major [N][3] row.
     impl.step->append(&step);
     impl.time->append(&t);
@@ -446,7 +488,7 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
 void TrajectoryWriter::write_solver_row(const SolverRow& row) {
   Impl& impl = *impl_;
   PHYSIM_DEMAND(impl.file.valid());
-  guarded("write", impl.partial_path, [&] {
+  impl.guard("write", [&] {
     impl.solver_time->append(&row.time);
     impl.solver_dt->append(&row.dt);
     impl.solver_error->append(&row.error_estimate);
@@ -471,7 +513,7 @@ void TrajectoryWriter::flush_if_due() {
 void TrajectoryWriter::flush() {
   Impl& impl = *impl_;
   PHYSIM_DEMAND(impl.file.valid());
-  guarded("write", impl.partial_path, [&] { impl.flush_file(); });
+  impl.guard("write", [&] { impl.flush_file(); });
 }
 
 void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::string& reason,
@@ -483,7 +525,7 @@ void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::s
 
   // Rows, status and totals. On failure the file stays open, so a second
   // finish() (say, with kFailed) may still record why.
-  guarded("write", impl.partial_path, [&] {
+  impl.guard("write", [&] {
     impl.write_pending_rows();
     h5::set_attribute(impl.physim, "status", std::string_view(to_string(status)));
     h5::set_attribute(impl.physim, "exit_code", std::int32_t{to_int(exit_code)});
@@ -492,6 +534,9 @@ void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::s
     h5::set_attribute(impl.physim, "accepted_steps", stats.accepted_steps);
     h5::set_attribute(impl.physim, "rejected_steps", stats.rejected_steps);
     h5::set_attribute(impl.physim, "rhs_evaluations", stats.rhs_evaluations);
+    // Out of process first, so that a SIGKILL during the close below only
+    // interrupts rewriting bytes already on disk (crash_safe_flush.hpp).
+    impl.flush_file();
   });
 
   // Close; H5Fclose writes the metadata and fails if an object leaked.
@@ -510,6 +555,79 @@ void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::s
                     "': " + error.message());
     }
   }
+}
+
+// Resuming (checkpoint_io.hpp): the partial file as the interrupted run left
+// it, its series cut back to the checkpoint. The layout was written by the
+// constructor above, so every object is found where write_layout() put it.
+void TrajectoryWriter::Impl::reopen_file(const ResumeRows& rows) {
+  h5::silence_hdf5_errors();
+  std::error_code error;
+  if (fs::is_directory(final_path, error)) throw IoError("cannot create '" + final_path + "': Is a directory");
+  guarded("reopen", partial_path, [&] {
+    h5::PropertyList fapl = file_access_list();
+    const hid_t id = H5Fopen(partial_path.c_str(), H5F_ACC_RDWR, fapl);
+    if (id < 0) throw h5::H5CallError(h5::take_error_detail());
+    file = h5::File(id);
+  });
+  guarded("resume", partial_path, [&] {
+    physim = h5::Group(h5::check_id(H5Gopen2(file, "/physim", H5P_DEFAULT), "H5Gopen2", "/physim"));
+    const auto samples = static_cast<hsize_t>(rows.sample_rows);
+    const auto steps = static_cast<hsize_t>(rows.solver_rows);
+    const bool has_particles = h5::has_link(file, "/particles/points/position");
+    clock_path = has_particles ? "/particles/points/position" : "/observables/kinetic_energy";
+    step.emplace(file, (clock_path + "/step").c_str(), H5T_NATIVE_INT64, samples);
+    time.emplace(file, (clock_path + "/time").c_str(), H5T_NATIVE_DOUBLE, samples);
+    if (has_particles) {
+      position.emplace(file, "/particles/points/position/value", H5T_NATIVE_DOUBLE, samples);
+      velocity.emplace(file, "/particles/points/velocity/value", H5T_NATIVE_DOUBLE, samples);
+      particle_count = static_cast<Index>(h5::dataset_dims(file, "/particles/points/mass").at(0));
+    }
+    kinetic_energy.emplace(file, "/observables/kinetic_energy/value", H5T_NATIVE_DOUBLE, samples);
+    potential_energy.emplace(file, "/observables/potential_energy/value", H5T_NATIVE_DOUBLE, samples);
+    total_energy.emplace(file, "/observables/total_energy/value", H5T_NATIVE_DOUBLE, samples);
+    linear_momentum.emplace(file, "/observables/linear_momentum/value", H5T_NATIVE_DOUBLE, samples);
+    angular_momentum.emplace(file, "/observables/angular_momentum/value", H5T_NATIVE_DOUBLE, samples);
+    solver_time.emplace(file, "/physim/solver/time", H5T_NATIVE_DOUBLE, steps);
+    solver_dt.emplace(file, "/physim/solver/dt", H5T_NATIVE_DOUBLE, steps);
+    solver_error.emplace(file, "/physim/solver/error_estimate", H5T_NATIVE_DOUBLE, steps);
+    solver_rejected.emplace(file, "/physim/solver/rejected", H5T_NATIVE_INT32, steps);
+    solver_rhs.emplace(file, "/physim/solver/rhs_evaluations", H5T_NATIVE_INT32, steps);
+    // The series only some scenes have.
+    if (h5::has_link(file, "/observables/constraint_violation")) {
+      constraint_violation.emplace(file, "/observables/constraint_violation/value", H5T_NATIVE_DOUBLE, samples);
+    }
+    if (h5::has_link(file, "/observables/contact_count")) {
+      contact_count.emplace(file, "/observables/contact_count/value", H5T_NATIVE_INT32, samples);
+      solver_impulse.emplace(file, "/physim/solver/impulse", H5T_NATIVE_DOUBLE, steps);
+      solver_impulses.emplace(file, "/physim/solver/impulses", H5T_NATIVE_INT32, steps);
+    }
+
+    h5::set_attribute(physim, "status", std::string_view(to_string(RunStatus::kRunning)));
+    h5::set_attribute(physim, "exit_code", std::int32_t{0});
+    h5::set_attribute(physim, "failure_reason", std::string_view());
+    flush_file();
+  });
+}
+
+TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const ResumeRows& rows,
+                                   const WriterOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& impl = *impl_;
+  impl.final_path = final_path;
+  impl.partial_path = final_path + ".partial";
+  impl.options = options;
+  impl.reopen_file(rows);
+}
+
+void TrajectoryWriter::write_checkpoint(const CheckpointRecord& record) {
+  Impl& impl = *impl_;
+  PHYSIM_DEMAND(impl.file.valid());
+  impl.guard("write", [&] {
+    impl.write_pending_rows();
+    write_checkpoint_group(impl.physim, record);
+    impl.flush_file();
+  });
 }
 
 const std::string& TrajectoryWriter::partial_path() const { return impl_->partial_path; }

@@ -3,6 +3,7 @@
 // collecting diagnostics, and throw them all together.
 #include "physim/scene/scene_loader.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -24,6 +25,7 @@
 #include "physim/scene/did_you_mean.hpp"
 #include "physim/scene/frames_reader.hpp"
 #include "physim/scene/generator_reader.hpp"
+#include "physim/scene/yaml_limits.hpp"
 #include "physim/scene/overrides.hpp"
 #include "physim/scene/scene_keys.hpp"
 #include "physim/scene/yaml_reader.hpp"
@@ -410,6 +412,18 @@ void SceneValidator::report_unknown_integrator(const Field& integrator, const st
   }
 }
 
+bool output_path_is_contained(const std::string& path) {
+  if (path.empty()) return true;
+  if (path.front() == '/') return false;
+  std::size_t start = 0;
+  while (start <= path.size()) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    if (path.compare(start, end - start, "..") == 0 && end - start == 2) return false;
+    start = end + 1;
+  }
+  return true;
+}
+
 void SceneValidator::read_output(const Field& field, const std::string& path) {
   if (!field.value.IsMap()) {
     report_shape(sink_, field, path, "a mapping", *kSceneKeys.find("output"));
@@ -418,6 +432,15 @@ void SceneValidator::read_output(const Field& field, const std::string& path) {
   MapReader output(sink_, field.value, path, kOutputKeys);
   output.string("path", desc_.output.path);
   output.number("rate", Bound::kPositive, desc_.output.rate);
+
+  // A scene's output stays under the working directory (or --output-dir): no
+  // absolute path, no ".." segment. A path elsewhere is the command line's (-o).
+  if (const Field* f = output.find("path"); f != nullptr && !output_path_is_contained(desc_.output.path)) {
+    sink_.error(f->mark(), output.path_of("path"),
+                "must be a relative path without '..' segments (got '" + desc_.output.path + "')",
+                "a scene writes under the working directory or --output-dir; give -o on the command line "
+                "to write elsewhere");
+  }
   if (const Field* f = output.find("frames")) {
     desc_.output.frames = read_frames(sink_, *f, output.path_of("frames"));
   }
@@ -702,6 +725,10 @@ SceneDesc load_scene_text(const std::string& text, const std::string& file,
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw SceneError({located(file, e.mark, "nesting deeper than " + std::to_string(e.depth()) + " levels",
+                              "a scene nests a few levels deep (particles, an item, its position): "
+                              "look for unbalanced or runaway [ and {")});
   } catch (const YAML::Exception& e) {
     // yaml-cpp reports a tab-indented line at a later token: name the tab instead.
     if (const std::optional<YAML::Mark> tab = indentation_tab(text, e.mark.line)) {
@@ -725,6 +752,20 @@ SceneDesc load_scene_text(const std::string& text, const std::string& file,
     origins = apply_overrides(root, overrides);
   } else {
     for (const std::string& o : overrides) check_override_syntax(o);
+  }
+
+  // Aliases may expand the tree far beyond the text: refuse before walking it (yaml_limits.hpp).
+  std::size_t bytes = text.size();
+  for (const std::string& o : overrides) bytes += o.size();
+  YAML::Mark where;
+  const std::size_t budget = node_budget(bytes);
+  if (count_nodes(root, budget, where) > budget) {
+    throw SceneError({located(file, where,
+                              "the document expands to more than " + std::to_string(budget) +
+                                  " nodes through aliases (*name), " + std::to_string(kNodesPerByte) +
+                                  " per byte of text: an alias bomb",
+                              "a scene needs no nested repetition: write the values out, or alias only "
+                              "small values")});
   }
 
   // Validate everything, then report everything.
@@ -751,12 +792,26 @@ SceneDesc load_scene_file(const std::string& path, const std::vector<std::string
   if (std::filesystem::is_directory(path, ec)) {
     throw IoError("cannot read scene '" + path + "': it is a directory");
   }
+  // The size cap, before reading (yaml_limits.hpp); a pipe or device is cut there too.
+  const auto too_large = [&](const std::string& size) {
+    return ResourceError("scene '" + path + "' is " + size + ": physim reads at most " +
+                         std::to_string(kMaxSceneBytes / (1024 * 1024)) +
+                         " MiB of scene (its YAML tree takes about 80 times the text in memory)");
+  };
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxSceneBytes) throw too_large(std::to_string(size) + " bytes");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot read scene '" + path + "': " + std::strerror(errno));
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
+  std::string bytes;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    bytes.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (bytes.size() > kMaxSceneBytes) throw too_large("longer than that (reading stopped there)");
+  }
   if (in.bad()) throw IoError("cannot read scene '" + path + "': read failed");
-  return load_scene_text(bytes.str(), path, overrides);
+  return load_scene_text(bytes, path, overrides);
 }
 
 }  // namespace physim::scene
