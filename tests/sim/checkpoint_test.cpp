@@ -81,7 +81,7 @@ std::vector<Config> every_config() {
     configs.push_back({name, sim::StepControl::kFixed});
     if (info.embedded) {
       configs.push_back({name, sim::StepControl::kEmbedded});
-    } else if (name != "implicit_euler") {
+    } else if (name != "implicit_euler" && !info.position_based) {  // the loader's rule: no doubling for these
       configs.push_back({name, sim::StepControl::kDoubling});
     }
   }

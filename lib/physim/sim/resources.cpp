@@ -12,7 +12,11 @@ namespace physim::sim {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-constexpr double kFixedBytes = 24.0 * 1024 * 1024;
+/// The process before any scene data: code, libraries, allocator arenas. Measured:
+/// a one-particle run peaks at 66 MB resident (63 MiB) with the OSMesa/LLVM and
+/// libpng libraries the frames need, against 40 MB before they were linked; with
+/// kWriterBytes this keeps the estimate above the measured peak (tests/e2e/test_resources.py).
+constexpr double kFixedBytes = 56.0 * 1024 * 1024;
 constexpr double kBytesPerSceneByte = 100.0;
 constexpr double kWriterBytes = 16.0 * 1024 * 1024;
 
