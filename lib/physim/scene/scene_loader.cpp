@@ -443,6 +443,14 @@ void SceneValidator::read_output(const Field& field, const std::string& path) {
   }
   if (const Field* f = output.find("frames")) {
     desc_.output.frames = read_frames(sink_, *f, output.path_of("frames"));
+    // The frames directory follows the same rule as output.path (--frames DIR may go anywhere).
+    if (desc_.output.frames && f->value.IsMap() && f->value["dir"] &&
+        !output_path_is_contained(desc_.output.frames->dir)) {
+      sink_.error(f->value["dir"].Mark(), output.path_of("frames") + ".dir",
+                  "must be a relative path without '..' segments (got '" + desc_.output.frames->dir + "')",
+                  "a scene writes under the working directory; give --frames DIR on the command line to write "
+                  "elsewhere");
+    }
   }
 }
 
