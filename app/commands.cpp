@@ -163,6 +163,7 @@ int run_command(const RunOptions& options) {
     topology.springs.push_back({model.springs.i[static_cast<size_t>(k)], model.springs.j[static_cast<size_t>(k)]});
   }
   for (const auto& tri : model.triangles) topology.triangles.push_back({tri[0], tri[1], tri[2]});
+  sim::add_body_topology(model, topology);
 
   sim::RunResult result;
   std::string final_file;

@@ -53,7 +53,7 @@ def test_validate_rejects_bad_scene_at_the_expected_place(physim_bin, scene, tmp
 
 
 @pytest.mark.parametrize("name", ["mass_negative", "spring_unknown_name", "syntax_unclosed_bracket",
-                                  "unsupported_rigid_bodies"])
+                                  "rigid_body_mass_and_density"])
 def test_run_refuses_bad_scene_and_writes_nothing(physim_bin, name, tmp_path):
     scene = SRC / "tests" / "data" / "bad_scenes" / f"{name}.yaml"
     line, column, _ = expectation(scene)

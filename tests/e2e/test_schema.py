@@ -183,6 +183,22 @@ soft_body:
 """
 
 
+# Rigid bodies need a first-order integrator and no collision pass: a scene of their own.
+EVERY_RIGID_KEY = """\
+duration: 0.1
+particles:
+  - {name: hook, position: [0, 0, 2], fixed: true}
+rigid_bodies:
+  - {name: crate, shape: box, size: [1, 0.5, 0.25], density: 500, inertia: [[2, 0, 0], [0, 3, 0], [0, 0, 4]],
+     position: [0, 0, 1], orientation: [1, 0, 0, 0], velocity: [0, 0, 0], angular_velocity: [0, 0, 1],
+     linear_damping: 0.1, angular_damping: 0.01}
+  - {name: ball, shape: sphere, size: 0.1, mass: 1, position: [1, 0, 1]}
+springs:
+  - {between: [hook, {body: crate, anchor: [0, 0, 0.125]}], stiffness: 100.0}
+  - {between: [{body: 0}, {body: ball, anchor: [0, 0, 0.1]}], stiffness: 10.0}
+"""
+
+
 def schema_keys(schema):
     """Dotted paths of every property the schema defines."""
     defs = schema["definitions"]
@@ -194,7 +210,7 @@ def schema_keys(schema):
 
     def walk(node, prefix):
         node = resolve(node)
-        for variant in node.get("oneOf", []):
+        for variant in node.get("oneOf", []) + node.get("anyOf", []):
             walk(variant, prefix)
         if isinstance(node.get("items"), dict):
             walk(node["items"], prefix)
@@ -219,7 +235,7 @@ def document_keys(value, prefix=""):
 
 def test_a_scene_with_every_schema_key_passes_schema_and_loader(physim_bin, schema, validator, tmp_path):
     keys = set()
-    for text in (EVERY_KEY, EVERY_PBD_KEY):
+    for text in (EVERY_KEY, EVERY_PBD_KEY, EVERY_RIGID_KEY):
         scene = tmp_path / "every_key.yaml"
         scene.write_text(text)
         document = yaml.load(text, Loader=Yaml12Loader)

@@ -21,6 +21,7 @@ constexpr Index kParallelSprings = 16384;
 
 Workspace::Workspace(const Model& model, int threads)
     : force(3, model.particle_count()),
+      bodies(model.body_count()),
       pool(threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr) {
   force.setZero();
   if (!model.constraints.empty()) {
@@ -58,6 +59,11 @@ void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Work
     forces::accumulate_pairwise(*model.coulomb, model.particles.charge, p.x, f, ws.coulomb,
                                 ws.pool.get());
   }
+  // Rigid bodies: their forces, and those of body springs on particles.
+  if (model.body_count() > 0) {
+    rigid::compute_kinematics(model, y, ws.bodies);
+    rigid::accumulate_body_forces(model, y, ws.bodies, f);
+  }
 }
 
 Status project_constraints(const Model& model, VectorXd& y, Workspace& ws) {
@@ -76,6 +82,7 @@ Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd
   dydt.segment(layout.position_offset(), 3 * n) = y.segment(layout.velocity_offset(), 3 * n);
   Points a(dydt.data() + layout.velocity_offset(), 3, n);
   for (Index i = 0; i < n; ++i) a.col(i) = ws.force.col(i) * model.particles.inv_mass[static_cast<size_t>(i)];
+  if (model.body_count() > 0) rigid::write_body_derivative(model, y, ws.bodies, dydt);
   return Status::ok();
 }
 

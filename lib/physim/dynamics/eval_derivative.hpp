@@ -26,7 +26,8 @@ Status project_constraints(const Model& model, VectorXd& y, Workspace& ws);
 inline constexpr double kProjectionTolerance = 1.0e-12;
 inline constexpr int kProjectionIterations = 5;
 
-/// dydt = [v | (F + Q_c)/m], Q_c only when the model has constraints. Returns ok
+/// dydt = [v | (F + Q_c)/m], Q_c only when the model has constraints, then for
+/// rigid bodies [P/M | 1/2 omega (x) q | F | tau] (rigid/body_dynamics.hpp). Returns ok
 /// unless the constraint solve fails (a singular J W J^T): other non-finite
 /// values are caught after each step by the simulator, at one chokepoint.
 Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd& dydt,

@@ -5,6 +5,7 @@
 #include "physim/forces/pairwise_force.hpp"
 #include "physim/forces/spring_force.hpp"
 #include "physim/forces/uniform_forces.hpp"
+#include "physim/rigid/body_dynamics.hpp"
 #include "physim/state/state.hpp"
 
 namespace physim::dynamics {
@@ -31,6 +32,18 @@ double potentials(const Model& model, const VectorXd& y, Workspace& ws, double& 
     add(forces::pairwise_potential(*model.coulomb, model.particles.charge, p.x, ws.coulomb,
                                    ws.pool.get()));
   }
+  if (model.body_count() > 0) {
+    // Gravity on the bodies' centres of mass, zero at the origin, and body springs.
+    const ConstBodyView b(model.layout, y);
+    if (model.has_gravity) {
+      double ug = 0.0;
+      for (Index k = 0; k < model.body_count(); ++k) {
+        ug -= model.bodies.mass[static_cast<size_t>(k)] * model.gravity.dot(b.x.col(k));
+      }
+      add(ug);
+    }
+    if (model.body_springs.size() > 0) add(rigid::body_spring_potential(model, y));
+  }
   return u;
 }
 
@@ -56,6 +69,15 @@ output::Observables compute_observables(const Model& model, const VectorXd& y, W
     o.kinetic_energy += 0.5 * m * p.v.col(i).squaredNorm();
     o.linear_momentum += momentum;
     o.angular_momentum += p.x.col(i).cross(momentum);
+  }
+  if (model.body_count() > 0) {
+    // Translation and rotation; angular momentum about the origin L + x x P.
+    const ConstBodyView b(model.layout, y);
+    o.kinetic_energy += rigid::body_kinetic_energy(model, y);
+    for (Index k = 0; k < model.body_count(); ++k) {
+      o.linear_momentum += b.P.col(k);
+      o.angular_momentum += b.L.col(k) + b.x.col(k).cross(b.P.col(k));
+    }
   }
   double potential_content = 0.0;
   o.potential_energy = potentials(model, y, ws, potential_content);

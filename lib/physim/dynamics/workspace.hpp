@@ -9,6 +9,7 @@
 #include "physim/forces/pairwise_force.hpp"
 #include "physim/forces/spring_force.hpp"
 #include "physim/model/model.hpp"
+#include "physim/rigid/body_dynamics.hpp"
 
 namespace physim::dynamics {
 
@@ -20,6 +21,7 @@ struct Workspace {
   forces::PairwiseScratch gravitation;
   forces::PairwiseScratch coulomb;
   forces::SpringScratch springs;      ///< parallel spring pass; sized only with a pool and many springs
+  rigid::BodyScratch bodies;          ///< rigid-body kinematics and accumulators; empty without bodies
   LinearisationScratch linearisation;  ///< Jacobian triplets for implicit methods
   std::unique_ptr<ThreadPool> pool;   ///< null when serial
   /// Pattern, factorisation and scratch of the constraint solve; null without constraints.

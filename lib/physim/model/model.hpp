@@ -79,6 +79,49 @@ struct CollisionModel {
   std::vector<double> friction;
 };
 
+/// The shapes of rigid bodies (rigid/mass_properties.hpp gives their mass properties).
+enum class BodyShape { kSphere, kBox, kCapsule, kCylinder };
+
+/// A body's shape and its dimensions [m]:
+///  - sphere: radius = size[0];
+///  - box: full edge lengths along body x, y, z = size[0], size[1], size[2];
+///  - cylinder: radius = size[0], full length along body z = size[1];
+///  - capsule: radius = size[0], length of the cylindrical part along body z =
+///    size[1] (each hemispherical cap adds a radius, so the overall length is
+///    size[1] + 2 size[0]).
+/// Unused entries are 0. The body frame has its origin at the centre of mass and
+/// the shape's symmetry axes as its axes.
+struct ShapeSize {
+  BodyShape shape = BodyShape::kSphere;
+  Vec3 size = Vec3::Zero();
+};
+
+/// Rigid bodies (rigid/), one entry per body; present only when the scene has them.
+struct RigidBodySet {
+  std::vector<double> mass;                      ///< M [kg] > 0
+  std::vector<double> inv_mass;                  ///< 1/M [1/kg]
+  std::vector<Eigen::Matrix3d> inertia;          ///< I_body [kg m^2] about the centre of mass
+  std::vector<Eigen::Matrix3d> inv_inertia;      ///< I_body^-1
+  std::vector<ShapeSize> shape;           ///< shape and dimensions (output, later contact)
+  std::vector<double> linear_damping;            ///< c_v [N s/m]: F = -c_v v
+  std::vector<double> angular_damping;           ///< c_w [N m s]: tau = -c_w omega
+  Index size() const { return static_cast<Index>(mass.size()); }
+};
+
+/// Springs with dampers of which at least one end is a point fixed in a rigid
+/// body (body >= 0, `anchor` in the body frame) and the other a particle
+/// (body < 0, `particle`) or a body point. Same law as SpringSet, between the two
+/// world points p_a, p_b with velocities v + omega x (p - x).
+struct BodySpringSet {
+  std::vector<int> body_a, body_b;          ///< body index, or -1 for a particle end
+  std::vector<int> particle_a, particle_b;  ///< particle index when body < 0
+  std::vector<Vec3> anchor_a, anchor_b;     ///< [m] body frame, when body >= 0
+  std::vector<double> rest_length;          ///< r [m]
+  std::vector<double> stiffness;            ///< ks [N/m]
+  std::vector<double> damping;              ///< kd [N s/m]
+  Index size() const { return static_cast<Index>(rest_length.size()); }
+};
+
 struct Model {
   StateLayout layout;
   ParticleSet particles;
@@ -91,12 +134,16 @@ struct Model {
   constraints::ConstraintSet constraints;  ///< empty: no constraint solve
   std::vector<Plane> planes;
   std::optional<CollisionModel> collisions;  ///< null: no collision pass at all
+  RigidBodySet bodies;          ///< empty: no rigid-body slices in y
+  BodySpringSet body_springs;
 
   // Cold data.
   std::vector<std::string> particle_names;
   std::vector<std::array<int, 3>> triangles;  ///< surface of generated cloth, for output
+  std::vector<std::string> body_names;
 
   Index particle_count() const { return layout.particle_count; }
+  Index body_count() const { return layout.body_count; }
 };
 
 }  // namespace physim

@@ -132,6 +132,7 @@ struct TrajectoryWriter::Impl {
   std::string partial_path;
   WriterOptions options;
   Index particle_count = 0;
+  Index body_count = 0;
   std::size_t sample_rows = 0;  ///< expected samples, for chunk sizes
   std::size_t solver_rows = 0;  ///< expected solver rows, for chunk sizes
   Clock::time_point last_flush;
@@ -151,13 +152,16 @@ struct TrajectoryWriter::Impl {
       solver_rhs;
   // Collisions only.
   std::optional<h5::SeriesDataset> contact_count, solver_impulse, solver_impulses;
+  // Rigid bodies only.
+  std::optional<h5::SeriesDataset> body_position, body_orientation, body_velocity, body_angular_velocity;
 
   template <typename Visit>
   void for_each_series(Visit&& visit) {
     for (auto* series : {&step, &time, &position, &velocity, &kinetic_energy, &potential_energy,
                          &total_energy, &linear_momentum, &angular_momentum, &constraint_violation, &solver_time,
                          &solver_dt, &solver_error, &solver_rejected, &solver_rhs, &contact_count,
-                         &solver_impulse, &solver_impulses}) {
+                         &solver_impulse, &solver_impulses, &body_position, &body_orientation,
+                         &body_velocity, &body_angular_velocity}) {
       if (series->has_value()) visit(**series);
     }
   }
@@ -165,6 +169,7 @@ struct TrajectoryWriter::Impl {
   void create_file();
   void write_layout(const RunInfo& info, const ParticleTopology& topology);
   void write_particles(const ParticleTopology& topology);
+  void write_bodies(const RigidBodyTopology& bodies);
   void write_observables(const RunInfo& info, bool constraints);
   void write_run_groups(const RunInfo& info);
   void add_element(hid_t parent, const char* name, const std::vector<hsize_t>& row_shape,
@@ -255,8 +260,37 @@ void TrajectoryWriter::Impl::write_layout(const RunInfo& info, const ParticleTop
     h5::set_fixed_string_attribute(creator, "version", kVersion);
   }
   if (particle_count > 0) write_particles(topology);
+  if (body_count > 0) write_bodies(topology.bodies);
   write_observables(info, topology.has_constraints);
   write_run_groups(info);
+}
+
+void TrajectoryWriter::Impl::write_bodies(const RigidBodyTopology& bodies) {
+  const auto b = static_cast<hsize_t>(body_count);
+  h5::Group particles = particle_count > 0
+                            ? h5::Group(h5::check_id(H5Gopen2(file, "particles", H5P_DEFAULT), "H5Gopen2", "particles"))
+                            : h5::create_group(file, "particles");
+  h5::Group group = h5::create_group(particles, "rigid_bodies");
+  {
+    h5::Group box = h5::create_group(group, "box");
+    h5::set_attribute(box, "dimension", std::int32_t{3});
+    h5::set_fixed_string_attribute(box, "boundary", std::vector<std::string>{"none", "none", "none"});
+  }
+  add_element(group, "position", {b, 3}, "m", body_position);
+  add_element(group, "orientation", {b, 4}, nullptr, body_orientation);
+  h5::set_attribute(body_orientation->id(), "components", std::string_view("w x y z"));
+  add_element(group, "velocity", {b, 3}, "m s-1", body_velocity);
+  add_element(group, "angular_velocity", {b, 3}, "rad s-1", body_angular_velocity);
+  h5::Dataset mass = h5::write_fixed_dataset(group, "mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {b}, bodies.mass.data());
+  h5::set_attribute(mass, "unit", std::string_view("kg"));
+  h5::Dataset inertia = h5::write_fixed_dataset(group, "inertia", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {b, 3, 3},
+                                                bodies.inertia.data());
+  h5::set_attribute(inertia, "unit", std::string_view("kg m2"));
+  h5::write_string_dataset(group, "name", bodies.names);
+  h5::write_string_dataset(group, "shape", bodies.shape);
+  h5::Dataset size = h5::write_fixed_dataset(group, "size", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {b, 3},
+                                             bodies.size.data());
+  h5::set_attribute(size, "unit", std::string_view("m"));
 }
 
 void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
@@ -397,6 +431,11 @@ TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const RunInfo&
   impl.partial_path = final_path + ".partial";
   impl.options = options;
   impl.particle_count = static_cast<Index>(n);
+  impl.body_count = static_cast<Index>(topology.bodies.size_of());
+  PHYSIM_DEMAND(topology.bodies.names.size() == topology.bodies.size_of() &&
+                topology.bodies.inertia.size() == topology.bodies.size_of() &&
+                topology.bodies.shape.size() == topology.bodies.size_of() &&
+                topology.bodies.size.size() == topology.bodies.size_of());
   impl.sample_rows = expected_samples(info);
   impl.solver_rows = expected_steps(info);
 
@@ -440,6 +479,19 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
     impl.angular_momentum->append(observables.angular_momentum.data());
     if (impl.constraint_violation) impl.constraint_violation->append(observables.constraint_violation.data());
     if (impl.contact_count) impl.contact_count->append(&observables.contact_count);
+  });
+}
+
+void TrajectoryWriter::write_body_sample(const RigidBodySample& sample) {
+  Impl& impl = *impl_;
+  PHYSIM_DEMAND(impl.file.valid() && impl.body_count > 0);
+  PHYSIM_DEMAND(sample.position.cols() == impl.body_count && sample.orientation.cols() == impl.body_count &&
+                sample.velocity.cols() == impl.body_count && sample.angular_velocity.cols() == impl.body_count);
+  guarded("write", impl.partial_path, [&] {
+    impl.body_position->append(sample.position.data());
+    impl.body_orientation->append(sample.orientation.data());
+    impl.body_velocity->append(sample.velocity.data());
+    impl.body_angular_velocity->append(sample.angular_velocity.data());
   });
 }
 

@@ -36,6 +36,16 @@ struct RunInfo {
   bool collisions = false;    ///< the model has a collision pass: contact columns are written
 };
 
+/// Time-independent rigid-body data (/particles/rigid_bodies), written once.
+struct RigidBodyTopology {
+  std::vector<std::string> names;
+  std::vector<double> mass;                    ///< [kg]
+  std::vector<std::array<double, 9>> inertia;  ///< body-frame inertia [kg m^2], row-major 3x3
+  std::vector<std::string> shape;              ///< sphere | box | capsule | cylinder
+  std::vector<std::array<double, 3>> size;     ///< [m] shape dimensions (README "Rigid bodies")
+  std::size_t size_of() const { return mass.size(); }
+};
+
 /// Time-independent particle data, written once.
 struct ParticleTopology {
   std::vector<std::string> names;
@@ -46,6 +56,15 @@ struct ParticleTopology {
   std::vector<std::array<std::int32_t, 3>> triangles;  ///< surface triangles (counter-clockwise)
   bool has_charge = false;     ///< write /particles/points/charge only when some charge != 0
   bool has_constraints = false;  ///< write /observables/constraint_violation
+  RigidBodyTopology bodies;      ///< empty: no /particles/rigid_bodies
+};
+
+/// One sample of the rigid bodies, B columns each.
+struct RigidBodySample {
+  Matrix3Xd position;                             ///< centre of mass [m]
+  Eigen::Matrix<double, 4, Eigen::Dynamic> orientation;  ///< unit quaternion (w, x, y, z), body to world
+  Matrix3Xd velocity;                             ///< [m/s]
+  Matrix3Xd angular_velocity;                     ///< [rad/s] world frame
 };
 
 /// Per-sample observables (/observables).
@@ -101,6 +120,10 @@ class TrajectoryWriter {
   /// @throws IoError on write failure.
   void write_sample(std::int64_t step, double t, const Matrix3Xd& position,
                     const Matrix3Xd& velocity, const Observables& observables);
+
+  /// Appends one sample of the rigid bodies, at the time of the write_sample()
+  /// call that follows it (scenes with bodies call both). @throws IoError.
+  void write_body_sample(const RigidBodySample& sample);
 
   /// Appends one row to /physim/solver. @throws IoError.
   void write_solver_row(const SolverRow& row);

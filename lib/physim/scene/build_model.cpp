@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "physim/collision/geometry.hpp"
+#include "physim/rigid/mass_properties.hpp"
 
 namespace physim::scene {
 
@@ -54,6 +55,24 @@ void build_constraints(const SceneDesc& scene, Model& model) {
   }
 }
 
+/// Rigid bodies: mass properties from the shape unless given, and body springs.
+void build_bodies(const SceneDesc& scene, Model& model) {
+  RigidBodySet& set = model.bodies;
+  for (const RigidBodyDesc& b : scene.rigid_bodies) {
+    const ShapeSize shape{static_cast<BodyShape>(b.shape), b.size};
+    const Eigen::Matrix3d inertia = b.inertia.value_or(rigid::inertia(shape, b.mass));
+    set.mass.push_back(b.mass);
+    set.inv_mass.push_back(1.0 / b.mass);
+    set.inertia.push_back(inertia);
+    set.inv_inertia.push_back(inertia.inverse());
+    set.shape.push_back(shape);
+    set.linear_damping.push_back(b.linear_damping);
+    set.angular_damping.push_back(b.angular_damping);
+    model.body_names.push_back(b.name);
+  }
+  model.layout.body_count = set.size();
+}
+
 }  // namespace
 
 Model build_model(const SceneDesc& scene) {
@@ -70,7 +89,21 @@ Model build_model(const SceneDesc& scene) {
     model.particle_names.push_back(p.name);
   }
 
+  build_bodies(scene, model);
   for (const SpringDesc& s : scene.springs) {
+    if (s.body_a >= 0 || s.body_b >= 0) {
+      BodySpringSet& b = model.body_springs;
+      b.body_a.push_back(s.body_a);
+      b.body_b.push_back(s.body_b);
+      b.particle_a.push_back(s.body_a >= 0 ? -1 : s.a);
+      b.particle_b.push_back(s.body_b >= 0 ? -1 : s.b);
+      b.anchor_a.push_back(s.anchor_a);
+      b.anchor_b.push_back(s.anchor_b);
+      b.rest_length.push_back(s.rest_length);
+      b.stiffness.push_back(s.stiffness);
+      b.damping.push_back(s.damping);
+      continue;
+    }
     model.springs.i.push_back(s.a);
     model.springs.j.push_back(s.b);
     model.springs.rest_length.push_back(s.rest_length);
@@ -126,6 +159,18 @@ State initial_state(const SceneDesc& scene, const Model& model) {
     const ParticleDesc& d = scene.particles[static_cast<size_t>(i)];
     p.x.col(i) = d.position;
     p.v.col(i) = d.velocity;
+  }
+  // Bodies: P = M v and L = I_world omega, I_world = R I_body R^T.
+  BodyView b(model.layout, state.y);
+  for (Index k = 0; k < model.body_count(); ++k) {
+    const auto i = static_cast<size_t>(k);
+    const RigidBodyDesc& d = scene.rigid_bodies[i];
+    const Eigen::Quaterniond q(d.orientation[0], d.orientation[1], d.orientation[2], d.orientation[3]);
+    const Eigen::Matrix3d r = q.normalized().toRotationMatrix();
+    b.x.col(k) = d.position;
+    b.q.col(k) = d.orientation;
+    b.P.col(k) = model.bodies.mass[i] * d.velocity;
+    b.L.col(k) = r * model.bodies.inertia[i] * r.transpose() * d.angular_velocity;
   }
   return state;
 }

@@ -12,6 +12,8 @@
 
 namespace physim::scene {
 
+using Vec4d = Eigen::Vector4d;
+
 /// Step-size control of `solver.adaptive`.
 enum class AdaptiveMode {
   kNone,      ///< fixed steps of dt
@@ -105,12 +107,18 @@ struct CollisionsDesc {
 
 /// A spring and damper between two particles (`springs[k]`):
 /// f_a = -[ks (|l| - r) + kd (v_a - v_b).l / |l|] l / |l|, l = x_a - x_b, f_b = -f_a.
+/// An end may instead be a point of a rigid body (`{body: crate, anchor: [..]}`):
+/// then body_a (body_b) >= 0 and anchor_a (anchor_b) is in the body frame.
 struct SpringDesc {
   int a = 0;                 ///< particle index (resolved from name or index)
   int b = 0;                 ///< particle index, != a
   double stiffness = 0.0;    ///< ks [N/m] >= 0
   double damping = 0.0;      ///< kd [N s/m] >= 0
   double rest_length = 0.0;  ///< r [m] >= 0; default: initial distance of a and b
+  int body_a = -1;           ///< rigid-body index of the first end, or -1 for a particle
+  int body_b = -1;           ///< rigid-body index of the second end, or -1 for a particle
+  Vec3 anchor_a = Vec3::Zero();  ///< [m] body frame (body_a >= 0)
+  Vec3 anchor_b = Vec3::Zero();  ///< [m] body frame (body_b >= 0)
 };
 
 /// All-pairs Newtonian gravitation with Plummer softening:
@@ -143,6 +151,24 @@ struct ConstraintDesc {
   double radius = 0.0;          ///< [m] circle, > 0
 };
 
+/// The shapes of `rigid_bodies[k].shape`.
+enum class BodyShapeDesc { kSphere, kBox, kCapsule, kCylinder };
+
+/// One rigid body (`rigid_bodies[k]`), see rigid/ and README "Rigid bodies".
+struct RigidBodyDesc {
+  std::string name;                 ///< unique among bodies; default "body<index>"
+  BodyShapeDesc shape = BodyShapeDesc::kSphere;
+  Vec3 size = Vec3::Zero();         ///< [m] sphere: radius; box: edges; capsule/cylinder: radius, length
+  double mass = 0.0;                ///< [kg] > 0, given or density x volume
+  std::optional<Eigen::Matrix3d> inertia;  ///< [kg m^2] explicit body-frame inertia; default from the shape
+  Vec3 position = Vec3::Zero();     ///< [m] centre of mass, required
+  Vec4d orientation = Vec4d(1, 0, 0, 0);  ///< unit quaternion (w, x, y, z), body to world
+  Vec3 velocity = Vec3::Zero();     ///< [m/s]
+  Vec3 angular_velocity = Vec3::Zero();  ///< [rad/s] world frame
+  double linear_damping = 0.0;      ///< [N s/m] >= 0
+  double angular_damping = 0.0;     ///< [N m s] >= 0
+};
+
 /// A loaded, validated scene.
 struct SceneDesc {
   std::string name;          ///< default: the scene file stem
@@ -160,6 +186,7 @@ struct SceneDesc {
   std::vector<std::array<int, 3>> triangles;
   std::vector<PlaneDesc> planes;
   CollisionsDesc collisions;
+  std::vector<RigidBodyDesc> rigid_bodies;
 
   // Provenance, recorded in /parameters of the output.
   std::string source_path;             ///< the file as named on the command line

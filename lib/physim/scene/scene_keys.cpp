@@ -208,7 +208,9 @@ constexpr KeySpec kCollisionsSpecs[] = {
 
 constexpr KeySpec kSpringSpecs[] = {
     {"between", KeyShape::kValue, nullptr, true, true,
-     "the two particles, each a name or a 0-based index", "between: [a, b]"},
+     "the two ends, each a particle (a name or a 0-based index) or a rigid-body point "
+     "{body: NAME, anchor: [x, y, z]}",
+     "between: [a, b]"},
     {"stiffness", KeyShape::kValue, nullptr, true, true, "the stiffness ks [N/m], >= 0",
      "stiffness: 100.0"},
     {"damping", KeyShape::kValue, nullptr, false, true,
@@ -216,6 +218,50 @@ constexpr KeySpec kSpringSpecs[] = {
     {"rest_length", KeyShape::kValue, nullptr, false, true,
      "the rest length [m], >= 0, default the initial distance of the two particles",
      "rest_length: 1.0"},
+};
+
+constexpr KeySpec kRigidBodySpecs[] = {
+    {"name", KeyShape::kValue, nullptr, false, true,
+     "a non-empty string unique among the bodies, default body<index>", "name: crate"},
+    {"shape", KeyShape::kValue, nullptr, true, true, "box, sphere, capsule or cylinder",
+     "shape: box"},
+    {"size", KeyShape::kValue, nullptr, true, true,
+     "the dimensions [m], > 0: sphere a radius; box 3 full edge lengths along body x, y, z; "
+     "capsule and cylinder [radius, length] along body z (capsule: the cylindrical part)",
+     "size: [1.0, 0.5, 0.25]"},
+    {"mass", KeyShape::kValue, nullptr, false, true,
+     "the mass [kg], > 0 (give exactly one of mass and density)", "mass: 10.0"},
+    {"density", KeyShape::kValue, nullptr, false, true,
+     "the density [kg/m^3], > 0: mass = density x the shape's volume (give exactly one of mass and density)",
+     "density: 500.0"},
+    {"inertia", KeyShape::kValue, nullptr, false, true,
+     "the body-frame inertia tensor about the centre of mass [kg m^2]: 3 principal moments or a "
+     "symmetric positive-definite 3x3 list of rows; default the uniform solid shape's",
+     "inertia: [0.1, 0.2, 0.3]"},
+    {"position", KeyShape::kValue, nullptr, true, true,
+     "the initial centre of mass [m], 3 numbers", "position: [0.0, 0.0, 1.0]"},
+    {"orientation", KeyShape::kValue, nullptr, false, true,
+     "the initial orientation, a unit quaternion (w, x, y, z) from body to world (|q| within 1e-6 "
+     "of 1), default [1, 0, 0, 0]",
+     "orientation: [1.0, 0.0, 0.0, 0.0]"},
+    {"velocity", KeyShape::kValue, nullptr, false, true,
+     "the initial velocity of the centre of mass [m/s], 3 numbers, default [0, 0, 0]",
+     "velocity: [0.0, 0.0, 0.0]"},
+    {"angular_velocity", KeyShape::kValue, nullptr, false, true,
+     "the initial angular velocity [rad/s] in the world frame, 3 numbers, default [0, 0, 0]",
+     "angular_velocity: [0.0, 0.0, 5.0]"},
+    {"linear_damping", KeyShape::kValue, nullptr, false, true,
+     "the linear drag c [N s/m], F = -c v, >= 0, default 0", "linear_damping: 0.1"},
+    {"angular_damping", KeyShape::kValue, nullptr, false, true,
+     "the angular drag c [N m s], tau = -c omega, >= 0, default 0", "angular_damping: 0.01"},
+};
+
+constexpr KeySpec kSpringEndSpecs[] = {
+    {"body", KeyShape::kValue, nullptr, true, true,
+     "the rigid body, a name or a 0-based index into rigid_bodies", "body: crate"},
+    {"anchor", KeyShape::kValue, nullptr, false, true,
+     "the attachment point in the body frame [m], 3 numbers, default [0, 0, 0] (the centre of mass)",
+     "anchor: [0.0, 0.0, -0.5]"},
 };
 
 constexpr KeySpec kTypeSpec = {"type", KeyShape::kValue, nullptr, true, true,
@@ -238,6 +284,8 @@ constexpr KeySpec kInteractionSpecs[] = {kTypeSpec, kGSpec, kKSpec, kSofteningSp
 }  // namespace
 
 const KeyTable kSolverKeys{"in solver", kSolverSpecs};
+const KeyTable kRigidBodyKeys{"in a rigid body", kRigidBodySpecs};
+const KeyTable kSpringEndKeys{"in a spring's body end", kSpringEndSpecs};
 const KeyTable kOutputKeys{"in output", kOutputSpecs};
 const KeyTable kFramesKeys{"in output.frames", kFramesSpecs};
 const KeyTable kCameraKeys{"in output.frames.camera", kCameraSpecs};
@@ -282,7 +330,8 @@ const KeySpec kSceneSpecs[] = {
     {"constraints", KeyShape::kList, &kConstraintKeys, false, true,
      "a list of constraints (pin, distance, circle, plane)",
      "constraints: [{type: pin, particle: a}]"},
-    {"rigid_bodies", KeyShape::kValue, nullptr, false, false, "", ""},
+    {"rigid_bodies", KeyShape::kList, &kRigidBodyKeys, false, true, "a list of rigid bodies",
+     "rigid_bodies: [{name: crate, shape: box, size: [1, 0.5, 0.25], mass: 10, position: [0, 0, 1]}]"},
     {"collisions", KeyShape::kMapping, &kCollisionsKeys, false, true,
      "a mapping with overshoot and response", "collisions: {overshoot: backtrack, response: impulse}"},
     {"cloth", KeyShape::kList, &kClothKeys, false, true, "a list of cloth generators",

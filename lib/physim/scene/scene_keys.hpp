@@ -45,6 +45,8 @@ extern const KeyTable kPlaneKeys;
 extern const KeyTable kCollisionsKeys;
 extern const KeyTable kGravitationKeys;
 extern const KeyTable kCoulombKeys;
+extern const KeyTable kRigidBodyKeys;
+extern const KeyTable kSpringEndKeys;
 // Generators (generator_keys.cpp).
 extern const KeyTable kClothKeys;
 extern const KeyTable kClothStiffnessKeys;

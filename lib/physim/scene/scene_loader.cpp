@@ -25,6 +25,7 @@
 #include "physim/scene/frames_reader.hpp"
 #include "physim/scene/generator_reader.hpp"
 #include "physim/scene/overrides.hpp"
+#include "physim/scene/rigid_body_reader.hpp"
 #include "physim/scene/scene_keys.hpp"
 #include "physim/scene/yaml_reader.hpp"
 
@@ -81,6 +82,7 @@ class SceneValidator {
   std::vector<ParticleInfo> info_;
   std::map<std::string, std::size_t> index_of_name_;
   const GeneratorReader* generators_ = nullptr;  ///< while springs are read
+  BodyIndex bodies_;  ///< rigid body names and placement, for spring ends
 };
 
 void SceneValidator::validate(const YAML::Node& root) {
@@ -105,6 +107,10 @@ void SceneValidator::validate(const YAML::Node& root) {
   for (const GeneratorReader::Origin& origin : generators.origins()) {
     info_.push_back(ParticleInfo{true, origin.mark, origin.path});
   }
+  // Rigid bodies before the springs, whose ends may be body points.
+  if (const Field* f = top.find("rigid_bodies")) {
+    read_rigid_bodies(sink_, *f, top.path_of("rigid_bodies"), desc_, bodies_);
+  }
   if (const Field* f = top.find("springs")) read_springs(*f, top.path_of("springs"));
   desc_.springs.insert(desc_.springs.end(), generators.springs().begin(), generators.springs().end());
   generators_ = nullptr;
@@ -122,6 +128,7 @@ void SceneValidator::validate(const YAML::Node& root) {
   if (const Field* f = top.find("planes")) read_planes(*f, top.path_of("planes"));
   if (const Field* f = top.find("collisions")) read_collisions(*f, top.path_of("collisions"));
   check_collision_scene(top);
+  check_rigid_scene(sink_, top, desc_);
 }
 
 void SceneValidator::read_restitution(MapReader& r, std::string_view key, double& out) {
@@ -538,12 +545,59 @@ void SceneValidator::read_springs(const Field& field, const std::string& path) {
       continue;
     }
     int ends[2];
+    int body[2] = {-1, -1};
+    Vec3 anchor[2] = {Vec3::Zero(), Vec3::Zero()};
+    bool ends_ok = true;
     for (int j = 0; j < 2; ++j) {
       const YAML::Node end = between->value[j];
       const YAML::Mark mark = classify(end) == ValueKind::kNull ? between->mark() : end.Mark();
-      ends[j] = resolve_end(end, mark, indexed(between_path, j));
+      if (end.IsMap()) {
+        // A point of a rigid body (rigid_body_reader.hpp).
+        ends[j] = 0;
+        body[j] = read_body_end(sink_, end, indexed(between_path, j), desc_, bodies_, anchor[j]);
+        ends_ok = ends_ok && body[j] >= 0;
+      } else {
+        ends[j] = resolve_end(end, mark, indexed(between_path, j));
+        ends_ok = ends_ok && ends[j] >= 0;
+      }
     }
-    if (ends[0] < 0 || ends[1] < 0) continue;
+    if (!ends_ok) continue;
+    if (body[0] >= 0 || body[1] >= 0) {
+      s.a = body[0] >= 0 ? 0 : ends[0];
+      s.b = body[1] >= 0 ? 0 : ends[1];
+      s.body_a = body[0];
+      s.body_b = body[1];
+      s.anchor_a = anchor[0];
+      s.anchor_b = anchor[1];
+      if (s.body_a >= 0 && s.body_a == s.body_b) {
+        sink_.error(between->mark(), between_path,
+                    "spring connects rigid body '" + desc_.rigid_bodies[static_cast<size_t>(s.body_a)].name +
+                        "' to itself",
+                    "a force between two points of one rigid body does nothing: join it to a particle or another body");
+        continue;
+      }
+      // World points at t = 0, for the default rest length.
+      Vec3 point[2];
+      bool placed = true;
+      for (int j = 0; j < 2; ++j) {
+        if (body[j] >= 0) {
+          placed = placed && bodies_.position_ok[static_cast<size_t>(body[j])];
+          point[j] = initial_world_point(desc_.rigid_bodies[static_cast<size_t>(body[j])], anchor[j]);
+        } else {
+          placed = placed && info_[static_cast<size_t>(ends[j])].position_ok;
+          point[j] = desc_.particles[static_cast<size_t>(ends[j])].position;
+        }
+      }
+      if (!rest_given && placed) {
+        s.rest_length = (point[0] - point[1]).norm();
+        if (s.rest_length == 0.0) {
+          sink_.error(r.mark(), item_path, "the two ends start at the same point and no rest_length is given",
+                      "give `rest_length` in m, or move an end (a body anchor is in the body frame)");
+        }
+      }
+      desc_.springs.push_back(s);
+      continue;
+    }
     s.a = ends[0];
     s.b = ends[1];
     const std::string& name_a = desc_.particles[s.a].name;

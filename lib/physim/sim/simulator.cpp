@@ -12,6 +12,8 @@
 #include "physim/integrators/position_based_integrator.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/pbd/position_based_system.hpp"
+#include "physim/rigid/body_dynamics.hpp"
+#include "physim/rigid/mass_properties.hpp"
 #include "physim/integrators/step_doubling_integrator.hpp"
 #include "physim/sim/stability.hpp"
 
@@ -68,7 +70,36 @@ void WriterRecorder::sample(const Model& model, std::int64_t step, double t, con
   const ConstParticleView p(model.layout, y);
   x_ = p.x;
   v_ = p.v;
+  if (model.body_count() > 0) {
+    const ConstBodyView b(model.layout, y);
+    bodies_.position = b.x;
+    bodies_.orientation = b.q;
+    bodies_.velocity = b.P;
+    bodies_.angular_velocity.resize(3, model.body_count());
+    for (Index k = 0; k < model.body_count(); ++k) {
+      bodies_.velocity.col(k) *= model.bodies.inv_mass[static_cast<size_t>(k)];
+      bodies_.angular_velocity.col(k) = rigid::angular_velocity(model, y, k);
+    }
+    writer_.write_body_sample(bodies_);
+  }
   writer_.write_sample(step, t, x_, v_, observables);
+}
+
+void add_body_topology(const Model& model, output::ParticleTopology& topology) {
+  output::RigidBodyTopology& out = topology.bodies;
+  for (Index k = 0; k < model.body_count(); ++k) {
+    const auto i = static_cast<size_t>(k);
+    out.names.push_back(model.body_names[i]);
+    out.mass.push_back(model.bodies.mass[i]);
+    std::array<double, 9> inertia{};
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) inertia[static_cast<size_t>(3 * r + c)] = model.bodies.inertia[i](r, c);
+    }
+    out.inertia.push_back(inertia);
+    out.shape.emplace_back(rigid::to_string(model.bodies.shape[i].shape));
+    const Vec3& size = model.bodies.shape[i].size;
+    out.size.push_back({size[0], size[1], size[2]});
+  }
 }
 
 Simulator::Simulator(const Model& model, State initial, const SimulationSettings& settings)
@@ -179,6 +210,17 @@ void Simulator::fail(RunResult& result, std::string reason) const {
 
 std::string Simulator::describe_component(Index component) const {
   const StateLayout& layout = model_.layout;
+  if (layout.body_count > 0 && component >= layout.body_position_offset()) {
+    // The four body blocks [x | q | P | L], 3, 4, 3 and 3 numbers per body.
+    constexpr const char* kParts[] = {"position", "orientation", "linear momentum", "angular momentum"};
+    constexpr Index kWidth[] = {3, 4, 3, 3};
+    Index local = component - layout.body_position_offset();
+    int part = 0;
+    while (part < 3 && local >= kWidth[part] * layout.body_count) local -= kWidth[part++] * layout.body_count;
+    const Index body = local / kWidth[part];
+    return std::string(kParts[part]) + " of rigid body '" + model_.body_names[static_cast<size_t>(body)] +
+           "' (index " + std::to_string(body) + ")";
+  }
   const bool is_velocity = component >= layout.velocity_offset();
   const Index particle = (component - (is_velocity ? layout.velocity_offset() : 0)) / 3;
   return std::string(is_velocity ? "velocity" : "position") + " of particle '" +
@@ -285,6 +327,7 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
           return result;
         }
       }
+      if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
       if (!project_if_asked(result)) return result;
 
       // The one chokepoint for numerical failure.
@@ -392,6 +435,9 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
         return result;
       }
     }
+    // The one place where quaternion drift is removed (rigid/body_dynamics.hpp);
+    // f(t, y) reads q / |q| anyway, so the method's cached derivative stays exact.
+    if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
     if (!project_if_asked(result)) return result;
     if (!state_.y.allFinite()) {
       fail(result, describe_non_finite(state_.t, step));

@@ -88,7 +88,11 @@ class WriterRecorder : public Recorder {
  private:
   output::TrajectoryWriter& writer_;
   Matrix3Xd x_, v_;
+  output::RigidBodySample bodies_;  ///< scenes with rigid bodies
 };
+
+/// Fills topology.bodies from the model's rigid bodies (nothing without bodies).
+void add_body_topology(const Model& model, output::ParticleTopology& topology);
 
 struct RunResult {
   output::RunStatus status = output::RunStatus::kComplete;

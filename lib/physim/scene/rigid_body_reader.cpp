@@ -1,0 +1,288 @@
+#include "physim/scene/rigid_body_reader.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "physim/core/format.hpp"
+#include "physim/integrators/registry.hpp"
+#include "physim/rigid/mass_properties.hpp"
+#include "physim/scene/did_you_mean.hpp"
+
+namespace physim::scene {
+
+namespace {
+
+constexpr std::string_view kShapeNames[] = {"sphere", "box", "capsule", "cylinder"};
+
+ShapeSize shape_size(const RigidBodyDesc& b) {
+  return {static_cast<BodyShape>(b.shape), b.size};
+}
+
+std::string format_list(const double* v, int n) {
+  std::string out = "[";
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) out += ", ";
+    out += format_number(v[i], 9);
+  }
+  return out + "]";
+}
+
+/// `inertia`: 3 principal moments, or 3 rows of 3 numbers; false after reporting.
+bool read_inertia(DiagnosticSink& sink, const MapReader& r, Eigen::Matrix3d& out) {
+  const Field* f = r.find("inertia");
+  const std::string path = r.path_of("inertia");
+  const std::string hint = "give 3 principal moments `inertia: [0.1, 0.2, 0.3]` or 3 rows "
+                           "`inertia: [[0.1, 0, 0], [0, 0.2, 0], [0, 0, 0.3]]` in kg m^2";
+  const YAML::Node& v = f->value;
+  if (!v.IsSequence() || v.size() != 3) {
+    sink.error(f->mark(), path,
+               "expected 3 numbers or 3 rows of 3 numbers, got " +
+                   (v.IsSequence() ? "a list of " + std::to_string(v.size()) : describe(v)),
+               hint);
+    return false;
+  }
+  auto number = [&](const YAML::Node& item, const YAML::Mark& mark, const std::string& where, double& x) {
+    const std::optional<double> value = classify(item) == ValueKind::kInteger || classify(item) == ValueKind::kFloat
+                                            ? parse_number(item)
+                                            : std::nullopt;
+    if (!value || !std::isfinite(*value)) {
+      sink.error(mark, where, "expected a finite number, got " + describe(item), hint);
+      return false;
+    }
+    x = *value;
+    return true;
+  };
+  bool ok = true;
+  const bool rows = v[0].IsSequence();
+  out.setZero();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const YAML::Node row = v[i];
+    const std::string row_path = indexed(path, i);
+    const YAML::Mark row_mark = classify(row) == ValueKind::kNull ? v.Mark() : row.Mark();
+    if (!rows) {
+      ok = number(row, row_mark, row_path, out(i, i)) && ok;
+      continue;
+    }
+    if (!row.IsSequence() || row.size() != 3) {
+      sink.error(row_mark, row_path,
+                 "expected a row of 3 numbers, got " +
+                     (row.IsSequence() ? "a list of " + std::to_string(row.size()) : describe(row)),
+                 hint);
+      ok = false;
+      continue;
+    }
+    for (std::size_t j = 0; j < 3; ++j) {
+      const YAML::Node item = row[j];
+      const YAML::Mark mark = classify(item) == ValueKind::kNull ? row.Mark() : item.Mark();
+      ok = number(item, mark, indexed(row_path, j), out(static_cast<Index>(i), static_cast<Index>(j))) && ok;
+    }
+  }
+  if (!ok) return false;
+  const std::string_view defect = rigid::inertia_defect(out);
+  if (!defect.empty()) {
+    sink.error(f->mark(), path, "not a rigid body's inertia tensor: " + std::string(defect),
+               "an inertia tensor is symmetric with positive principal moments I1 <= I2 <= I3 and "
+               "I1 + I2 >= I3; omit `inertia` to use the solid shape's");
+    return false;
+  }
+  return true;
+}
+
+/// One body; false when a value was reported.
+void read_body(DiagnosticSink& sink, MapReader& r, RigidBodyDesc& b, bool& placed) {
+  r.string("name", b.name);
+
+  // The shape chooses what `size` holds.
+  std::string shape;
+  bool shape_ok = false;
+  if (r.string("shape", shape) && r.find("shape") != nullptr) {
+    const auto it = std::find(std::begin(kShapeNames), std::end(kShapeNames), shape);
+    if (it == std::end(kShapeNames)) {
+      const std::vector<std::string_view> names(std::begin(kShapeNames), std::end(kShapeNames));
+      sink.error(r.find("shape")->mark(), r.path_of("shape"),
+                 "unknown shape '" + shape + "'" + did_you_mean(shape, names), "use sphere, box, capsule or cylinder");
+    } else {
+      b.shape = static_cast<BodyShapeDesc>(it - std::begin(kShapeNames));
+      shape_ok = true;
+    }
+  }
+  bool size_ok = false;
+  if (shape_ok && r.find("size") != nullptr) {
+    switch (b.shape) {
+      case BodyShapeDesc::kSphere:
+        size_ok = r.number("size", Bound::kPositive, b.size[0]);
+        break;
+      case BodyShapeDesc::kBox:
+        size_ok = r.numbers("size", 3, Bound::kPositive, b.size.data());
+        break;
+      case BodyShapeDesc::kCapsule:
+      case BodyShapeDesc::kCylinder:
+        size_ok = r.numbers("size", 2, Bound::kPositive, b.size.data());
+        break;
+    }
+  }
+
+  // Exactly one of mass and density.
+  double mass = 0.0, density = 0.0;
+  const bool mass_ok = r.number("mass", Bound::kPositive, mass);
+  const bool density_ok = r.number("density", Bound::kPositive, density);
+  const Field* mass_field = r.find("mass");
+  const Field* density_field = r.find("density");
+  bool has_mass = false;
+  if (mass_field != nullptr && density_field != nullptr) {
+    const Field* later = mass_field->key.Mark().pos > density_field->key.Mark().pos ? mass_field : density_field;
+    sink.error(later->key.Mark(), r.path_of(later == mass_field ? "mass" : "density"),
+               "both mass and density are given", "give one: `mass` in kg, or `density` in kg/m^3 (mass = density x volume)");
+  } else if (mass_field == nullptr && density_field == nullptr) {
+    sink.error(r.mark(), r.path(), "neither mass nor density is given",
+               "add `mass: 1.0` (kg) or `density: 1000.0` (kg/m^3)");
+  } else if (mass_field != nullptr && mass_ok) {
+    b.mass = mass;
+    has_mass = true;
+  } else if (density_field != nullptr && density_ok && size_ok) {
+    b.mass = density * rigid::volume(shape_size(b));
+    has_mass = true;
+  }
+  if (has_mass && !(b.mass > 0.0 && std::isfinite(b.mass))) {
+    sink.error(density_field != nullptr ? density_field->mark() : r.mark(), r.path_of("density"),
+               "the mass density x volume = " + format_number(b.mass) + " kg is not a positive finite number",
+               "use a density and size of ordinary magnitude, or give `mass`");
+  }
+
+  if (r.find("inertia") != nullptr) {
+    Eigen::Matrix3d inertia;
+    if (read_inertia(sink, r, inertia)) b.inertia = inertia;
+  }
+
+  const bool position_ok = r.find("position") != nullptr && r.vec3("position", b.position);
+  bool orientation_ok = true;
+  if (r.find("orientation") != nullptr) {
+    Vec4d q = b.orientation;
+    orientation_ok = r.numbers("orientation", 4, Bound::kAny, q.data());
+    if (orientation_ok) {
+      const double norm = q.norm();
+      if (!(std::abs(norm - 1.0) <= kUnitQuaternionTolerance)) {
+        orientation_ok = false;
+        const Vec4d unit = norm > 0.0 ? Vec4d(q / norm) : Vec4d(1, 0, 0, 0);
+        sink.error(r.find("orientation")->mark(), r.path_of("orientation"),
+                   "not a unit quaternion: |q| = " + format_number(norm) + ", must be 1 within 1e-6",
+                   norm > 0.0 ? "divide by |q|: `orientation: " + format_list(unit.data(), 4) + "` (w, x, y, z)"
+                              : "the identity is `orientation: [1, 0, 0, 0]` (w, x, y, z)");
+      } else {
+        b.orientation = q / norm;
+      }
+    }
+  }
+  placed = position_ok && orientation_ok;
+  r.vec3("velocity", b.velocity);
+  r.vec3("angular_velocity", b.angular_velocity);
+  r.number("linear_damping", Bound::kNonNegative, b.linear_damping);
+  r.number("angular_damping", Bound::kNonNegative, b.angular_damping);
+}
+
+}  // namespace
+
+Vec3 initial_world_point(const RigidBodyDesc& body, const Vec3& anchor) {
+  const Vec4d& q = body.orientation;
+  return body.position + Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized() * anchor;
+}
+
+void read_rigid_bodies(DiagnosticSink& sink, const Field& field, const std::string& path, SceneDesc& desc,
+                       BodyIndex& index) {
+  if (!field.value.IsSequence()) {
+    report_shape(sink, field, path, "a list of rigid bodies", *kSceneKeys.find("rigid_bodies"));
+    return;
+  }
+  const YAML::Node& list = field.value;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const YAML::Node item = list[k];
+    const std::string item_path = indexed(path, k);
+    RigidBodyDesc b;
+    b.name = "body" + std::to_string(k);
+    bool placed = false;
+    if (!item.IsMap()) {
+      sink.error(item.Mark(), item_path, "expected a rigid body mapping, got " + describe(item),
+                 "write each body as `- {name: crate, shape: box, size: [1, 1, 1], mass: 1, position: [0, 0, 1]}`");
+    } else {
+      MapReader r(sink, item, item_path, kRigidBodyKeys);
+      read_body(sink, r, b, placed);
+      const Field* name_field = r.find("name");
+      const auto [it, inserted] = index.by_name.emplace(b.name, k);
+      if (!inserted) {
+        sink.error(name_field != nullptr ? name_field->mark() : r.mark(),
+                   name_field != nullptr ? r.path_of("name") : item_path,
+                   "duplicate rigid body name '" + b.name + "' (already used by " + indexed(path, it->second) + ")",
+                   "give each body its own name");
+      }
+    }
+    desc.rigid_bodies.push_back(std::move(b));
+    index.position_ok.push_back(placed);
+  }
+}
+
+int read_body_end(DiagnosticSink& sink, const YAML::Node& end, const std::string& path, const SceneDesc& desc,
+                  const BodyIndex& index, Vec3& anchor) {
+  MapReader r(sink, end, path, kSpringEndKeys);
+  anchor.setZero();
+  const bool anchor_ok = r.vec3("anchor", anchor);
+  const Field* f = r.find("body");
+  if (f == nullptr) return -1;
+  const std::size_t count = desc.rigid_bodies.size();
+  const ValueKind kind = classify(f->value);
+  int body = -1;
+  if (kind == ValueKind::kString) {
+    const auto it = index.by_name.find(f->value.Scalar());
+    if (it != index.by_name.end()) {
+      body = static_cast<int>(it->second);
+    } else {
+      std::vector<std::string_view> names;
+      for (const RigidBodyDesc& b : desc.rigid_bodies) names.push_back(b.name);
+      sink.error(f->mark(), r.path_of("body"),
+                 "unknown rigid body '" + f->value.Scalar() + "'" + did_you_mean(f->value.Scalar(), names),
+                 names.empty() ? "the scene has no rigid_bodies" : "rigid body names: " + join_names(names));
+    }
+  } else if (kind == ValueKind::kInteger) {
+    const double i = *parse_number(f->value);
+    if (i < 0.0 || i >= static_cast<double>(count)) {
+      sink.error(f->mark(), r.path_of("body"), "rigid body index " + f->value.Scalar() + " out of range",
+                 count == 0 ? "the scene has no rigid_bodies"
+                            : "the scene has " + std::to_string(count) + " rigid bodies: 0 to " + std::to_string(count - 1));
+    } else {
+      body = static_cast<int>(i);
+    }
+  } else {
+    sink.error(f->mark(), r.path_of("body"), "expected a rigid body name or index, got " + describe(f->value),
+               "e.g. `{body: crate, anchor: [0, 0, -0.5]}`");
+  }
+  return anchor_ok ? body : -1;
+}
+
+void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDesc& desc) {
+  if (desc.rigid_bodies.empty()) return;
+  const Field* bodies = top.find("rigid_bodies");
+  const integrators::IntegratorInfo* info = integrators::find_integrator(desc.solver.integrator);
+  if (info != nullptr && (info->symplectic || info->implicit || info->position_based)) {
+    const Field* solver = top.find("solver");
+    YAML::Mark mark = bodies->mark();
+    if (solver != nullptr && solver->value.IsMap() && solver->value["integrator"]) {
+      mark = solver->value["integrator"].Mark();
+    }
+    sink.error(mark, "solver.integrator",
+               "integrator '" + desc.solver.integrator + "' does not support rigid_bodies: it needs the state "
+               "to be positions and velocities [x | v], and a body's state is [x | q | P | L]",
+               "use a first-order method: euler, midpoint, rk4, heun_euler, bs32, dopri5 or dop853");
+  }
+  const bool spheres = std::count_if(desc.particles.begin(), desc.particles.end(),
+                                     [](const ParticleDesc& p) { return p.radius > 0.0; }) >= 2;
+  if (!desc.planes.empty() || spheres) {
+    const Field* planes = top.find("planes");
+    sink.error(planes != nullptr ? planes->key.Mark() : bodies->key.Mark(), planes != nullptr ? "planes" : "rigid_bodies",
+               std::string("rigid bodies do not collide in this version, so a scene with rigid_bodies cannot have ") +
+                   (planes != nullptr ? "planes" : "colliding particles (two or more with a radius)"),
+               "remove the planes and particle radii, or the rigid bodies (body contact is planned: README "
+               "\"Rigid bodies\")");
+  }
+}
+
+}  // namespace physim::scene

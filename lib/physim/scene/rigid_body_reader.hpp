@@ -1,0 +1,42 @@
+#pragma once
+/// Reading and checking `rigid_bodies:` and the rigid-body ends of springs
+/// (private to scene/; called by the SceneValidator of scene_loader.cpp).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "physim/scene/scene_desc.hpp"
+#include "physim/scene/yaml_reader.hpp"
+
+namespace physim::scene {
+
+/// An initial orientation may differ from a unit quaternion by this much in |q|:
+/// 1e-6 admits quaternions typed to about seven significant digits (cos 30 deg =
+/// 0.8660254); the loader then normalises them. Anything further off is refused
+/// rather than silently reinterpreted.
+inline constexpr double kUnitQuaternionTolerance = 1.0e-6;
+
+/// What the validator learnt about the bodies, for spring ends.
+struct BodyIndex {
+  std::map<std::string, std::size_t> by_name;
+  std::vector<bool> position_ok;  ///< position and orientation valid: anchors can be placed
+};
+
+/// Reads the `rigid_bodies` list at `path` into desc.rigid_bodies.
+void read_rigid_bodies(DiagnosticSink& sink, const Field& field, const std::string& path, SceneDesc& desc,
+                       BodyIndex& index);
+
+/// Reads a spring end given as a mapping {body, anchor} at `path`: the body
+/// index (-1 after reporting) and the body-frame anchor.
+int read_body_end(DiagnosticSink& sink, const YAML::Node& end, const std::string& path, const SceneDesc& desc,
+                  const BodyIndex& index, Vec3& anchor);
+
+/// The world point of the body-frame `anchor` of body `body` at t = 0.
+Vec3 initial_world_point(const RigidBodyDesc& body, const Vec3& anchor);
+
+/// With rigid bodies: refuses the integrators that assume y = [x | v]
+/// (symplectic, implicit and position-based ones) and a collision pass (planes or
+/// particle spheres), which does not handle bodies yet.
+void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDesc& desc);
+
+}  // namespace physim::scene
