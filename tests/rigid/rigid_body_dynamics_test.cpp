@@ -232,3 +232,45 @@ TEST_CASE("rk4 on a spinning body converges at order 4", "[rigid]") {
 
 }  // namespace
 }  // namespace physim::rigid
+
+namespace physim::rigid {
+namespace {
+
+TEST_CASE("heavy top on a pivot spring precesses at the analytic rate", "[rigid]") {
+  // scenes/spinning_top.yaml: m = 1 kg, l = 0.2 m, I_3 = m r^2/2 = 0.005 kg m^2,
+  // I_1 about the pivot = m (3 r^2 + h^2)/12 + m l^2, spin 400 rad/s, tilt 30 deg.
+  const LoadedScene s = load(constraint_test::read_scene_file("spinning_top.yaml"));
+  const auto out = run(s);
+  REQUIRE(out.result.exit_code == ExitCode::kSuccess);
+  const double m = 1.0, g = 9.81, l = 0.2, r = 0.1, h = 0.04, spin = 400.0;
+  const double i3 = m * r * r / 2, i1 = m * (3 * r * r + h * h) / 12 + m * l * l;
+  const double c = std::cos(std::numbers::pi / 6);
+  // Two analytic limits: the gyroscopic rate m g l / (I_3 omega_3) (leading order
+  // for a fast top released without precession, whose axis then nods in cusps),
+  // and the slow steady precession at 30 deg, the smaller root of
+  // I_1 cos(theta) W^2 - I_3 omega_3 W + m g l = 0. The mean rate lies between;
+  // 1% beyond either covers the pivot spring's give (m g / k = 0.1 mm of 0.2 m).
+  const double gyroscopic = m * g * l / (i3 * spin);
+  const double steady = (i3 * spin - std::sqrt(std::pow(i3 * spin, 2) - 4 * i1 * m * g * l * c)) / (2 * i1 * c);
+  double phase = 0.0, last = std::atan2(-0.1, 0.0), lowest = 1e9;
+  for (const Sample& sample : out.samples) {
+    const Vec3 x = ConstBodyView(s.model->layout, sample.y).x.col(0);
+    const double angle = std::atan2(x.y(), x.x());
+    double step = angle - last;
+    if (step > std::numbers::pi) step -= 2 * std::numbers::pi;
+    if (step < -std::numbers::pi) step += 2 * std::numbers::pi;
+    phase += step;
+    last = angle;
+    lowest = std::min(lowest, x.z());
+  }
+  const double rate = phase / out.samples.back().t;
+  INFO("mean precession " << rate << " rad/s; gyroscopic " << gyroscopic << ", steady " << steady);
+  CHECK(rate > 0.99 * gyroscopic);
+  CHECK(rate < 1.01 * steady);
+  // It does not fall: the centre stays within 5 mm of its start height 1.1732 m
+  // (the nutation's dip is about 2.4 mm).
+  CHECK(lowest > 1.1732 - 0.005);
+}
+
+}  // namespace
+}  // namespace physim::rigid

@@ -1,0 +1,129 @@
+"""End-to-end: rigid bodies through `physim run` into /particles/rigid_bodies.
+Orientation read back from HDF5 rotates body vectors as the analytic motion
+does; the time-independent datasets hold the closed-form mass properties; the
+energies include rotation; two runs give identical bytes."""
+import math
+import subprocess
+
+import h5py
+import numpy as np
+import pytest
+
+# A sphere (isotropic inertia: omega stays constant exactly) spinning at 2 rad/s
+# about (1, 1, 1)/sqrt(3) while it drifts, next to a box.
+SPIN = """\
+duration: 2.0
+solver: {integrator: dopri5, rtol: 1.0e-10, atol: 1.0e-13}
+output: {rate: 50}
+rigid_bodies:
+  - {name: ball, shape: sphere, size: 0.2, mass: 3.0, position: [0, 0, 1], velocity: [0.5, 0, 0],
+     angular_velocity: [1.1547005383792517, 1.1547005383792517, 1.1547005383792517]}
+  - {name: crate, shape: box, size: [1.0, 0.5, 0.25], density: 500, position: [3, 0, 0],
+     orientation: [0.7071067811865476, 0, 0, 0.7071067811865476], angular_velocity: [0, 0, 0.5]}
+"""
+
+
+def run(binary, scene_text, tmp_path, name="out.h5"):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(scene_text)
+    out = tmp_path / name
+    proc = subprocess.run([binary, "run", scene, "-o", out], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    return out
+
+
+def rotation(q):
+    w, x, y, z = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def rodrigues(axis, angle, v):
+    axis = np.asarray(axis) / np.linalg.norm(axis)
+    return (v * math.cos(angle) + np.cross(axis, v) * math.sin(angle)
+            + axis * np.dot(axis, v) * (1 - math.cos(angle)))
+
+
+def test_orientation_read_back_rotates_a_body_vector_as_the_analytic_spin(physim_bin, tmp_path):
+    out = run(physim_bin, SPIN, tmp_path)
+    with h5py.File(out, "r") as f:
+        g = f["particles/rigid_bodies"]
+        t = g["orientation/time"][:]
+        q = g["orientation/value"][:]
+        assert q.shape == (len(t), 2, 4)
+        assert g["orientation/value"].attrs["components"] == "w x y z"
+        for k in range(len(t)):
+            world = rotation(q[k, 0]) @ np.array([1.0, 0.0, 0.0])
+            expected = rodrigues([1, 1, 1], 2.0 * t[k], np.array([1.0, 0.0, 0.0]))
+            # dopri5 at rtol 1e-10 over ~100 steps: errors of order 1e-9; 1e-7 is a
+            # bound that a rotation taken the wrong way (R^T for R) misses by 1.
+            assert np.linalg.norm(world - expected) < 1e-7, t[k]
+        # The crate turns about z at 0.5 rad/s from 90 degrees: its body x points along
+        # world (cos, sin) of pi/2 + 0.5 t.
+        x_axis = rotation(q[-1, 1]) @ np.array([1.0, 0.0, 0.0])
+        angle = math.pi / 2 + 0.5 * t[-1]
+        assert np.allclose(x_axis, [math.cos(angle), math.sin(angle), 0.0], atol=1e-7)
+        # Positions and velocities in the same layout as the particles' (value[T][B][3]).
+        x = g["position/value"][:]
+        assert np.allclose(x[-1, 0], [0.5 * t[-1], 0, 1], atol=1e-9)
+        assert np.allclose(g["velocity/value"][-1, 0], [0.5, 0, 0], atol=1e-12)
+        assert np.allclose(g["angular_velocity/value"][-1, 0], [1.1547005383792517] * 3, atol=1e-9)
+
+
+def test_time_independent_datasets_hold_the_mass_properties(physim_bin, tmp_path):
+    out = run(physim_bin, SPIN, tmp_path)
+    with h5py.File(out, "r") as f:
+        g = f["particles/rigid_bodies"]
+        assert [n.decode() if isinstance(n, bytes) else n for n in g["name"][:]] == ["ball", "crate"]
+        assert [s.decode() if isinstance(s, bytes) else s for s in g["shape"][:]] == ["sphere", "box"]
+        m_box = 500 * 1.0 * 0.5 * 0.25
+        assert np.allclose(g["mass"][:], [3.0, m_box], rtol=1e-15)
+        assert g["mass"].attrs["unit"] == "kg"
+        inertia = g["inertia"][:]
+        assert inertia.shape == (2, 3, 3)
+        assert np.allclose(inertia[0], np.eye(3) * 0.4 * 3.0 * 0.2 ** 2, rtol=1e-15)
+        assert np.allclose(np.diag(inertia[1]), m_box / 12 * np.array([0.5 ** 2 + 0.25 ** 2, 1 + 0.25 ** 2, 1.25]),
+                           rtol=1e-15)
+        assert np.allclose(g["size"][:], [[0.2, 0, 0], [1.0, 0.5, 0.25]])
+        # The particles' group holds no points: this scene has none.
+        assert "points" not in f["particles"]
+
+
+def test_energies_and_momenta_include_translation_and_rotation(physim_bin, tmp_path):
+    out = run(physim_bin, SPIN, tmp_path)
+    with h5py.File(out, "r") as f:
+        ke = f["observables/kinetic_energy/value"][:]
+        lin = f["observables/linear_momentum/value"][:]
+        ang = f["observables/angular_momentum/value"][:]
+        inertia = f["particles/rigid_bodies/inertia"][:]
+    w_ball = np.full(3, 1.1547005383792517)
+    m_box = 500 * 0.125
+    # The crate's world inertia about z is its body I_zz whatever its turn about z.
+    expected = 0.5 * 3.0 * 0.25 + 0.5 * w_ball @ inertia[0] @ w_ball + 0.5 * inertia[1][2, 2] * 0.25
+    assert ke[0] == pytest.approx(expected, rel=1e-14)
+    assert np.allclose(ke, ke[0], rtol=1e-9)
+    assert np.allclose(lin[0], [1.5, 0, 0], rtol=1e-15)
+    # About the origin: L_ball + L_crate + x_ball x P_ball, x_ball x P = (0, 0, 1) x (1.5, 0, 0).
+    l_expected = inertia[0] @ w_ball + np.array([0, 0, inertia[1][2, 2] * 0.5]) + np.array([0, 1.5, 0])
+    assert np.allclose(ang[0], l_expected, rtol=1e-14)
+    assert np.allclose(ang, ang[0], atol=1e-12)
+    assert m_box > 0
+
+
+def test_two_runs_give_identical_bytes(physim_bin, tmp_path):
+    a = run(physim_bin, SPIN, tmp_path, "a.h5")
+    b = run(physim_bin, SPIN, tmp_path, "b.h5")
+    assert a.read_bytes() == b.read_bytes()
+
+
+@pytest.mark.parametrize("scene", ["tumbling_box", "spinning_top", "crate_ball_spring"])
+def test_shipped_rigid_scenes_run(physim_bin, source_dir, scene, tmp_path):
+    out = tmp_path / f"{scene}.h5"
+    proc = subprocess.run([physim_bin, "run", source_dir / "scenes" / f"{scene}.yaml", "-o", out],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    with h5py.File(out, "r") as f:
+        q = f["particles/rigid_bodies/orientation/value"][:]
+        # Renormalised after every step: unit to rounding.
+        assert np.allclose(np.linalg.norm(q, axis=2), 1.0, atol=1e-15)
