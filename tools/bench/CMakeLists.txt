@@ -38,3 +38,8 @@ target_link_libraries(cloth_bench PRIVATE physim_lib)
 add_executable(collision_bench collision_bench.cpp)
 target_compile_options(collision_bench PRIVATE ${PHYSIM_CXX_FLAGS})
 target_link_libraries(collision_bench PRIVATE physim_lib)
+
+# Rigid-body part of f(t, y) against particles (tools/bench/run_rigid).
+add_executable(rigid_bench rigid_bench.cpp)
+target_compile_options(rigid_bench PRIVATE ${PHYSIM_CXX_FLAGS})
+target_link_libraries(rigid_bench PRIVATE physim_lib)
