@@ -49,11 +49,13 @@ def test_every_scene_runs_to_a_complete_h5md_file(scene, tmp_path):
         assert attr_str(f["h5md/creator"].attrs["name"]) == "physim"
         assert attr_str(f["physim"].attrs["status"]) == "complete"
         assert int(f["physim"].attrs["exit_code"]) == 0
-        pos = f["particles/points/position"]
-        n = f["particles/points/mass"].shape[0]
+        # Particles, or rigid bodies alone (scenes/tumbling_box.yaml has no particles).
+        group = "points" if "points" in f["particles"] else "rigid_bodies"
+        pos = f[f"particles/{group}/position"]
+        n = f[f"particles/{group}/mass"].shape[0]
         t = pos["time"][:]
         assert pos["value"].shape == (len(t), n, 3)
-        assert f["particles/points/velocity/value"].shape == (len(t), n, 3)
+        assert f[f"particles/{group}/velocity/value"].shape == (len(t), n, 3)
         # Samples at exactly k/rate (the same IEEE division as the C++), plus the
         # duration when it is not a multiple of 1/rate.
         rate = float(f["parameters"].attrs["rate"])
@@ -76,7 +78,10 @@ def test_every_scene_runs_to_a_complete_h5md_file(scene, tmp_path):
         assert attr_str(f["parameters"].attrs["scene_yaml"]).encode() == text
         assert attr_str(f["parameters"].attrs["scene_sha256"]) == hashlib.sha256(text).hexdigest()
         # Only what the scene has.
-        has_springs = any(key in text.decode() for key in ("springs:", "cloth:", "rope:", "soft_body:"))
+        # /connectivity/springs holds particle pairs; the rigid-body scenes' springs all
+        # have a body end, which it does not list.
+        has_springs = any(key in text.decode() for key in ("springs:", "cloth:", "rope:", "soft_body:")) and \
+            "rigid_bodies:" not in text.decode()
         assert ("connectivity" in f) == has_springs
 
 
