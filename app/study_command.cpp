@@ -295,6 +295,12 @@ int study_command(const StudyOptions& options) {
       return to_int(ExitCode::kUsage);
     }
   }
+  // Its error metrics compare particle states [x | v]; a body's [x | q | P | L] is not measured yet.
+  if (!scene.rigid_bodies.empty()) {
+    print_error(options.scene_path + ": physim study does not measure rigid bodies yet (its errors compare "
+                "particle positions and velocities); run the scene with `physim run` at several tolerances");
+    return to_int(ExitCode::kUsage);
+  }
   std::vector<study::RunConfig> runs;
   try {
     runs = study::expand_sweep(request);

@@ -127,3 +127,21 @@ def test_shipped_rigid_scenes_run(physim_bin, source_dir, scene, tmp_path):
         q = f["particles/rigid_bodies/orientation/value"][:]
         # Renormalised after every step: unit to rounding.
         assert np.allclose(np.linalg.norm(q, axis=2), 1.0, atol=1e-15)
+
+
+def test_study_refuses_rigid_bodies_rather_than_measuring_nothing(physim_bin, source_dir, tmp_path):
+    # Its metrics compare particle states; a zero error for bodies would be a lie.
+    proc = subprocess.run([physim_bin, "study", source_dir / "scenes" / "tumbling_box.yaml"], capture_output=True,
+                          text=True, timeout=60, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "does not measure rigid bodies" in proc.stderr
+    assert proc.stdout == ""
+
+
+def test_frames_of_a_rigid_scene_are_written(physim_bin, source_dir, tmp_path):
+    # Bodies are not drawn yet (README "Rigid bodies"), but a run with frames works.
+    proc = subprocess.run([physim_bin, "run", source_dir / "scenes" / "crate_ball_spring.yaml", "-o", tmp_path / "o.h5",
+                           "--frames", tmp_path / "frames", "--quiet", "--set", "duration=0.2"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert len(list((tmp_path / "frames").glob("*.png"))) == 7
