@@ -145,3 +145,26 @@ def test_frames_of_a_rigid_scene_are_written(physim_bin, source_dir, tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert len(list((tmp_path / "frames").glob("*.png"))) == 7
+
+
+def test_a_body_on_a_too_stiff_spring_fails_with_exit_5(physim_bin, tmp_path):
+    # euler at dt = 0.05 s on omega = sqrt(k/m) = 3e4 rad/s: the energy watch stops it.
+    scene = """\
+duration: 1.0
+solver: {integrator: euler, dt: 0.05}
+output: {rate: 20}
+particles:
+  - {name: hook, position: [0, 0, 2], fixed: true}
+rigid_bodies:
+  - {name: ball, shape: sphere, size: 0.1, mass: 0.01, position: [0.3, 0, 1.5], angular_velocity: [0, 0, 1]}
+springs:
+  - {between: [hook, {body: ball, anchor: [0, 0, 0.1]}], stiffness: 1.0e7, rest_length: 0.1}
+"""
+    path = tmp_path / "stiff.yaml"
+    path.write_text(scene)
+    proc = subprocess.run([physim_bin, "run", path, "-o", tmp_path / "o.h5"], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 5
+    assert "divergence" in proc.stderr and "implicit_euler does not take rigid bodies" in proc.stderr
+    with h5py.File(tmp_path / "o.h5.partial", "r") as f:
+        assert f["physim"].attrs["exit_code"] == 5

@@ -189,7 +189,9 @@ bool Simulator::record_sample(Recorder* recorder, std::int64_t step, double t, c
     fail(result, "divergence at t = " + format_number(t) + " s: the total energy rose from " +
                      format_number(result.initial_energy) + " J to " + format_number(observables.total_energy) +
                      " J with nothing to supply it; hint: " + stiffness_hint() +
-                     "reduce solver.dt or use implicit_euler or an adaptive method");
+                     (model_.body_count() > 0 ? "reduce solver.dt or use an adaptive method (implicit_euler does not "
+                                                "take rigid bodies)"
+                                              : "reduce solver.dt or use implicit_euler or an adaptive method"));
     result.stats.final_time = t;
     return false;
   }
@@ -543,8 +545,10 @@ std::string Simulator::describe_non_finite(double t, std::int64_t step) const {
     out << "two particles may have met under an unsoftened 1/r^2 interaction (set interactions[].softening); ";
   }
   out << "reduce solver.dt (now " << format_number(settings_.control == StepControl::kFixed ? grid_.dt_effective : settings_.dt)
-      << " s) or use another integrator (implicit_euler is stable for stiff springs; verlet and "
-         "symplectic_euler stay bounded on oscillations)";
+      << (model_.body_count() > 0 ? " s) or use an adaptive method (dopri5 sizes its steps to the stiffest spring; "
+                                    "implicit_euler and the symplectic methods do not take rigid bodies)"
+                                  : " s) or use another integrator (implicit_euler is stable for stiff springs; verlet and "
+                                    "symplectic_euler stay bounded on oscillations)");
   return out.str();
 }
 
