@@ -7,7 +7,8 @@
 namespace physim::rigid {
 
 BodyScratch::BodyScratch(Index bodies)
-    : rotation(static_cast<std::size_t>(bodies), Eigen::Matrix3d::Identity()),
+    : unit(static_cast<std::size_t>(bodies), Eigen::Quaterniond::Identity()),
+      rotation(static_cast<std::size_t>(bodies), Eigen::Matrix3d::Identity()),
       velocity(3, bodies),
       omega(3, bodies),
       force(3, bodies),
@@ -18,7 +19,8 @@ void compute_kinematics(const Model& model, const VectorXd& y, BodyScratch& s) {
   const RigidBodySet& set = model.bodies;
   for (Index k = 0; k < model.body_count(); ++k) {
     const auto i = static_cast<std::size_t>(k);
-    const Eigen::Matrix3d r = unit_quaternion(b.q.col(k)).toRotationMatrix();
+    s.unit[i] = unit_quaternion(b.q.col(k));
+    const Eigen::Matrix3d r = s.unit[i].toRotationMatrix();
     s.rotation[i] = r;
     s.velocity.col(k) = b.P.col(k) * set.inv_mass[i];
     s.omega.col(k) = r * (set.inv_inertia[i] * (r.transpose() * b.L.col(k)));
@@ -85,13 +87,11 @@ void accumulate_body_forces(const Model& model, const VectorXd& y, BodyScratch& 
   }
 }
 
-void write_body_derivative(const Model& model, const VectorXd& y, const BodyScratch& s, VectorXd& dydt) {
-  const StateLayout& layout = model.layout;
-  const ConstBodyView b(layout, y);
-  BodyView d(layout, dydt);
+void write_body_derivative(const Model& model, const VectorXd& /*y*/, const BodyScratch& s, VectorXd& dydt) {
+  BodyView d(model.layout, dydt);
   for (Index k = 0; k < model.body_count(); ++k) {
     d.x.col(k) = s.velocity.col(k);
-    d.q.col(k) = quaternion_rate(unit_quaternion(b.q.col(k)), s.omega.col(k));
+    d.q.col(k) = quaternion_rate(s.unit[static_cast<std::size_t>(k)], s.omega.col(k));
     d.P.col(k) = s.force.col(k);
     d.L.col(k) = s.torque.col(k);
   }

@@ -13,6 +13,7 @@ namespace physim::rigid {
 /// Per-evaluation kinematics and accumulators of the bodies, sized once.
 struct BodyScratch {
   explicit BodyScratch(Index bodies = 0);
+  std::vector<Eigen::Quaterniond> unit;   ///< q / |q|
   std::vector<Eigen::Matrix3d> rotation;  ///< R(q / |q|)
   Matrix3Xd velocity;                     ///< v = P/M [m/s]
   Matrix3Xd omega;                        ///< omega = I_world^-1 L [rad/s]
