@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "physim/collision/body_plane_contact.hpp"
+#include "physim/collision/geometry.hpp"
 #include "physim/core/format.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/rigid/mass_properties.hpp"
@@ -258,7 +260,7 @@ int read_body_end(DiagnosticSink& sink, const YAML::Node& end, const std::string
   return anchor_ok ? body : -1;
 }
 
-void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDesc& desc) {
+void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDesc& desc, const BodyIndex& index) {
   if (desc.rigid_bodies.empty()) return;
   const Field* bodies = top.find("rigid_bodies");
   const integrators::IntegratorInfo* info = integrators::find_integrator(desc.solver.integrator);
@@ -273,15 +275,50 @@ void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDe
                "to be positions and velocities [x | v], and a body's state is [x | q | P | L]",
                "use a first-order method: euler, midpoint, rk4, heun_euler, bs32, dopri5 or dop853");
   }
+  // Bodies meet planes only (collision/body_plane_contact.hpp); particle spheres would
+  // pass through them.
   const bool spheres = std::count_if(desc.particles.begin(), desc.particles.end(),
                                      [](const ParticleDesc& p) { return p.radius > 0.0; }) >= 2;
-  if (!desc.planes.empty() || spheres) {
-    const Field* planes = top.find("planes");
-    sink.error(planes != nullptr ? planes->key.Mark() : bodies->key.Mark(), planes != nullptr ? "planes" : "rigid_bodies",
-               std::string("rigid bodies do not collide in this version, so a scene with rigid_bodies cannot have ") +
-                   (planes != nullptr ? "planes" : "colliding particles (two or more with a radius)"),
-               "remove the planes and particle radii, or the rigid bodies (body contact is planned: README "
+  if (spheres) {
+    sink.error(bodies->key.Mark(), "rigid_bodies",
+               "rigid bodies do not collide with particles in this version, so a scene with rigid_bodies cannot "
+               "have colliding particles (two or more with a radius)",
+               "remove the particle radii, or the rigid bodies (body-particle contact is planned: README "
                "\"Rigid bodies\")");
+  }
+  // No body starts inside a plane.
+  if (!bodies->value.IsSequence()) return;
+  for (std::size_t k = 0; k < desc.rigid_bodies.size(); ++k) {
+    const RigidBodyDesc& b = desc.rigid_bodies[k];
+    if (k >= index.position_ok.size() || !index.position_ok[k] || !(b.size[0] > 0.0)) continue;
+    Model one;
+    one.layout.body_count = 1;
+    one.bodies.shape.push_back({static_cast<BodyShape>(b.shape), b.size});
+    VectorXd y(13);
+    BodyView view(one.layout, y);
+    view.x.col(0) = b.position;
+    view.q.col(0) = b.orientation;
+    for (std::size_t p = 0; p < desc.planes.size(); ++p) {
+      const PlaneDesc& plane = desc.planes[p];
+      if (!(std::abs(plane.normal.norm() - 1.0) < 1e-12)) continue;  // reported by the plane reader
+      const Plane shape = collision::make_plane(plane.point, plane.normal, 0.0, 0.0, plane.finite, plane.size_u,
+                                                plane.size_v, plane.axis);
+      std::array<Vec3, 8> points;
+      const int count = collision::support_points(one, y, 0, shape.normal, points.data());
+      double deepest = 0.0;
+      for (int c = 0; c < count; ++c) {
+        const Vec3& point = points[static_cast<std::size_t>(c)];
+        if (!collision::within_extent(shape, point)) continue;
+        deepest = std::min(deepest, shape.normal.dot(point - shape.point));
+      }
+      if (deepest < -collision::contact_slop(b.position.norm(), b.size.maxCoeff())) {
+        const YAML::Node item = bodies->value[k];
+        sink.error(item.Mark(), indexed("rigid_bodies", k),
+                   "rigid body '" + b.name + "' starts inside planes[" + std::to_string(p) + "] (by " +
+                       format_number(-deepest) + " m)",
+                   "move it to the free side of the plane, or flip the plane's normal");
+      }
+    }
   }
 }
 

@@ -128,7 +128,7 @@ void SceneValidator::validate(const YAML::Node& root) {
   if (const Field* f = top.find("planes")) read_planes(*f, top.path_of("planes"));
   if (const Field* f = top.find("collisions")) read_collisions(*f, top.path_of("collisions"));
   check_collision_scene(top);
-  check_rigid_scene(sink_, top, desc_);
+  check_rigid_scene(sink_, top, desc_, bodies_);
 }
 
 void SceneValidator::read_restitution(MapReader& r, std::string_view key, double& out) {

@@ -1,5 +1,6 @@
 #include "physim/sim/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include "physim/integrators/position_based_integrator.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/pbd/position_based_system.hpp"
+#include "physim/collision/body_plane_contact.hpp"
 #include "physim/rigid/body_dynamics.hpp"
 #include "physim/rigid/mass_properties.hpp"
 #include "physim/integrators/step_doubling_integrator.hpp"
@@ -330,6 +332,7 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
         }
       }
       if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
+      if (resolve_body_contacts(h, row)) integrator_->reset();
       if (!project_if_asked(result)) return result;
 
       // The one chokepoint for numerical failure.
@@ -440,6 +443,7 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
     // The one place where quaternion drift is removed (rigid/body_dynamics.hpp);
     // f(t, y) reads q / |q| anyway, so the method's cached derivative stays exact.
     if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
+    if (resolve_body_contacts(r.h_taken, row)) collided = true;
     if (!project_if_asked(result)) return result;
     if (!state_.y.allFinite()) {
       fail(result, describe_non_finite(state_.t, step));
@@ -473,6 +477,19 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
   }
   result.stats.final_time = state_.t;
   return result;
+}
+
+bool Simulator::resolve_body_contacts(double h, output::SolverRow& row) {
+  if (model_.body_count() == 0 || model_.planes.empty()) return false;
+  // Impacts slower than two steps' worth of gravity (or kBodyBounceSpeed) are
+  // resting contact, so a body at rest does not bounce on the speed it gains in one step.
+  const double resting = model_.collisions ? model_.collisions->resting_speed : 0.0;
+  const double bounce = std::max({resting, 2.0 * model_.gravity.norm() * h, collision::kBodyBounceSpeed});
+  collision::BodyContactTotals totals;
+  const bool changed = collision::resolve_body_plane_contacts(model_, state_.y, bounce, totals);
+  row.impulse += totals.impulse;
+  row.impulses += totals.contacts;
+  return changed;
 }
 
 bool Simulator::project_if_asked(RunResult& result) {
