@@ -117,7 +117,7 @@ def test_two_runs_give_identical_bytes(physim_bin, tmp_path):
     assert a.read_bytes() == b.read_bytes()
 
 
-@pytest.mark.parametrize("scene", ["tumbling_box", "spinning_top", "crate_ball_spring"])
+@pytest.mark.parametrize("scene", ["tumbling_box", "spinning_top", "crate_ball_spring", "crates_on_floor"])
 def test_shipped_rigid_scenes_run(physim_bin, source_dir, scene, tmp_path):
     out = tmp_path / f"{scene}.h5"
     proc = subprocess.run([physim_bin, "run", source_dir / "scenes" / f"{scene}.yaml", "-o", out],
