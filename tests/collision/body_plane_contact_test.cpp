@@ -82,27 +82,32 @@ TEST_CASE("dropped bodies come to rest on the floor without sinking", "[rigid][c
       "     orientation: [0.9238795325112867, 0.3826834323650898, 0, 0]}\n"
       "  - {name: can, shape: cylinder, size: [0.1, 0.3], mass: 1.0, position: [4, 0, 0.6],\n"
       "     orientation: [0.9238795325112867, 0.3826834323650898, 0, 0]}\n";
-  const auto s = load(yaml);
-  const auto out = run(s);
-  REQUIRE(out.result.exit_code == ExitCode::kSuccess);
-  // Resting: each step gravity adds g h and the contact impulse removes it before
-  // the sample, so a body at rest samples at zero velocity to rounding (measured
-  // 1.5e-13 J for the four); the issue's bar is 1e-8 J, from t = 2 s on.
-  for (const Sample& sample : out.samples) {
-    if (sample.t >= 2.0) CHECK(sample.observables.kinetic_energy < 1e-8);
+  // rk4 at fixed steps, and dopri5 whose adaptive steps are capped at solver.dt
+  // with bodies and planes (contact is resolved at step ends).
+  for (const char* integrator : {"rk4", "dopri5"}) {
+    INFO(integrator);
+    const auto s = load(yaml, {std::string("solver.integrator=") + integrator});
+    const auto out = run(s);
+    REQUIRE(out.result.exit_code == ExitCode::kSuccess);
+    // Resting: each step gravity adds g h and the contact impulse removes it before
+    // the sample, so a body at rest samples at zero velocity to rounding (measured
+    // 1.5e-13 J for the four); the issue's bar is 1e-8 J, from t = 2 s on.
+    for (const Sample& sample : out.samples) {
+      if (sample.t >= 2.0) CHECK(sample.observables.kinetic_energy < 1e-8);
+    }
+    // Not sunk: every support point within one step's fall g h^2 = 1e-5 m of the floor.
+    const Sample& last = out.samples.back();
+    for (Index k = 0; k < s.model->body_count(); ++k) {
+      std::array<Vec3, 8> points;
+      const int count = support_points(*s.model, last.y, k, Vec3::UnitZ(), points.data());
+      double lowest = 1e9;
+      for (int c = 0; c < count; ++c) lowest = std::min(lowest, points[static_cast<std::size_t>(c)].z());
+      CHECK(lowest > -1e-5);
+      CHECK(lowest < 1e-5);
+    }
+    // The flat box rests on its face: centre at half its height.
+    CHECK(ConstBodyView(s.model->layout, last.y).x(2, 0) == Approx(0.1).margin(1e-5));
   }
-  // Not sunk: every support point within one step's fall g h^2 = 1e-5 m of the floor.
-  const Sample& last = out.samples.back();
-  for (Index k = 0; k < s.model->body_count(); ++k) {
-    std::array<Vec3, 8> points;
-    const int count = support_points(*s.model, last.y, k, Vec3::UnitZ(), points.data());
-    double lowest = 1e9;
-    for (int c = 0; c < count; ++c) lowest = std::min(lowest, points[static_cast<std::size_t>(c)].z());
-    CHECK(lowest > -1e-5);
-    CHECK(lowest < 1e-5);
-  }
-  // The flat box rests on its face: centre at half its height.
-  CHECK(ConstBodyView(s.model->layout, last.y).x(2, 0) == Approx(0.1).margin(1e-5));
 }
 
 }  // namespace

@@ -111,6 +111,12 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
       grid_(make_time_grid(settings)),
       workspace_(model, settings.threads),
       integrator_(make_stepper(settings)) {
+  // Body contact is resolved at the end of each step (collision/body_plane_contact.hpp):
+  // an adaptive step over free flight could otherwise carry a body far into a
+  // plane, so with bodies and planes the adaptive step is capped at solver.dt.
+  if (model.body_count() > 0 && !model.planes.empty() && settings_.control != StepControl::kFixed) {
+    settings_.dt_max = std::min(settings_.dt_max, settings_.dt);
+  }
   integrators::ErrorControl control = integrator_->default_error_control();
   if (settings.control == StepControl::kFixed) {
     // An embedded pair used with fixed steps must take every step: the largest
@@ -120,7 +126,7 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   } else {
     control.rtol = settings.rtol;
     control.atol = settings.atol;
-    control.dt_max = settings.dt_max;
+    control.dt_max = settings_.dt_max;
   }
   integrator_->set_error_control(control);
   system_.position_size = model.layout.position_size();
