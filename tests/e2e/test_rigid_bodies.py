@@ -168,3 +168,26 @@ springs:
     assert "divergence" in proc.stderr and "implicit_euler does not take rigid bodies" in proc.stderr
     with h5py.File(tmp_path / "o.h5.partial", "r") as f:
         assert f["physim"].attrs["exit_code"] == 5
+
+
+def test_the_stiffness_hint_names_the_scene_index_of_a_spring_after_body_springs(physim_bin, tmp_path):
+    # springs[0] has a body end and is kept apart from the particle springs; the
+    # unstable particle spring is still springs[1] of the scene.
+    scene = """\
+duration: 1.0
+solver: {integrator: rk4, dt: 0.01}
+particles:
+  - {name: hook, position: [0, 0, 2], fixed: true}
+  - {name: a, position: [0, 0, 1]}
+rigid_bodies:
+  - {name: ball, shape: sphere, size: 0.1, mass: 1, position: [1, 0, 1]}
+springs:
+  - {between: [hook, {body: ball}], stiffness: 10}
+  - {between: [hook, a], stiffness: 1.0e8}
+"""
+    path = tmp_path / "stiff.yaml"
+    path.write_text(scene)
+    proc = subprocess.run([physim_bin, "run", path, "-o", tmp_path / "o.h5"], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 5
+    assert "springs[1] between 'hook' and 'a'" in proc.stderr

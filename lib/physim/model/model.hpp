@@ -141,6 +141,9 @@ struct Model {
   std::vector<std::string> particle_names;
   std::vector<std::array<int, 3>> triangles;  ///< surface of generated cloth, for output
   std::vector<std::string> body_names;
+  /// springs[k] of the scene for each entry of `springs`, when body springs took
+  /// some indices (empty: the same index).
+  std::vector<int> spring_source;
 
   Index particle_count() const { return layout.particle_count; }
   Index body_count() const { return layout.body_count; }

@@ -29,19 +29,18 @@ void compute_kinematics(const Model& model, const VectorXd& y, BodyScratch& s) {
 
 namespace {
 
-/// A spring end: its world point, velocity, and the body (or -1) and particle.
+/// A spring end: its world point, velocity and lever arm.
 struct End {
   Vec3 point;
   Vec3 velocity;
   Vec3 lever;  ///< point - centre of mass (bodies)
 };
 
-End end_of(const Model& model, const ConstBodyView& b, const ConstParticleView& p, const BodyScratch& s,
-           int body, int particle, const Vec3& anchor) {
+End end_of(const ConstBodyView& b, const ConstParticleView& p, const BodyScratch& s, int body, int particle,
+           const Vec3& anchor) {
   if (body < 0) return {p.x.col(particle), p.v.col(particle), Vec3::Zero()};
   const auto i = static_cast<std::size_t>(body);
   const Vec3 lever = s.rotation[i] * anchor;
-  (void)model;
   return {b.x.col(body) + lever, s.velocity.col(body) + s.omega.col(body).cross(lever), lever};
 }
 
@@ -63,8 +62,8 @@ void accumulate_body_forces(const Model& model, const VectorXd& y, BodyScratch& 
   const ConstParticleView p(model.layout, y);
   for (Index k = 0; k < springs.size(); ++k) {
     const auto i = static_cast<std::size_t>(k);
-    const End a = end_of(model, b, p, s, springs.body_a[i], springs.particle_a[i], springs.anchor_a[i]);
-    const End e = end_of(model, b, p, s, springs.body_b[i], springs.particle_b[i], springs.anchor_b[i]);
+    const End a = end_of(b, p, s, springs.body_a[i], springs.particle_a[i], springs.anchor_a[i]);
+    const End e = end_of(b, p, s, springs.body_b[i], springs.particle_b[i], springs.anchor_b[i]);
     const Vec3 l = a.point - e.point;
     const double length = l.norm();
     if (!(length > 0.0)) continue;  // no direction: the force is undefined, as for particle springs

@@ -90,7 +90,11 @@ Model build_model(const SceneDesc& scene) {
   }
 
   build_bodies(scene, model);
-  for (const SpringDesc& s : scene.springs) {
+  // Body springs are set aside, so particle springs keep their scene index in spring_source.
+  const bool any_body_spring = std::any_of(scene.springs.begin(), scene.springs.end(),
+                                           [](const SpringDesc& s) { return s.body_a >= 0 || s.body_b >= 0; });
+  for (std::size_t k = 0; k < scene.springs.size(); ++k) {
+    const SpringDesc& s = scene.springs[k];
     if (s.body_a >= 0 || s.body_b >= 0) {
       BodySpringSet& b = model.body_springs;
       b.body_a.push_back(s.body_a);
@@ -104,6 +108,7 @@ Model build_model(const SceneDesc& scene) {
       b.damping.push_back(s.damping);
       continue;
     }
+    if (any_body_spring) model.spring_source.push_back(static_cast<int>(k));
     model.springs.i.push_back(s.a);
     model.springs.j.push_back(s.b);
     model.springs.rest_length.push_back(s.rest_length);

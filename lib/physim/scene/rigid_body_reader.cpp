@@ -91,7 +91,7 @@ bool read_inertia(DiagnosticSink& sink, const MapReader& r, Eigen::Matrix3d& out
   return true;
 }
 
-/// One body; false when a value was reported.
+/// One body into `b`; `placed`: its position and orientation are valid.
 void read_body(DiagnosticSink& sink, MapReader& r, RigidBodyDesc& b, bool& placed) {
   r.string("name", b.name);
 

@@ -290,7 +290,8 @@ std::string Simulator::predict_instability() const {
 std::string Simulator::stiffness_hint_subject() const {
   const SpringMode mode = stiffest_mode(model_);
   const auto s = static_cast<size_t>(mode.spring);
-  return "the stiffest spring, springs[" + std::to_string(mode.spring) + "] between '" +
+  const int source = model_.spring_source.empty() ? mode.spring : model_.spring_source[s];
+  return "the stiffest spring, springs[" + std::to_string(source) + "] between '" +
          model_.particle_names[static_cast<size_t>(model_.springs.i[s])] + "' and '" +
          model_.particle_names[static_cast<size_t>(model_.springs.j[s])] + "'";
 }
