@@ -191,3 +191,15 @@ springs:
                           timeout=60)
     assert proc.returncode == 5
     assert "springs[1] between 'hook' and 'a'" in proc.stderr
+
+
+def test_contact_runs_are_identical_on_one_and_two_threads(physim_bin, source_dir, tmp_path):
+    outs = []
+    for threads in (1, 2):
+        out = tmp_path / f"t{threads}.h5"
+        proc = subprocess.run([physim_bin, "run", source_dir / "scenes" / "crates_on_floor.yaml", "-o", out,
+                               "--threads", str(threads), "--set", "duration=1"], capture_output=True, text=True,
+                              timeout=120)
+        assert proc.returncode == 0, proc.stderr
+        outs.append(out.read_bytes())
+    assert outs[0] == outs[1]
