@@ -149,6 +149,7 @@ struct TrajectoryWriter::Impl {
     }
   }
   Index particle_count = 0;
+  Index body_count = 0;
   std::size_t sample_rows = 0;  ///< expected samples, for chunk sizes
   std::size_t solver_rows = 0;  ///< expected solver rows, for chunk sizes
   Clock::time_point last_flush;
@@ -170,13 +171,16 @@ struct TrajectoryWriter::Impl {
       solver_rhs;
   // Collisions only.
   std::optional<h5::SeriesDataset> contact_count, solver_impulse, solver_impulses;
+  // Rigid bodies only.
+  std::optional<h5::SeriesDataset> body_position, body_orientation, body_velocity, body_angular_velocity;
 
   template <typename Visit>
   void for_each_series(Visit&& visit) {
     for (auto* series : {&step, &time, &position, &velocity, &kinetic_energy, &potential_energy,
                          &total_energy, &linear_momentum, &angular_momentum, &constraint_violation, &solver_time,
                          &solver_dt, &solver_error, &solver_rejected, &solver_rhs, &contact_count,
-                         &solver_impulse, &solver_impulses}) {
+                         &solver_impulse, &solver_impulses, &body_position, &body_orientation,
+                         &body_velocity, &body_angular_velocity}) {
       if (series->has_value()) visit(**series);
     }
   }
@@ -185,6 +189,7 @@ struct TrajectoryWriter::Impl {
   void reopen_file(const ResumeRows& rows);
   void write_layout(const RunInfo& info, const ParticleTopology& topology);
   void write_particles(const ParticleTopology& topology);
+  void write_bodies(const RigidBodyTopology& bodies);
   void write_observables(const RunInfo& info, bool constraints);
   void write_run_groups(const RunInfo& info);
   void add_element(hid_t parent, const char* name, const std::vector<hsize_t>& row_shape,
@@ -281,8 +286,37 @@ void TrajectoryWriter::Impl::write_layout(const RunInfo& info, const ParticleTop
     h5::set_fixed_string_attribute(creator, "version", kVersion);
   }
   if (particle_count > 0) write_particles(topology);
+  if (body_count > 0) write_bodies(topology.bodies);
   write_observables(info, topology.has_constraints);
   write_run_groups(info);
+}
+
+void TrajectoryWriter::Impl::write_bodies(const RigidBodyTopology& bodies) {
+  const auto b = static_cast<hsize_t>(body_count);
+  h5::Group particles = particle_count > 0
+                            ? h5::Group(h5::check_id(H5Gopen2(file, "particles", H5P_DEFAULT), "H5Gopen2", "particles"))
+                            : h5::create_group(file, "particles");
+  h5::Group group = h5::create_group(particles, "rigid_bodies");
+  {
+    h5::Group box = h5::create_group(group, "box");
+    h5::set_attribute(box, "dimension", std::int32_t{3});
+    h5::set_fixed_string_attribute(box, "boundary", std::vector<std::string>{"none", "none", "none"});
+  }
+  add_element(group, "position", {b, 3}, "m", body_position);
+  add_element(group, "orientation", {b, 4}, nullptr, body_orientation);
+  h5::set_attribute(body_orientation->id(), "components", std::string_view("w x y z"));
+  add_element(group, "velocity", {b, 3}, "m s-1", body_velocity);
+  add_element(group, "angular_velocity", {b, 3}, "rad s-1", body_angular_velocity);
+  h5::Dataset mass = h5::write_fixed_dataset(group, "mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {b}, bodies.mass.data());
+  h5::set_attribute(mass, "unit", std::string_view("kg"));
+  h5::Dataset inertia = h5::write_fixed_dataset(group, "inertia", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {b, 3, 3},
+                                                bodies.inertia.data());
+  h5::set_attribute(inertia, "unit", std::string_view("kg m2"));
+  h5::write_string_dataset(group, "name", bodies.names);
+  h5::write_string_dataset(group, "shape", bodies.shape);
+  h5::Dataset size = h5::write_fixed_dataset(group, "size", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {b, 3},
+                                             bodies.size.data());
+  h5::set_attribute(size, "unit", std::string_view("m"));
 }
 
 void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
@@ -428,6 +462,11 @@ TrajectoryWriter::TrajectoryWriter(const std::string& final_path, const RunInfo&
   impl.creating_path = impl.partial_path + ".creating";
   impl.options = options;
   impl.particle_count = static_cast<Index>(n);
+  impl.body_count = static_cast<Index>(topology.bodies.size_of());
+  PHYSIM_DEMAND(topology.bodies.names.size() == topology.bodies.size_of() &&
+                topology.bodies.inertia.size() == topology.bodies.size_of() &&
+                topology.bodies.shape.size() == topology.bodies.size_of() &&
+                topology.bodies.size.size() == topology.bodies.size_of());
   impl.sample_rows = expected_samples(info);
   impl.solver_rows = expected_steps(info);
 
@@ -482,6 +521,19 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
     impl.angular_momentum->append(observables.angular_momentum.data());
     if (impl.constraint_violation) impl.constraint_violation->append(observables.constraint_violation.data());
     if (impl.contact_count) impl.contact_count->append(&observables.contact_count);
+  });
+}
+
+void TrajectoryWriter::write_body_sample(const RigidBodySample& sample) {
+  Impl& impl = *impl_;
+  PHYSIM_DEMAND(impl.file.valid() && impl.body_count > 0);
+  PHYSIM_DEMAND(sample.position.cols() == impl.body_count && sample.orientation.cols() == impl.body_count &&
+                sample.velocity.cols() == impl.body_count && sample.angular_velocity.cols() == impl.body_count);
+  guarded("write", impl.partial_path, [&] {
+    impl.body_position->append(sample.position.data());
+    impl.body_orientation->append(sample.orientation.data());
+    impl.body_velocity->append(sample.velocity.data());
+    impl.body_angular_velocity->append(sample.angular_velocity.data());
   });
 }
 
@@ -575,7 +627,11 @@ void TrajectoryWriter::Impl::reopen_file(const ResumeRows& rows) {
     const auto samples = static_cast<hsize_t>(rows.sample_rows);
     const auto steps = static_cast<hsize_t>(rows.solver_rows);
     const bool has_particles = h5::has_link(file, "/particles/points/position");
-    clock_path = has_particles ? "/particles/points/position" : "/observables/kinetic_energy";
+    const bool has_bodies = h5::has_link(file, "/particles/rigid_bodies/position");
+    // The first element written holds the real step and time (add_element): points, else bodies.
+    clock_path = has_particles ? "/particles/points/position"
+                 : has_bodies  ? "/particles/rigid_bodies/position"
+                               : "/observables/kinetic_energy";
     step.emplace(file, (clock_path + "/step").c_str(), H5T_NATIVE_INT64, samples);
     time.emplace(file, (clock_path + "/time").c_str(), H5T_NATIVE_DOUBLE, samples);
     if (has_particles) {
@@ -594,6 +650,14 @@ void TrajectoryWriter::Impl::reopen_file(const ResumeRows& rows) {
     solver_rejected.emplace(file, "/physim/solver/rejected", H5T_NATIVE_INT32, steps);
     solver_rhs.emplace(file, "/physim/solver/rhs_evaluations", H5T_NATIVE_INT32, steps);
     // The series only some scenes have.
+    if (has_bodies) {
+      body_count = static_cast<Index>(h5::dataset_dims(file, "/particles/rigid_bodies/mass").at(0));
+      body_position.emplace(file, "/particles/rigid_bodies/position/value", H5T_NATIVE_DOUBLE, samples);
+      body_orientation.emplace(file, "/particles/rigid_bodies/orientation/value", H5T_NATIVE_DOUBLE, samples);
+      body_velocity.emplace(file, "/particles/rigid_bodies/velocity/value", H5T_NATIVE_DOUBLE, samples);
+      body_angular_velocity.emplace(file, "/particles/rigid_bodies/angular_velocity/value", H5T_NATIVE_DOUBLE,
+                                    samples);
+    }
     if (h5::has_link(file, "/observables/constraint_violation")) {
       constraint_violation.emplace(file, "/observables/constraint_violation/value", H5T_NATIVE_DOUBLE, samples);
     }

@@ -1,5 +1,6 @@
 #include "physim/sim/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -12,6 +13,9 @@
 #include "physim/integrators/position_based_integrator.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/pbd/position_based_system.hpp"
+#include "physim/collision/body_plane_contact.hpp"
+#include "physim/rigid/body_dynamics.hpp"
+#include "physim/rigid/mass_properties.hpp"
 #include "physim/integrators/step_doubling_integrator.hpp"
 #include "physim/sim/stability.hpp"
 
@@ -68,7 +72,36 @@ void WriterRecorder::sample(const Model& model, std::int64_t step, double t, con
   const ConstParticleView p(model.layout, y);
   x_ = p.x;
   v_ = p.v;
+  if (model.body_count() > 0) {
+    const ConstBodyView b(model.layout, y);
+    bodies_.position = b.x;
+    bodies_.orientation = b.q;
+    bodies_.velocity = b.P;
+    bodies_.angular_velocity.resize(3, model.body_count());
+    for (Index k = 0; k < model.body_count(); ++k) {
+      bodies_.velocity.col(k) *= model.bodies.inv_mass[static_cast<size_t>(k)];
+      bodies_.angular_velocity.col(k) = rigid::angular_velocity(model, y, k);
+    }
+    writer_.write_body_sample(bodies_);
+  }
   writer_.write_sample(step, t, x_, v_, observables);
+}
+
+void add_body_topology(const Model& model, output::ParticleTopology& topology) {
+  output::RigidBodyTopology& out = topology.bodies;
+  for (Index k = 0; k < model.body_count(); ++k) {
+    const auto i = static_cast<size_t>(k);
+    out.names.push_back(model.body_names[i]);
+    out.mass.push_back(model.bodies.mass[i]);
+    std::array<double, 9> inertia{};
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) inertia[static_cast<size_t>(3 * r + c)] = model.bodies.inertia[i](r, c);
+    }
+    out.inertia.push_back(inertia);
+    out.shape.emplace_back(rigid::to_string(model.bodies.shape[i].shape));
+    const Vec3& size = model.bodies.shape[i].size;
+    out.size.push_back({size[0], size[1], size[2]});
+  }
 }
 
 Simulator::Simulator(const Model& model, State initial, const SimulationSettings& settings)
@@ -78,6 +111,12 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
       grid_(make_time_grid(settings)),
       workspace_(model, settings.threads),
       integrator_(make_stepper(settings)) {
+  // Body contact is resolved at the end of each step (collision/body_plane_contact.hpp):
+  // an adaptive step over free flight could otherwise carry a body far into a
+  // plane, so with bodies and planes the adaptive step is capped at solver.dt.
+  if (model.body_count() > 0 && !model.planes.empty() && settings_.control != StepControl::kFixed) {
+    settings_.dt_max = std::min(settings_.dt_max, settings_.dt);
+  }
   integrators::ErrorControl control = integrator_->default_error_control();
   if (settings.control == StepControl::kFixed) {
     // An embedded pair used with fixed steps must take every step: the largest
@@ -87,7 +126,7 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   } else {
     control.rtol = settings.rtol;
     control.atol = settings.atol;
-    control.dt_max = settings.dt_max;
+    control.dt_max = settings_.dt_max;
   }
   integrator_->set_error_control(control);
   system_.position_size = model.layout.position_size();
@@ -161,7 +200,9 @@ bool Simulator::record_sample(Recorder* recorder, std::int64_t step, double t, c
     fail(result, "divergence at t = " + format_number(t) + " s: the total energy rose from " +
                      format_number(result.initial_energy) + " J to " + format_number(observables.total_energy) +
                      " J with nothing to supply it; hint: " + stiffness_hint() +
-                     "reduce solver.dt or use implicit_euler or an adaptive method");
+                     (model_.body_count() > 0 ? "reduce solver.dt or use an adaptive method (implicit_euler does not "
+                                                "take rigid bodies)"
+                                              : "reduce solver.dt or use implicit_euler or an adaptive method"));
     result.stats.final_time = t;
     return false;
   }
@@ -182,6 +223,17 @@ void Simulator::fail(RunResult& result, std::string reason) const {
 
 std::string Simulator::describe_component(Index component) const {
   const StateLayout& layout = model_.layout;
+  if (layout.body_count > 0 && component >= layout.body_position_offset()) {
+    // The four body blocks [x | q | P | L], 3, 4, 3 and 3 numbers per body.
+    constexpr const char* kParts[] = {"position", "orientation", "linear momentum", "angular momentum"};
+    constexpr Index kWidth[] = {3, 4, 3, 3};
+    Index local = component - layout.body_position_offset();
+    int part = 0;
+    while (part < 3 && local >= kWidth[part] * layout.body_count) local -= kWidth[part++] * layout.body_count;
+    const Index body = local / kWidth[part];
+    return std::string(kParts[part]) + " of rigid body '" + model_.body_names[static_cast<size_t>(body)] +
+           "' (index " + std::to_string(body) + ")";
+  }
   const bool is_velocity = component >= layout.velocity_offset();
   const Index particle = (component - (is_velocity ? layout.velocity_offset() : 0)) / 3;
   return std::string(is_velocity ? "velocity" : "position") + " of particle '" +
@@ -247,7 +299,8 @@ std::string Simulator::predict_instability() const {
 std::string Simulator::stiffness_hint_subject() const {
   const SpringMode mode = stiffest_mode(model_);
   const auto s = static_cast<size_t>(mode.spring);
-  return "the stiffest spring, springs[" + std::to_string(mode.spring) + "] between '" +
+  const int source = model_.spring_source.empty() ? mode.spring : model_.spring_source[s];
+  return "the stiffest spring, springs[" + std::to_string(source) + "] between '" +
          model_.particle_names[static_cast<size_t>(model_.springs.i[s])] + "' and '" +
          model_.particle_names[static_cast<size_t>(model_.springs.j[s])] + "'";
 }
@@ -294,6 +347,8 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
           return result;
         }
       }
+      if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
+      if (resolve_body_contacts(h, row)) integrator_->reset();
       if (!project_if_asked(result)) return result;
 
       // The one chokepoint for numerical failure.
@@ -410,6 +465,10 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
         return result;
       }
     }
+    // The one place where quaternion drift is removed (rigid/body_dynamics.hpp);
+    // f(t, y) reads q / |q| anyway, so the method's cached derivative stays exact.
+    if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
+    if (resolve_body_contacts(r.h_taken, row)) collided = true;
     if (!project_if_asked(result)) return result;
     if (!state_.y.allFinite()) {
       fail(result, describe_non_finite(state_.t, step));
@@ -446,6 +505,19 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
   }
   result.stats.final_time = state_.t;
   return result;
+}
+
+bool Simulator::resolve_body_contacts(double h, output::SolverRow& row) {
+  if (model_.body_count() == 0 || model_.planes.empty()) return false;
+  // Impacts slower than two steps' worth of gravity (or kBodyBounceSpeed) are
+  // resting contact, so a body at rest does not bounce on the speed it gains in one step.
+  const double resting = model_.collisions ? model_.collisions->resting_speed : 0.0;
+  const double bounce = std::max({resting, 2.0 * model_.gravity.norm() * h, collision::kBodyBounceSpeed});
+  collision::BodyContactTotals totals;
+  const bool changed = collision::resolve_body_plane_contacts(model_, state_.y, bounce, totals);
+  row.impulse += totals.impulse;
+  row.impulses += totals.contacts;
+  return changed;
 }
 
 bool Simulator::project_if_asked(RunResult& result) {
@@ -518,8 +590,10 @@ std::string Simulator::describe_non_finite(double t, std::int64_t step) const {
     out << "two particles may have met under an unsoftened 1/r^2 interaction (set interactions[].softening); ";
   }
   out << "reduce solver.dt (now " << format_number(settings_.control == StepControl::kFixed ? grid_.dt_effective : settings_.dt)
-      << " s) or use another integrator (implicit_euler is stable for stiff springs; verlet and "
-         "symplectic_euler stay bounded on oscillations)";
+      << (model_.body_count() > 0 ? " s) or use an adaptive method (dopri5 sizes its steps to the stiffest spring; "
+                                    "implicit_euler and the symplectic methods do not take rigid bodies)"
+                                  : " s) or use another integrator (implicit_euler is stable for stiff springs; verlet and "
+                                    "symplectic_euler stay bounded on oscillations)");
   return out.str();
 }
 

@@ -94,7 +94,11 @@ class WriterRecorder : public Recorder {
  private:
   output::TrajectoryWriter& writer_;
   Matrix3Xd x_, v_;
+  output::RigidBodySample bodies_;  ///< scenes with rigid bodies
 };
+
+/// Fills topology.bodies from the model's rigid bodies (nothing without bodies).
+void add_body_topology(const Model& model, output::ParticleTopology& topology);
 
 struct RunResult {
   output::RunStatus status = output::RunStatus::kComplete;
@@ -147,6 +151,9 @@ class Simulator {
   /// (after every accepted step, before its end-of-step sample; dense samples
   /// inside the step come from the unprojected interpolant). False, with
   /// result failed, when it fails.
+  /// Rigid bodies against planes after an accepted step of length h
+  /// (collision/body_plane_contact.hpp); true when the state changed.
+  bool resolve_body_contacts(double h, output::SolverRow& row);
   bool project_if_asked(RunResult& result);
   /// Marks result failed (exit 5) at time t with `reason`.
   void fail(RunResult& result, std::string reason) const;
