@@ -19,6 +19,7 @@ fuzz_seconds="${PHYSIM_FUZZ_SECONDS:-60}"
 
 sanitizers="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+export LSAN_OPTIONS="suppressions=$repo/tools/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
 if [ "${1:-}" != "--fuzz-only" ]; then

@@ -38,17 +38,22 @@ def read_with_vtk(xmf):
         reader.UpdateTimeStep(t)
         output = reader.GetOutputDataObject(0)
         blocks = {}
-        iterator = output.NewIterator()
-        iterator.InitTraversal()
-        while not iterator.IsDoneWithTraversal():
-            grid = iterator.GetCurrentDataObject()
-            name = iterator.GetCurrentMetaData().Get(vtk.vtkCompositeDataSet.NAME())
+
+        def add(name, grid):
             arrays = {grid.GetPointData().GetArrayName(i): vtk_to_numpy(grid.GetPointData().GetArray(i))
                       for i in range(grid.GetPointData().GetNumberOfArrays())}
             cells = [[grid.GetCell(c).GetPointId(j) for j in range(grid.GetCell(c).GetNumberOfPoints())]
                      for c in range(grid.GetNumberOfCells())]
             blocks[name] = (vtk_to_numpy(grid.GetPoints().GetData()).copy(), arrays, cells)
-            iterator.GoToNextItem()
+
+        if not output.IsA("vtkCompositeDataSet"):
+            add(None, output)  # a domain of one grid comes back as that grid, without its name
+        else:
+            iterator = output.NewIterator()
+            iterator.InitTraversal()
+            while not iterator.IsDoneWithTraversal():
+                add(iterator.GetCurrentMetaData().Get(vtk.vtkCompositeDataSet.NAME()), iterator.GetCurrentDataObject())
+                iterator.GoToNextItem()
         frames.append((t, blocks))
     return frames
 
@@ -92,3 +97,45 @@ def test_no_sidecar_unless_the_run_is_complete(tmp_path):
     scene.write_text("duration: 0.1\n")
     physim("run", scene, "-q", cwd=tmp_path, code=0)
     assert (tmp_path / "empty.h5").exists() and not (tmp_path / "empty.xmf").exists()
+
+
+def test_vtk_reads_cloth_triangles_and_rigid_body_centres(tmp_path):
+    """Generated cloth as a Triangle grid; rigid bodies as a grid of their centres with orientations."""
+    cloth = tmp_path / "cloth.yaml"
+    cloth.write_text("duration: 0.1\noutput: {rate: 20}\ngravity: [0, 0, -9.81]\n"
+                     "cloth:\n  - {name: sheet, corner: [0, 0, 1], size: [1, 1], resolution: [4, 3],"
+                     " stiffness: {stretch: 100.0}, pin: [corners]}\n")
+    physim("run", cloth, "-q", cwd=tmp_path, code=0)
+    frames = read_with_vtk(tmp_path / "cloth.xmf")
+    with h5py.File(tmp_path / "cloth.h5", "r") as f:
+        x = f["particles/points/position/value"][()]
+        triangles = f["connectivity/triangles"][()]
+    assert len(frames) == len(x) == 3
+    assert len(triangles) == 2 * 3 * 2  # (4 - 1) x (3 - 1) cells, two triangles each
+    for k, (_, blocks) in enumerate(frames):
+        points, _, cells = blocks["cloth"]
+        assert points.tobytes() == x[k].tobytes()
+        assert cells == triangles.tolist()
+
+    bodies = tmp_path / "bodies.yaml"
+    bodies.write_text("duration: 0.1\noutput: {rate: 20}\n"
+                      "rigid_bodies:\n  - {name: crate, shape: box, size: [1, 0.5, 0.25], mass: 2.0,"
+                      " position: [0, 0, 1], angular_velocity: [0.1, 3.0, 0.0]}\n"
+                      "  - {name: ball, shape: sphere, size: 0.2, mass: 1.0, position: [2, 0, 1],"
+                      " velocity: [1, 0, 0]}\n")
+    physim("run", bodies, "-q", cwd=tmp_path, code=0)
+    frames = read_with_vtk(tmp_path / "bodies.xmf")
+    with h5py.File(tmp_path / "bodies.h5", "r") as f:
+        x = f["particles/rigid_bodies/position/value"][()]
+        q = f["particles/rigid_bodies/orientation/value"][()]
+        w = f["particles/rigid_bodies/angular_velocity/value"][()]
+    assert len(frames) == len(x) == 3
+    for k, (_, blocks) in enumerate(frames):
+        assert list(blocks) == [None]  # the bodies' grid is the file's only one
+        points, arrays, cells = blocks[None]
+        assert points.tobytes() == x[k].tobytes()
+        assert arrays["orientation"].tobytes() == q[k].tobytes()
+        assert arrays["angular_velocity"].tobytes() == w[k].tobytes()
+        assert cells == [[0], [1]]
+    assert not np.array_equal(frames[0][1][None][1]["orientation"], frames[-1][1][None][1]["orientation"])
+    assert 'Grid Name="rigid_bodies"' in (tmp_path / "bodies.xmf").read_text()

@@ -18,6 +18,12 @@ constexpr const char* kPosition = "/particles/points/position/value";
 constexpr const char* kVelocity = "/particles/points/velocity/value";
 constexpr const char* kTime = "/particles/points/position/time";
 constexpr const char* kSprings = "/connectivity/springs";
+constexpr const char* kTriangles = "/connectivity/triangles";
+constexpr const char* kBodyPosition = "/particles/rigid_bodies/position/value";
+constexpr const char* kBodyVelocity = "/particles/rigid_bodies/velocity/value";
+constexpr const char* kBodyOrientation = "/particles/rigid_bodies/orientation/value";
+constexpr const char* kBodyAngularVelocity = "/particles/rigid_bodies/angular_velocity/value";
+constexpr const char* kBodyTime = "/particles/rigid_bodies/position/time";
 
 /// 17 significant digits: reads back as the same double (XDMF readers parse it with strtod).
 std::string exact(double value) {
@@ -28,18 +34,22 @@ std::string exact(double value) {
 
 /// A DataItem selecting sample k of a [T][N][3] series.
 void slab(std::ostream& out, const std::string& file, const char* dataset, std::int64_t k, std::int64_t t_count,
-          std::int64_t n, const char* indent) {
-  out << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " << n << " 3\" Type=\"HyperSlab\">\n"
-      << indent << "  <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 0 1 1 1 1 " << n << " 3</DataItem>\n"
-      << indent << "  <DataItem Dimensions=\"" << t_count << ' ' << n
-      << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ':' << dataset << "</DataItem>\n"
+          std::int64_t n, const char* indent, int components = 3) {
+  out << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " << n << ' ' << components
+      << "\" Type=\"HyperSlab\">\n"
+      << indent << "  <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 0 1 1 1 1 " << n << ' '
+      << components << "</DataItem>\n"
+      << indent << "  <DataItem Dimensions=\"" << t_count << ' ' << n << ' ' << components
+      << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ':' << dataset << "</DataItem>\n"
       << indent << "</DataItem>\n";
 }
 
 struct Contents {
   std::int64_t particles = 0;
   std::int64_t springs = 0;
-  std::vector<double> times;
+  std::int64_t triangles = 0;  ///< cloth surface (/connectivity/triangles)
+  std::int64_t bodies = 0;     ///< rigid bodies, drawn as their centres
+  std::vector<double> times;   ///< the clock: particles' and bodies' samples are the same frames
   std::vector<const char*> scalars;  ///< per-particle datasets present
 };
 
@@ -50,10 +60,17 @@ Contents read_contents(const std::string& h5_path) {
   h5::File file(id);
   Contents c;
   try {
+    if (h5::has_link(file, kBodyPosition)) {
+      c.bodies = static_cast<std::int64_t>(h5::dataset_dims(file, kBodyPosition).at(1));
+      c.times = h5::read_doubles(file, kBodyTime);
+    }
     if (!h5::has_link(file, kPosition)) return c;
     c.particles = static_cast<std::int64_t>(h5::dataset_dims(file, kPosition).at(1));
     c.times = h5::read_doubles(file, kTime);
     if (h5::has_link(file, kSprings)) c.springs = static_cast<std::int64_t>(h5::dataset_dims(file, kSprings).at(0));
+    if (h5::has_link(file, kTriangles)) {
+      c.triangles = static_cast<std::int64_t>(h5::dataset_dims(file, kTriangles).at(0));
+    }
     for (const char* name : {"/particles/points/mass", "/particles/points/radius", "/particles/points/charge"}) {
       if (h5::has_link(file, name)) c.scalars.push_back(name);
     }
@@ -63,38 +80,67 @@ Contents read_contents(const std::string& h5_path) {
   return c;
 }
 
+/// What a temporal collection shows.
+enum class Kind { kParticles, kSprings, kTriangles, kBodies };
+
+const char* kind_name(Kind kind) {
+  switch (kind) {
+    case Kind::kParticles: return "particles";
+    case Kind::kSprings: return "springs";
+    case Kind::kTriangles: return "cloth";
+    case Kind::kBodies: return "rigid_bodies";
+  }
+  return "";
+}
+
+/// An attribute per node from a [T][N][components] series.
+void series_attribute(std::ostream& out, const std::string& file, const char* name, const char* type,
+                      const char* dataset, std::int64_t k, std::int64_t t_count, std::int64_t n, int components) {
+  out << "        <Attribute Name=\"" << name << "\" AttributeType=\"" << type << "\" Center=\"Node\">\n";
+  slab(out, file, dataset, k, t_count, n, "          ", components);
+  out << "        </Attribute>\n";
+}
+
 /// One temporal collection over every sample.
-void write_collection(std::ostream& out, const Contents& c, const std::string& file, bool springs) {
+void write_collection(std::ostream& out, const Contents& c, const std::string& file, Kind kind) {
   const auto t_count = static_cast<std::int64_t>(c.times.size());
-  out << "    <Grid Name=\"" << (springs ? "springs" : "particles")
-      << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  const std::string name = kind_name(kind);
+  const std::int64_t nodes = kind == Kind::kBodies ? c.bodies : c.particles;
+  out << "    <Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (std::int64_t k = 0; k < t_count; ++k) {
-    out << "      <Grid Name=\"" << (springs ? "springs_" : "particles_") << k << "\" GridType=\"Uniform\">\n"
+    out << "      <Grid Name=\"" << name << '_' << k << "\" GridType=\"Uniform\">\n"
         << "        <Time Value=\"" << exact(c.times[static_cast<std::size_t>(k)]) << "\"/>\n";
-    if (springs) {
-      out << "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << c.springs
-          << "\" NodesPerElement=\"2\">\n"
-          << "          <DataItem Dimensions=\"" << c.springs << " 2\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">"
-          << file << ':' << kSprings << "</DataItem>\n"
+    if (kind == Kind::kSprings || kind == Kind::kTriangles) {
+      const bool lines = kind == Kind::kSprings;
+      const std::int64_t cells = lines ? c.springs : c.triangles;
+      const int per_cell = lines ? 2 : 3;
+      out << "        <Topology TopologyType=\"" << (lines ? "Polyline" : "Triangle") << "\" NumberOfElements=\""
+          << cells << "\" NodesPerElement=\"" << per_cell << "\">\n"
+          << "          <DataItem Dimensions=\"" << cells << ' ' << per_cell
+          << "\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" << file << ':'
+          << (lines ? kSprings : kTriangles) << "</DataItem>\n"
           << "        </Topology>\n";
     } else {
-      out << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << c.particles
+      out << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << nodes
           << "\" NodesPerElement=\"1\"/>\n";
     }
     out << "        <Geometry GeometryType=\"XYZ\">\n";
-    slab(out, file, kPosition, k, t_count, c.particles, "          ");
+    slab(out, file, kind == Kind::kBodies ? kBodyPosition : kPosition, k, t_count, nodes, "          ");
     out << "        </Geometry>\n";
-    if (!springs) {
-      out << "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n";
-      slab(out, file, kVelocity, k, t_count, c.particles, "          ");
-      out << "        </Attribute>\n";
+    if (kind == Kind::kParticles) {
+      series_attribute(out, file, "velocity", "Vector", kVelocity, k, t_count, nodes, 3);
       for (const char* scalar : c.scalars) {
-        const std::string name = fs::path(scalar).filename().string();
-        out << "        <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+        const std::string scalar_name = fs::path(scalar).filename().string();
+        out << "        <Attribute Name=\"" << scalar_name << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
             << "          <DataItem Dimensions=\"" << c.particles
             << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ':' << scalar << "</DataItem>\n"
             << "        </Attribute>\n";
       }
+    } else if (kind == Kind::kBodies) {
+      series_attribute(out, file, "velocity", "Vector", kBodyVelocity, k, t_count, nodes, 3);
+      series_attribute(out, file, "angular_velocity", "Vector", kBodyAngularVelocity, k, t_count, nodes, 3);
+      // w, x, y, z per body: ParaView shows it as a 4-component array.
+      series_attribute(out, file, "orientation", "Matrix", kBodyOrientation, k, t_count, nodes, 4);
     }
     out << "      </Grid>\n";
   }
@@ -112,7 +158,7 @@ std::string xdmf_path_for(const std::string& h5_path) {
 
 std::string write_xdmf_sidecar(const std::string& h5_path) {
   const Contents c = read_contents(h5_path);
-  if (c.particles == 0) return "";
+  if (c.particles == 0 && c.bodies == 0) return "";
 
   const std::string target = xdmf_path_for(h5_path);
   const std::string partial = target + ".partial";
@@ -122,8 +168,10 @@ std::string write_xdmf_sidecar(const std::string& h5_path) {
     if (!out) throw IoError("cannot create '" + partial + "'");
     out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
         << "<Xdmf Version=\"2.0\">\n  <Domain>\n";
-    write_collection(out, c, file, false);
-    if (c.springs > 0) write_collection(out, c, file, true);
+    if (c.particles > 0) write_collection(out, c, file, Kind::kParticles);
+    if (c.springs > 0) write_collection(out, c, file, Kind::kSprings);
+    if (c.triangles > 0) write_collection(out, c, file, Kind::kTriangles);
+    if (c.bodies > 0) write_collection(out, c, file, Kind::kBodies);
     out << "  </Domain>\n</Xdmf>\n";
     out.flush();
     if (!out) {

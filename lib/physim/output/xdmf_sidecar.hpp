@@ -12,6 +12,11 @@
 ///     Grid "springs" (when there are springs): Collection, Temporal, the same
 ///       geometry with Polyline topology (2 nodes per element) from
 ///       /connectivity/springs
+///     Grid "cloth" (when there are cloth triangles): the same geometry with
+///       Triangle topology from /connectivity/triangles
+///     Grid "rigid_bodies" (when there are bodies): Polyvertex of the B body
+///       centres from /particles/rigid_bodies/position, with velocity,
+///       angular_velocity and orientation (w, x, y, z) as node attributes
 ///
 /// The HDF5 file is referenced by its file name only, so the pair can be moved
 /// together. Each time step costs about 1 KB of XML per grid (XDMF 2 has no
@@ -22,7 +27,7 @@ namespace physim::output {
 
 /// Writes `h5_path` with ".h5" replaced by ".xmf" (or ".xmf" appended), reading
 /// the sample times and sizes from the complete trajectory `h5_path`; does
-/// nothing for a file without particles. The sidecar is written as
+/// nothing for a file without particles or bodies. The sidecar is written as
 /// `OUT.xmf.partial` and renamed, so a reader never sees half of it.
 /// @throws IoError naming the path on any failure. Returns the sidecar's path
 /// ("" when none was written).
