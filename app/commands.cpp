@@ -14,6 +14,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/core/format.hpp"
 #include "physim/core/sha256.hpp"
+#include "physim/sim/scene_settings.hpp"
 #include "physim/core/status.hpp"
 #include "physim/core/thread_pool.hpp"
 #include "physim/integrators/registry.hpp"
@@ -72,27 +73,7 @@ const char* adaptive_name(scene::AdaptiveMode mode) {
 }
 
 sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int threads) {
-  sim::SimulationSettings settings;
-  const scene::SolverDesc& solver = scene.solver;
-  settings.integrator = solver.integrator;
-  switch (solver.adaptive) {
-    case scene::AdaptiveMode::kNone: settings.control = sim::StepControl::kFixed; break;
-    case scene::AdaptiveMode::kDoubling: settings.control = sim::StepControl::kDoubling; break;
-    case scene::AdaptiveMode::kEmbedded: settings.control = sim::StepControl::kEmbedded; break;
-  }
-  settings.dt = solver.dt;
-  settings.dt_given = solver.dt_given;
-  settings.rtol = solver.rtol;
-  settings.atol = solver.atol;
-  settings.dt_min = solver.dt_min;
-  settings.dt_max = solver.dt_max;
-  settings.extrapolate = solver.extrapolate;
-  settings.substeps = solver.substeps;
-  settings.iterations = solver.iterations;
-  settings.rate = scene.output.rate;
-  settings.duration = scene.duration;
-  settings.threads = resolve_thread_count(threads);
-  return settings;
+  return sim::settings_from_scene(scene, resolve_thread_count(threads));
 }
 
 int load_scene_or_report(const std::string& path, const std::vector<std::string>& overrides, scene::SceneDesc& out) {

@@ -6,6 +6,7 @@
 
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
+#include "physim/sim/scene_settings.hpp"
 #include "physim/sim/simulator.hpp"
 
 namespace physim::test {
@@ -34,26 +35,9 @@ class CollisionRecorder : public sim::Recorder {
   CollisionRun& run_;
 };
 
-/// The Simulator settings `physim run` derives from a scene (app/commands.cpp).
+/// The Simulator settings `physim run` derives from a scene, on one thread.
 inline sim::SimulationSettings settings_of(const scene::SceneDesc& scene) {
-  sim::SimulationSettings settings;
-  const scene::SolverDesc& solver = scene.solver;
-  settings.integrator = solver.integrator;
-  switch (solver.adaptive) {
-    case scene::AdaptiveMode::kNone: settings.control = sim::StepControl::kFixed; break;
-    case scene::AdaptiveMode::kDoubling: settings.control = sim::StepControl::kDoubling; break;
-    case scene::AdaptiveMode::kEmbedded: settings.control = sim::StepControl::kEmbedded; break;
-  }
-  settings.dt = solver.dt;
-  settings.dt_given = solver.dt_given;
-  settings.rtol = solver.rtol;
-  settings.atol = solver.atol;
-  settings.dt_min = solver.dt_min;
-  settings.dt_max = solver.dt_max;
-  settings.rate = scene.output.rate;
-  settings.duration = scene.duration;
-  settings.threads = 1;
-  return settings;
+  return sim::settings_from_scene(scene, 1);
 }
 
 inline CollisionRun run_yaml(const std::string& yaml, const std::vector<std::string>& overrides = {}) {

@@ -8,6 +8,7 @@
 #include "physim/dynamics/eval_derivative.hpp"
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
+#include "physim/sim/scene_settings.hpp"
 #include "physim/sim/simulator.hpp"
 
 namespace physim::constraint_test {
@@ -39,19 +40,7 @@ inline LoadedScene load(const std::string& yaml, const std::vector<std::string>&
   LoadedScene s;
   s.desc = scene::load_scene_text(yaml, "inline.yaml", overrides);
   s.model = std::make_unique<Model>(scene::build_model(s.desc));
-  const scene::SolverDesc& solver = s.desc.solver;
-  s.settings.integrator = solver.integrator;
-  s.settings.control = solver.adaptive == scene::AdaptiveMode::kEmbedded   ? sim::StepControl::kEmbedded
-                       : solver.adaptive == scene::AdaptiveMode::kDoubling ? sim::StepControl::kDoubling
-                                                                           : sim::StepControl::kFixed;
-  s.settings.dt = solver.dt;
-  s.settings.dt_given = solver.dt_given;
-  s.settings.rtol = solver.rtol;
-  s.settings.atol = solver.atol;
-  s.settings.dt_min = solver.dt_min;
-  s.settings.dt_max = solver.dt_max;
-  s.settings.rate = s.desc.output.rate;
-  s.settings.duration = s.desc.duration;
+  s.settings = sim::settings_from_scene(s.desc, 1);
   return s;
 }
 
