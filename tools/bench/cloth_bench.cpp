@@ -14,7 +14,12 @@
 #include <string>
 #include <vector>
 
+#include <ctime>
+
+#include "physim/forces/spring_force.hpp"
+#include "physim/pbd/distance_projector.hpp"
 #include "physim/scene/build_model.hpp"
+#include "physim/simd/simd_path.hpp"
 #include "physim/scene/scene_loader.hpp"
 #include "physim/sim/simulator.hpp"
 
@@ -42,6 +47,87 @@ double median_seconds(int repeats, Fn&& fn) {
   }
   std::sort(times.begin(), times.end());
   return times[times.size() / 2];
+}
+
+/// CPU time of this thread [s]: under the load of a shared machine wall time
+/// also counts the time the thread waits for a core; the kernel rows use this.
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+template <class Fn>
+double median_cpu_seconds(int repeats, Fn&& fn) {
+  std::vector<double> times;
+  fn();  // warm-up
+  for (int r = 0; r < repeats; ++r) {
+    const double start = thread_seconds();
+    fn();
+    times.push_back(thread_seconds() - start);
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+/// The two kernels alone, one thread, scalar and AVX path (simd/kernels.hpp):
+/// ns of thread CPU time per spring force and per constraint projection.
+void kernel_rows(int n, int repeats, const physim::Model& model, const physim::State& initial) {
+  const physim::Index particles = model.particle_count();
+  const physim::ConstParticleView view(model.layout, initial.y);
+  const physim::Matrix3Xd x0 = view.x;
+  physim::Matrix3Xd v(3, particles), f(3, particles);
+  for (physim::Index i = 0; i < particles; ++i) v.col(i) = physim::Vec3(0.01 * (i % 7), -0.02 * (i % 5), 0.003 * (i % 3));
+  {
+    // Baseline in the same run: the hand-written fused scalar loop, forces only.
+    const auto& sp = model.springs;
+    constexpr int kPasses = 20;
+    const double plain_s = median_cpu_seconds(repeats, [&] {
+      for (int r = 0; r < kPasses; ++r) {
+        f.setZero();
+        for (std::size_t k = 0; k < sp.i.size(); ++k) {
+          const int i = sp.i[k], j = sp.j[k];
+          const double dx = x0(0, i) - x0(0, j), dy = x0(1, i) - x0(1, j), dz = x0(2, i) - x0(2, j);
+          const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
+          const double inv = 1.0 / len;
+          const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
+          const double rate = (v(0, i) - v(0, j)) * ux + (v(1, i) - v(1, j)) * uy + (v(2, i) - v(2, j)) * uz;
+          const double m = sp.stiffness[k] * (len - sp.rest_length[k]) + sp.damping[k] * rate;
+          f(0, i) -= m * ux; f(1, i) -= m * uy; f(2, i) -= m * uz;
+          f(0, j) += m * ux; f(1, j) += m * uy; f(2, j) += m * uz;
+        }
+      }
+    });
+    std::printf("{\"cloth\": %d, \"kernel\": \"spring_force\", \"path\": \"plain_loop\", \"ns_per_spring\": %.4g}\n", n,
+                1e9 * plain_s / (static_cast<double>(sp.i.size()) * kPasses));
+  }
+  const bool had_avx = physim::simd::avx_enabled();
+  for (const bool avx : {false, true}) {
+    if (avx && !physim::simd::avx_supported()) continue;
+    physim::simd::set_avx_enabled(avx);
+    constexpr int kPasses = 20;
+    const double spring_s = median_cpu_seconds(repeats, [&] {
+      for (int r = 0; r < kPasses; ++r) {
+        f.setZero();
+        physim::forces::accumulate_springs(model.springs, x0, v, f);
+      }
+    });
+    physim::pbd::DistanceProjector projector(model, physim::pbd::Method::kXpbd, kPasses, nullptr);
+    std::vector<double> p(x0.data(), x0.data() + x0.size());
+    const std::vector<double> start = p;
+    const double project_s = median_cpu_seconds(repeats, [&] {
+      for (std::size_t k = 0; k < p.size(); ++k) p[k] = start[k] + 1e-3 * static_cast<double>(k % 11);
+      projector.project(kDt, start.data(), p.data());
+    });
+    const double springs = static_cast<double>(model.springs.size()) * kPasses;
+    const double projections = static_cast<double>(projector.constraint_count()) * kPasses;
+    std::printf("{\"cloth\": %d, \"kernel\": \"spring_force\", \"path\": \"%s\", \"ns_per_spring\": %.4g}\n", n,
+                avx ? "avx" : "scalar", 1e9 * spring_s / springs);
+    std::printf("{\"cloth\": %d, \"kernel\": \"xpbd_sweep\", \"path\": \"%s\", \"ns_per_constraint\": %.4g}\n", n,
+                avx ? "avx" : "scalar", 1e9 * project_s / projections);
+    std::fflush(stdout);
+  }
+  physim::simd::set_avx_enabled(had_avx);
 }
 
 /// The baseline: symplectic Euler over SoA arrays, what one would write by hand.
@@ -101,6 +187,9 @@ int main(int argc, char** argv) {
     const physim::State initial = physim::scene::initial_state(scene, model);
     const double steps = std::round(duration / kDt);
     const double particle_steps = steps * static_cast<double>(n) * n;
+
+    kernel_rows(n, repeats, model, initial);
+    if (std::getenv("CLOTH_BENCH_KERNELS_ONLY") != nullptr) continue;
 
     // The hand-written loop.
     const double plain = median_seconds(repeats, [&] {

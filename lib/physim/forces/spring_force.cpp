@@ -4,39 +4,54 @@
 #include <cmath>
 
 #include "physim/core/thread_pool.hpp"
+#include "physim/simd/kernels.hpp"
 
 namespace physim::forces {
 
 namespace {
 
-/// Spring k's force on its first end, f_a; false (and no force) at length 0.
-/// The one expression both the serial and the parallel pass use.
-inline bool spring_force_on_a(const SpringSet& springs, std::size_t s, const Eigen::Ref<const Matrix3Xd>& x,
-                              const Eigen::Ref<const Matrix3Xd>& v, Vec3& fa) {
-  const int a = springs.i[s];
-  const int b = springs.j[s];
-  const Vec3 l = x.col(a) - x.col(b);
-  const double length = l.norm();
-  if (!(length > 0.0)) return false;  // see CAUTION in the header
-  const Vec3 direction = l / length;
-  const double relative_speed = (v.col(a) - v.col(b)).dot(direction);
-  const double magnitude =
-      springs.stiffness[s] * (length - springs.rest_length[s]) + springs.damping[s] * relative_speed;
-  fa = -magnitude * direction;
-  return true;
+/// The springs as the kernel reads them; x and v must be particle-major with stride 3.
+simd::SpringBlock spring_block(const SpringSet& springs, const double* x, const double* v) {
+  return {springs.i.data(), springs.j.data(), springs.rest_length.data(), springs.stiffness.data(),
+          springs.damping.data(), x, v};
 }
+
+/// Springs per chunk of the serial pass: the chunk's forces stay in L1 before they are added.
+constexpr int kChunk = 256;
 
 }  // namespace
 
 void accumulate_springs(const SpringSet& springs, const Eigen::Ref<const Matrix3Xd>& x,
                         const Eigen::Ref<const Matrix3Xd>& v, Matrix3Xd& f) {
-  const Index count = springs.size();
-  Vec3 fa;
-  for (Index k = 0; k < count; ++k) {
-    const auto s = static_cast<size_t>(k);
-    if (!spring_force_on_a(springs, s, x, v, fa)) continue;
-    f.col(springs.i[s]) += fa;
-    f.col(springs.j[s]) -= fa;
+  const auto count = static_cast<int>(springs.size());
+  if (count == 0) return;
+  if (x.outerStride() != 3 || v.outerStride() != 3) {
+    // Not particle-major with stride 3 (a strided view): the same pass over copies.
+    const Matrix3Xd xc = x, vc = v;
+    accumulate_springs(springs, xc, vc, f);
+    return;
+  }
+  const simd::SpringBlock block = spring_block(springs, x.data(), v.data());
+  double force[3 * kChunk];
+  unsigned char active[kChunk];
+  for (int begin = 0; begin < count; begin += kChunk) {
+    const int end = std::min(count, begin + kChunk);
+    simd::spring_forces(block, begin, end, force, active);
+    // Added in spring order: the parallel pass's per-particle order (see the header).
+    for (int k = begin; k < end; ++k) {
+      const auto j = static_cast<std::size_t>(k - begin);
+      if (!active[j]) continue;  // length 0, see CAUTION in the header
+      const auto s = static_cast<std::size_t>(k);
+      const double* fa = force + 3 * j;
+      double* f_a = f.col(springs.i[s]).data();
+      double* f_b = f.col(springs.j[s]).data();
+      f_a[0] += fa[0];
+      f_a[1] += fa[1];
+      f_a[2] += fa[2];
+      f_b[0] -= fa[0];
+      f_b[1] -= fa[1];
+      f_b[2] -= fa[2];
+    }
   }
 }
 
@@ -62,6 +77,10 @@ SpringScratch::SpringScratch(const SpringSet& springs, Index particle_count)
 void accumulate_springs_parallel(const SpringSet& springs, const Eigen::Ref<const Matrix3Xd>& x,
                                  const Eigen::Ref<const Matrix3Xd>& v, Matrix3Xd& f, SpringScratch& scratch,
                                  ThreadPool& pool) {
+  if (x.outerStride() != 3 || v.outerStride() != 3) {
+    accumulate_springs(springs, x, v, f);  // the same bits, serially
+    return;
+  }
   // One reference captured, so std::function holds the lambdas without allocating.
   struct Job {
     const SpringSet& springs;
@@ -78,12 +97,11 @@ void accumulate_springs_parallel(const SpringSet& springs, const Eigen::Ref<cons
   pool.run(job.tasks, [&job](int task) {
     const long begin = job.spring_count * task / job.tasks;
     const long end = job.spring_count * (task + 1) / job.tasks;
-    Vec3 fa;
-    for (long k = begin; k < end; ++k) {
-      const auto s = static_cast<std::size_t>(k);
-      job.scratch.active[s] = spring_force_on_a(job.springs, s, job.x, job.v, fa) ? 1 : 0;
-      if (job.scratch.active[s]) job.scratch.spring_force.col(k) = fa;
-    }
+    if (begin == end) return;
+    const simd::SpringBlock block = spring_block(job.springs, job.x.data(), job.v.data());
+    simd::spring_forces(block, static_cast<int>(begin), static_cast<int>(end),
+                        job.scratch.spring_force.data() + 3 * begin,
+                        job.scratch.active.data() + begin);
   });
   // Every particle's sum, in the serial loop's order, in parallel over particles.
   pool.run(job.tasks, [&job](int task) {

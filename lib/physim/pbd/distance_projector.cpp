@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "physim/simd/kernels.hpp"
+
 namespace physim::pbd {
 
 DistanceProjector::DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool,
@@ -31,6 +33,8 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
     rest_.push_back(model.springs.rest_length[s]);
     compliance_.push_back(1.0 / model.springs.stiffness[s]);
     damping_.push_back(model.springs.damping[s]);
+    wa_.push_back(inv_mass_[static_cast<std::size_t>(a_.back())]);
+    wb_.push_back(inv_mass_[static_cast<std::size_t>(b_.back())]);
   }
   const std::size_t count = a_.size();
   lambda_.assign(count, 0.0);
@@ -40,52 +44,12 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
 }
 
 void DistanceProjector::sweep(int begin, int end, const double* x_start, double* p) {
-  const bool xpbd = method_ == Method::kXpbd;
-  for (int k = begin; k < end; ++k) {
-    const auto s = static_cast<std::size_t>(k);
-    const int a = a_[s], b = b_[s];
-    const double inv_denominator = inv_denominator_[s];
-    if (inv_denominator == 0.0) continue;  // both ends fixed
-    const double wa = inv_mass_[static_cast<std::size_t>(a)];
-    const double wb = inv_mass_[static_cast<std::size_t>(b)];
-    double* pa = p + 3 * a;
-    double* pb = p + 3 * b;
-    const double d0 = pa[0] - pb[0], d1 = pa[1] - pb[1], d2 = pa[2] - pb[2];
-    const double length = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-    if (!(length > 0.0)) continue;  // no direction: leave it to the other constraints
-    const double inv_length = 1.0 / length;
-    const double n0 = d0 * inv_length, n1 = d1 * inv_length, n2 = d2 * inv_length;
-    const double c = length - rest_[s];
-
-    // Damping: the constraint's rate over the substep, n.(dp_a - dp_b).
-    const double gamma = gamma_[s];
-    double rate_term = 0.0;
-    if (gamma != 0.0) {
-      const double* xa = x_start + 3 * a;
-      const double* xb = x_start + 3 * b;
-      rate_term = gamma * (n0 * ((pa[0] - xa[0]) - (pb[0] - xb[0])) + n1 * ((pa[1] - xa[1]) - (pb[1] - xb[1])) +
-                           n2 * ((pa[2] - xa[2]) - (pb[2] - xb[2])));
-    }
-    const double alpha_tilde = alpha_tilde_[s];
-    const double memory = xpbd ? alpha_tilde * lambda_[s] : 0.0;
-    const double dlambda = (-c - memory - rate_term) * inv_denominator;
-    lambda_[s] += dlambda;
-
-    // A fixed end (w = 0) is not touched at all, so that it stays exactly on its
-    // path even when dlambda is not finite (0 * inf would make it NaN).
-    if (wa != 0.0) {
-      const double sa = wa * dlambda;
-      pa[0] += sa * n0;
-      pa[1] += sa * n1;
-      pa[2] += sa * n2;
-    }
-    if (wb != 0.0) {
-      const double sb = wb * dlambda;
-      pb[0] -= sb * n0;
-      pb[1] -= sb * n1;
-      pb[2] -= sb * n2;
-    }
-  }
+  // The update of the header, four constraints at a time where AVX is enabled;
+  // the constraints of a colour are independent, so grouping changes no bit.
+  const simd::DistanceBlock block{a_.data(),     b_.data(),     wa_.data(),    wb_.data(),
+                                  rest_.data(),  alpha_tilde_.data(), gamma_.data(), inv_denominator_.data(),
+                                  lambda_.data(), x_start,      p,             method_ == Method::kXpbd};
+  simd::project_distances(block, begin, end);
 }
 
 void DistanceProjector::project(double h, const double* x_start, double* p) {

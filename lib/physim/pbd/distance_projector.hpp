@@ -21,6 +21,9 @@
 /// the effective stiffness grows with the iteration count and with the number
 /// of substeps (Macklin 2016, section 3), which the tests measure.
 ///
+/// The update runs in simd/kernels.hpp (four constraints at a time with AVX,
+/// the same bits on the scalar path).
+///
 /// Sweeps are Gauss-Seidel over colours (constraint_colouring.hpp) in a fixed
 /// order; within a colour no two constraints share a particle, so the colour is
 /// split across threads with bit-identical results for any thread count.
@@ -72,6 +75,7 @@ class DistanceProjector final : public integrators::PositionProjector {
   // Structure-of-arrays in coloured order.
   std::vector<int> a_, b_;
   std::vector<double> rest_, compliance_, damping_;  ///< r [m], alpha = 1/k [m/N], beta = kd [N s/m]
+  std::vector<double> wa_, wb_;                      ///< inverse masses of the ends [1/kg]
   std::vector<double> inv_mass_;                     ///< per particle [1/kg]
   std::vector<int> colouring_offsets_;
   // Per-substep scratch.
