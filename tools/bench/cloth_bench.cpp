@@ -19,7 +19,6 @@
 #include "physim/forces/spring_force.hpp"
 #include "physim/pbd/distance_projector.hpp"
 #include "physim/scene/build_model.hpp"
-#include "physim/simd/simd_path.hpp"
 #include "physim/scene/scene_loader.hpp"
 #include "physim/sim/simulator.hpp"
 
@@ -70,7 +69,7 @@ double median_cpu_seconds(int repeats, Fn&& fn) {
   return times[times.size() / 2];
 }
 
-/// The two kernels alone, one thread, scalar and AVX path (simd/kernels.hpp):
+/// The two kernels alone, one thread, beside a hand-written fused spring loop:
 /// ns of thread CPU time per spring force and per constraint projection.
 void kernel_rows(int n, int repeats, const physim::Model& model, const physim::State& initial) {
   const physim::Index particles = model.particle_count();
@@ -78,10 +77,10 @@ void kernel_rows(int n, int repeats, const physim::Model& model, const physim::S
   const physim::Matrix3Xd x0 = view.x;
   physim::Matrix3Xd v(3, particles), f(3, particles);
   for (physim::Index i = 0; i < particles; ++i) v.col(i) = physim::Vec3(0.01 * (i % 7), -0.02 * (i % 5), 0.003 * (i % 3));
+  constexpr int kPasses = 20;
   {
     // Baseline in the same run: the hand-written fused scalar loop, forces only.
     const auto& sp = model.springs;
-    constexpr int kPasses = 20;
     const double plain_s = median_cpu_seconds(repeats, [&] {
       for (int r = 0; r < kPasses; ++r) {
         f.setZero();
@@ -101,33 +100,26 @@ void kernel_rows(int n, int repeats, const physim::Model& model, const physim::S
     std::printf("{\"cloth\": %d, \"kernel\": \"spring_force\", \"path\": \"plain_loop\", \"ns_per_spring\": %.4g}\n", n,
                 1e9 * plain_s / (static_cast<double>(sp.i.size()) * kPasses));
   }
-  const bool had_avx = physim::simd::avx_enabled();
-  for (const bool avx : {false, true}) {
-    if (avx && !physim::simd::avx_supported()) continue;
-    physim::simd::set_avx_enabled(avx);
-    constexpr int kPasses = 20;
-    const double spring_s = median_cpu_seconds(repeats, [&] {
-      for (int r = 0; r < kPasses; ++r) {
-        f.setZero();
-        physim::forces::accumulate_springs(model.springs, x0, v, f);
-      }
-    });
-    physim::pbd::DistanceProjector projector(model, physim::pbd::Method::kXpbd, kPasses, nullptr);
-    std::vector<double> p(x0.data(), x0.data() + x0.size());
-    const std::vector<double> start = p;
-    const double project_s = median_cpu_seconds(repeats, [&] {
-      for (std::size_t k = 0; k < p.size(); ++k) p[k] = start[k] + 1e-3 * static_cast<double>(k % 11);
-      projector.project(kDt, start.data(), p.data());
-    });
-    const double springs = static_cast<double>(model.springs.size()) * kPasses;
-    const double projections = static_cast<double>(projector.constraint_count()) * kPasses;
-    std::printf("{\"cloth\": %d, \"kernel\": \"spring_force\", \"path\": \"%s\", \"ns_per_spring\": %.4g}\n", n,
-                avx ? "avx" : "scalar", 1e9 * spring_s / springs);
-    std::printf("{\"cloth\": %d, \"kernel\": \"xpbd_sweep\", \"path\": \"%s\", \"ns_per_constraint\": %.4g}\n", n,
-                avx ? "avx" : "scalar", 1e9 * project_s / projections);
-    std::fflush(stdout);
-  }
-  physim::simd::set_avx_enabled(had_avx);
+  const double spring_s = median_cpu_seconds(repeats, [&] {
+    for (int r = 0; r < kPasses; ++r) {
+      f.setZero();
+      physim::forces::accumulate_springs(model.springs, x0, v, f);
+    }
+  });
+  physim::pbd::DistanceProjector projector(model, physim::pbd::Method::kXpbd, kPasses, nullptr);
+  std::vector<double> p(x0.data(), x0.data() + x0.size());
+  const std::vector<double> start = p;
+  const double project_s = median_cpu_seconds(repeats, [&] {
+    for (std::size_t k = 0; k < p.size(); ++k) p[k] = start[k] + 1e-3 * static_cast<double>(k % 11);
+    projector.project(kDt, start.data(), p.data());
+  });
+  const double springs = static_cast<double>(model.springs.size()) * kPasses;
+  const double projections = static_cast<double>(projector.constraint_count()) * kPasses;
+  std::printf("{\"cloth\": %d, \"kernel\": \"spring_force\", \"path\": \"physim\", \"ns_per_spring\": %.4g}\n", n,
+              1e9 * spring_s / springs);
+  std::printf("{\"cloth\": %d, \"kernel\": \"xpbd_sweep\", \"path\": \"physim\", \"ns_per_constraint\": %.4g}\n", n,
+              1e9 * project_s / projections);
+  std::fflush(stdout);
 }
 
 /// The baseline: symplectic Euler over SoA arrays, what one would write by hand.

@@ -2,7 +2,23 @@
 
 #include <algorithm>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace physim {
+
+namespace {
+
+/// A spin-wait hint (x86 PAUSE): cheaper for the sibling hardware thread and
+/// the memory system than a bare loop.
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#endif
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(int thread_count) {
   const int workers = std::max(0, thread_count - 1);
@@ -14,6 +30,7 @@ ThreadPool::~ThreadPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
+    stopping_flag_.store(true, std::memory_order_release);
   }
   wake_.notify_all();
   for (auto& worker : workers_) worker.join();
@@ -31,13 +48,16 @@ void ThreadPool::run(int task_count, const std::function<void(int)>& fn) {
     job_ = &fn;
     task_count_ = task_count;
     next_task_ = 0;
-    unfinished_ = task_count;
+    unfinished_.store(task_count, std::memory_order_relaxed);
     ++generation_;
+    published_.store(generation_, std::memory_order_release);
   }
   wake_.notify_all();
   drain();
+  // The last task usually ends within microseconds of our own: spin, then block.
+  for (int spin = 0; spin < kSpinIterations && unfinished_.load(std::memory_order_acquire) != 0; ++spin) cpu_relax();
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return unfinished_ == 0; });
+  done_.wait(lock, [this] { return unfinished_.load(std::memory_order_relaxed) == 0; });
   job_ = nullptr;
 }
 
@@ -50,13 +70,19 @@ void ThreadPool::drain() {
     lock.unlock();
     (*job)(task);
     lock.lock();
-    if (--unfinished_ == 0) done_.notify_all();
+    if (unfinished_.fetch_sub(1, std::memory_order_acq_rel) == 1) done_.notify_all();
   }
 }
 
 void ThreadPool::worker_loop() {
   long seen = 0;
   for (;;) {
+    // Spin first: the next job often follows within microseconds.
+    for (int spin = 0; spin < kSpinIterations && published_.load(std::memory_order_acquire) == seen &&
+                       !stopping_flag_.load(std::memory_order_relaxed);
+         ++spin) {
+      cpu_relax();
+    }
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });

@@ -5,6 +5,15 @@
 /// returns when all are done. Tasks are handed out dynamically, so which thread
 /// runs a task varies from run to run: callers get deterministic results by
 /// making each task write only its own output (never by relying on order).
+///
+/// Waking a blocked thread costs microseconds (a futex call, then the
+/// scheduler), about as much as projecting one colour of a small cloth. So a
+/// worker that finishes a job first spins for a while (kSpinIterations pauses,
+/// some tens of microseconds) watching for the next one, and only then blocks;
+/// the caller likewise spins before blocking on the last task. Back-to-back
+/// runs, such as the eight colours of an XPBD sweep, then start without a
+/// system call. Spinning changes only who runs a task, never a result.
+#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -23,6 +32,9 @@ class ThreadPool {
 
   int thread_count() const { return static_cast<int>(workers_.size()) + 1; }
 
+  /// Pause instructions a waiting thread spins through before it blocks.
+  static constexpr int kSpinIterations = 4000;
+
   /// Runs fn(0) .. fn(task_count - 1), the caller taking part. Not reentrant.
   void run(int task_count, const std::function<void(int)>& fn);
 
@@ -37,9 +49,11 @@ class ThreadPool {
   const std::function<void(int)>* job_ = nullptr;
   int task_count_ = 0;
   int next_task_ = 0;
-  int unfinished_ = 0;
+  std::atomic<int> unfinished_{0};  ///< changed under mutex_; read without it while spinning
   long generation_ = 0;
+  std::atomic<long> published_{0};  ///< generation_, for spinning workers
   bool stopping_ = false;
+  std::atomic<bool> stopping_flag_{false};
 };
 
 /// Threads to use for `requested` (0 means one per hardware thread).

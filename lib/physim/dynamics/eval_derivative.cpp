@@ -80,8 +80,16 @@ Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd
   const StateLayout& layout = model.layout;
   const Index n = layout.particle_count;
   dydt.segment(layout.position_offset(), 3 * n) = y.segment(layout.velocity_offset(), 3 * n);
-  Points a(dydt.data() + layout.velocity_offset(), 3, n);
-  for (Index i = 0; i < n; ++i) a.col(i) = ws.force.col(i) * model.particles.inv_mass[static_cast<size_t>(i)];
+  // a = f / m over raw rows (Eigen's column views did not vectorise this loop).
+  double* const a = dydt.data() + layout.velocity_offset();
+  const double* const force = ws.force.data();
+  const double* const inv_mass = model.particles.inv_mass.data();
+  for (Index i = 0; i < n; ++i) {
+    const double w = inv_mass[i];
+    a[3 * i] = force[3 * i] * w;
+    a[3 * i + 1] = force[3 * i + 1] * w;
+    a[3 * i + 2] = force[3 * i + 2] * w;
+  }
   if (model.body_count() > 0) rigid::write_body_derivative(model, y, ws.bodies, dydt);
   return Status::ok();
 }

@@ -4,26 +4,59 @@
 #include <cmath>
 
 #include "physim/core/thread_pool.hpp"
-#include "physim/simd/kernels.hpp"
 
 namespace physim::forces {
 
 namespace {
 
-/// The springs as the kernel reads them; x and v must be particle-major with stride 3.
-simd::SpringBlock spring_block(const SpringSet& springs, const double* x, const double* v) {
-  return {springs.i.data(), springs.j.data(), springs.rest_length.data(), springs.stiffness.data(),
-          springs.damping.data(), x, v};
-}
+/// The spring arrays and the particle-major (stride 3) positions and velocities
+/// as raw pointers: the hot loop reads each array sequentially and the two
+/// ends' rows directly, without Eigen's column views.
+struct SpringArrays {
+  const int* a;
+  const int* b;
+  const double* rest;
+  const double* stiffness;
+  const double* damping;
+  const double* x;
+  const double* v;
 
-/// Springs per chunk of the serial pass: the chunk's forces stay in L1 before they are added.
-constexpr int kChunk = 256;
+  SpringArrays(const SpringSet& springs, const double* x_data, const double* v_data)
+      : a(springs.i.data()),
+        b(springs.j.data()),
+        rest(springs.rest_length.data()),
+        stiffness(springs.stiffness.data()),
+        damping(springs.damping.data()),
+        x(x_data),
+        v(v_data) {}
+
+  /// Spring k's force on its first end, f_a; false (and no force) at length 0.
+  /// The one expression both the serial and the parallel pass use:
+  /// l = x_a - x_b, L = |l|, d = l (1 / L), f_a = -(ks (L - r) + kd (v_a - v_b).d) d.
+  bool force_on_a(std::size_t k, double* fa) const {
+    const double* xa = x + 3 * a[k];
+    const double* xb = x + 3 * b[k];
+    const double l0 = xa[0] - xb[0], l1 = xa[1] - xb[1], l2 = xa[2] - xb[2];
+    const double length = std::sqrt(l0 * l0 + l1 * l1 + l2 * l2);
+    if (!(length > 0.0)) return false;  // see CAUTION in the header
+    const double inv_length = 1.0 / length;
+    const double d0 = l0 * inv_length, d1 = l1 * inv_length, d2 = l2 * inv_length;
+    const double* va = v + 3 * a[k];
+    const double* vb = v + 3 * b[k];
+    const double rate = (va[0] - vb[0]) * d0 + (va[1] - vb[1]) * d1 + (va[2] - vb[2]) * d2;
+    const double minus_magnitude = -(stiffness[k] * (length - rest[k]) + damping[k] * rate);
+    fa[0] = minus_magnitude * d0;
+    fa[1] = minus_magnitude * d1;
+    fa[2] = minus_magnitude * d2;
+    return true;
+  }
+};
 
 }  // namespace
 
 void accumulate_springs(const SpringSet& springs, const Eigen::Ref<const Matrix3Xd>& x,
                         const Eigen::Ref<const Matrix3Xd>& v, Matrix3Xd& f) {
-  const auto count = static_cast<int>(springs.size());
+  const std::size_t count = springs.i.size();
   if (count == 0) return;
   if (x.outerStride() != 3 || v.outerStride() != 3) {
     // Not particle-major with stride 3 (a strided view): the same pass over copies.
@@ -31,27 +64,19 @@ void accumulate_springs(const SpringSet& springs, const Eigen::Ref<const Matrix3
     accumulate_springs(springs, xc, vc, f);
     return;
   }
-  const simd::SpringBlock block = spring_block(springs, x.data(), v.data());
-  double force[3 * kChunk];
-  unsigned char active[kChunk];
-  for (int begin = 0; begin < count; begin += kChunk) {
-    const int end = std::min(count, begin + kChunk);
-    simd::spring_forces(block, begin, end, force, active);
-    // Added in spring order: the parallel pass's per-particle order (see the header).
-    for (int k = begin; k < end; ++k) {
-      const auto j = static_cast<std::size_t>(k - begin);
-      if (!active[j]) continue;  // length 0, see CAUTION in the header
-      const auto s = static_cast<std::size_t>(k);
-      const double* fa = force + 3 * j;
-      double* f_a = f.col(springs.i[s]).data();
-      double* f_b = f.col(springs.j[s]).data();
-      f_a[0] += fa[0];
-      f_a[1] += fa[1];
-      f_a[2] += fa[2];
-      f_b[0] -= fa[0];
-      f_b[1] -= fa[1];
-      f_b[2] -= fa[2];
-    }
+  const SpringArrays arrays(springs, x.data(), v.data());
+  double* const force = f.data();
+  double fa[3];
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!arrays.force_on_a(k, fa)) continue;
+    double* f_a = force + 3 * arrays.a[k];
+    double* f_b = force + 3 * arrays.b[k];
+    f_a[0] += fa[0];
+    f_a[1] += fa[1];
+    f_a[2] += fa[2];
+    f_b[0] -= fa[0];
+    f_b[1] -= fa[1];
+    f_b[2] -= fa[2];
   }
 }
 
@@ -97,11 +122,13 @@ void accumulate_springs_parallel(const SpringSet& springs, const Eigen::Ref<cons
   pool.run(job.tasks, [&job](int task) {
     const long begin = job.spring_count * task / job.tasks;
     const long end = job.spring_count * (task + 1) / job.tasks;
-    if (begin == end) return;
-    const simd::SpringBlock block = spring_block(job.springs, job.x.data(), job.v.data());
-    simd::spring_forces(block, static_cast<int>(begin), static_cast<int>(end),
-                        job.scratch.spring_force.data() + 3 * begin,
-                        job.scratch.active.data() + begin);
+    const SpringArrays arrays(job.springs, job.x.data(), job.v.data());
+    double* const force = job.scratch.spring_force.data();
+    unsigned char* const active = job.scratch.active.data();
+    for (long k = begin; k < end; ++k) {
+      const auto s = static_cast<std::size_t>(k);
+      active[s] = arrays.force_on_a(s, force + 3 * s) ? 1 : 0;
+    }
   });
   // Every particle's sum, in the serial loop's order, in parallel over particles.
   pool.run(job.tasks, [&job](int task) {

@@ -4,9 +4,7 @@
 ///
 ///   l = x_a - x_b,  f_a = -[ks (|l| - r) + kd (v_a - v_b).l / |l|] l / |l|,  f_b = -f_a.
 ///
-/// Evaluated as d = l (1 / |l|) (one square root and one division per spring) by
-/// the kernel of simd/kernels.hpp, four springs at a time with AVX where the CPU
-/// has it, with the same bits on the scalar path.
+/// Evaluated as d = l (1 / |l|): one square root and one division per spring.
 ///
 /// CAUTION: at |l| = 0 exactly the direction l/|l| is undefined; the spring then
 /// exerts no force (for r = 0 that is the limit of -ks l; for r > 0 any direction

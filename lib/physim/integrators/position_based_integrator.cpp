@@ -32,12 +32,22 @@ StepResult PositionBasedIntegrator::step(const OdeSystem& system, double& t, dou
       return result;
     }
     if (velocity_pass) v_start_ = y.tail(n);
-    y.tail(n) += hs * dydt_.tail(n);
     if (projector_ == nullptr) {
+      y.tail(n) += hs * dydt_.tail(n);
       y.head(n) += hs * y.tail(n);
     } else {
-      x_start_ = y.head(n);
-      y.head(n) += hs * y.tail(n);
+      // Kick, keep the start, drift: one pass, the same operations as the
+      // three vector statements of the branch above.
+      double* const q = y.data();
+      double* const v = y.data() + n;
+      const double* const a = dydt_.data() + n;
+      double* const start = x_start_.data();
+      for (Index c = 0; c < n; ++c) {
+        const double velocity = v[c] + hs * a[c];
+        v[c] = velocity;
+        start[c] = q[c];
+        q[c] = q[c] + hs * velocity;
+      }
       // Project, then take the velocity the projection implies.
       projector_->project(hs, x_start_.data(), y.data());
       const double inv_hs = 1.0 / hs;

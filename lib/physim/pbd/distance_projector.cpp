@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "physim/simd/kernels.hpp"
-
 namespace physim::pbd {
 
 DistanceProjector::DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool,
@@ -44,12 +42,62 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
 }
 
 void DistanceProjector::sweep(int begin, int end, const double* x_start, double* p) {
-  // The update of the header, four constraints at a time where AVX is enabled;
-  // the constraints of a colour are independent, so grouping changes no bit.
-  const simd::DistanceBlock block{a_.data(),     b_.data(),     wa_.data(),    wb_.data(),
-                                  rest_.data(),  alpha_tilde_.data(), gamma_.data(), inv_denominator_.data(),
-                                  lambda_.data(), x_start,      p,             method_ == Method::kXpbd};
-  simd::project_distances(block, begin, end);
+  const bool xpbd = method_ == Method::kXpbd;
+  // Raw pointers: the loop reads only the arrays it needs, each sequentially
+  // (the ends' inverse masses are stored per constraint, not gathered).
+  const int* const ia = a_.data();
+  const int* const ib = b_.data();
+  const double* const wa_of = wa_.data();
+  const double* const wb_of = wb_.data();
+  const double* const rest = rest_.data();
+  const double* const alpha_tilde = alpha_tilde_.data();
+  const double* const gamma_of = gamma_.data();
+  const double* const inv_denominator_of = inv_denominator_.data();
+  double* const lambda = lambda_.data();
+  for (int k = begin; k < end; ++k) {
+    const double inv_denominator = inv_denominator_of[k];
+    if (inv_denominator == 0.0) continue;  // both ends fixed
+    double* pa = p + 3 * ia[k];
+    double* pb = p + 3 * ib[k];
+    const double pa0 = pa[0], pa1 = pa[1], pa2 = pa[2];
+    const double pb0 = pb[0], pb1 = pb[1], pb2 = pb[2];
+    const double d0 = pa0 - pb0, d1 = pa1 - pb1, d2 = pa2 - pb2;
+    const double length = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+    if (!(length > 0.0)) continue;  // no direction: leave it to the other constraints
+    const double inv_length = 1.0 / length;
+    const double n0 = d0 * inv_length, n1 = d1 * inv_length, n2 = d2 * inv_length;
+    const double c = length - rest[k];
+
+    // Damping: the constraint's rate over the substep, n.(dp_a - dp_b).
+    const double gamma = gamma_of[k];
+    double rate_term = 0.0;
+    if (gamma != 0.0) {
+      const double* xa = x_start + 3 * ia[k];
+      const double* xb = x_start + 3 * ib[k];
+      rate_term = gamma * (n0 * ((pa0 - xa[0]) - (pb0 - xb[0])) + n1 * ((pa1 - xa[1]) - (pb1 - xb[1])) +
+                           n2 * ((pa2 - xa[2]) - (pb2 - xb[2])));
+    }
+    const double memory = xpbd ? alpha_tilde[k] * lambda[k] : 0.0;
+    const double dlambda = (-c - memory - rate_term) * inv_denominator;
+    lambda[k] += dlambda;
+
+    // A fixed end (w = 0) is not touched at all, so that it stays exactly on its
+    // path even when dlambda is not finite (0 * inf would make it NaN).
+    const double wa = wa_of[k];
+    const double wb = wb_of[k];
+    if (wa != 0.0) {
+      const double sa = wa * dlambda;
+      pa[0] = pa0 + sa * n0;
+      pa[1] = pa1 + sa * n1;
+      pa[2] = pa2 + sa * n2;
+    }
+    if (wb != 0.0) {
+      const double sb = wb * dlambda;
+      pb[0] = pb0 - sb * n0;
+      pb[1] = pb1 - sb * n1;
+      pb[2] = pb2 - sb * n2;
+    }
+  }
 }
 
 void DistanceProjector::project(double h, const double* x_start, double* p) {

@@ -21,9 +21,6 @@
 /// the effective stiffness grows with the iteration count and with the number
 /// of substeps (Macklin 2016, section 3), which the tests measure.
 ///
-/// The update runs in simd/kernels.hpp (four constraints at a time with AVX,
-/// the same bits on the scalar path).
-///
 /// Sweeps are Gauss-Seidel over colours (constraint_colouring.hpp) in a fixed
 /// order; within a colour no two constraints share a particle, so the colour is
 /// split across threads with bit-identical results for any thread count.

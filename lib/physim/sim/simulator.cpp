@@ -10,6 +10,7 @@
 #include "physim/dynamics/observables.hpp"
 #include "physim/core/assert.hpp"
 #include "physim/core/format.hpp"
+#include "physim/core/finite.hpp"
 #include "physim/integrators/position_based_integrator.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/pbd/position_based_system.hpp"
@@ -352,7 +353,7 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       if (!project_if_asked(result)) return result;
 
       // The one chokepoint for numerical failure.
-      if (!state_.y.allFinite()) {
+      if (!all_finite(state_.y.data(), static_cast<std::size_t>(state_.y.size()))) {
         fail(result, describe_non_finite(state_.t, step));
         return result;
       }

@@ -1,0 +1,29 @@
+#pragma once
+/// A fast test that every element of an array is finite, for the once-per-step
+/// numerical-failure chokepoint (Simulator::run_fixed): Eigen's allFinite()
+/// compares element by element with an early exit and does not vectorise, which
+/// cost about 6 % of a 128 x 128 cloth step (perf). This test reads the exponent
+/// bits only: a double is inf or NaN exactly when its 11 exponent bits are all
+/// ones, and then adding 1 to the exponent field carries into the sign bit.
+/// Integer and/add/or only, so the compiler vectorises it with SSE2 and the
+/// answer is exact (no floating-point operation, no rounding, no signalling NaN).
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+namespace physim {
+
+inline bool all_finite(const double* data, std::size_t count) {
+  constexpr std::uint64_t kExponent = 0x7FF0000000000000ULL;
+  constexpr std::uint64_t kExponentOne = 0x0010000000000000ULL;
+  constexpr std::uint64_t kSign = 0x8000000000000000ULL;
+  std::uint64_t seen = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, data + i, sizeof bits);
+    seen |= (bits & kExponent) + kExponentOne;
+  }
+  return (seen & kSign) == 0;
+}
+
+}  // namespace physim
