@@ -3,7 +3,12 @@
 // per second, for physim's symplectic_euler and xpbd (1 and 2 threads) beside a
 // plain hand-written C++ symplectic-Euler spring loop (structure-of-arrays, one
 // thread) in this same binary with the same flags. Each figure is the median of
-// `repeats` timed runs of Simulator::run (no file output) or of the loop.
+// `repeats` timed runs of Simulator::run (no file output) or of the loop, in
+// wall time and in process CPU time: on a shared machine a run waits for a core
+// for part of its wall time, which the CPU time leaves out (for one thread it
+// is the throughput a free core gives; for two it also counts the spinning of
+// the pool, so there only the wall time is a throughput). First, per size, the
+// two kernels alone in thread CPU time (kernel_rows).
 //
 // usage: cloth_bench [repeats]     prints one JSON object per configuration
 #include <algorithm>
@@ -35,25 +40,39 @@ std::string cloth_scene(int n, double duration) {
          std::to_string(mass) + ", stiffness: {stretch: 1000, shear: 1000}, damping: 0.01, pin: [top_edge]}\n";
 }
 
-template <class Fn>
-double median_seconds(int repeats, Fn&& fn) {
-  std::vector<double> times;
-  fn();  // warm-up
-  for (int r = 0; r < repeats; ++r) {
-    const auto start = Clock::now();
-    fn();
-    times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
-}
-
 /// CPU time of this thread [s]: under the load of a shared machine wall time
 /// also counts the time the thread waits for a core; the kernel rows use this.
 double thread_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// CPU time of the whole process [s] (all threads, spinning included).
+double process_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Medians of wall time and of process CPU time over `repeats` runs.
+struct Timing {
+  double wall, cpu;
+};
+template <class Fn>
+Timing median_timing(int repeats, Fn&& fn) {
+  std::vector<double> walls, cpus;
+  fn();  // warm-up
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = Clock::now();
+    const double cpu_start = process_seconds();
+    fn();
+    cpus.push_back(process_seconds() - cpu_start);
+    walls.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(walls.begin(), walls.end());
+  std::sort(cpus.begin(), cpus.end());
+  return {walls[walls.size() / 2], cpus[cpus.size() / 2]};
 }
 
 template <class Fn>
@@ -184,15 +203,18 @@ int main(int argc, char** argv) {
     if (std::getenv("CLOTH_BENCH_KERNELS_ONLY") != nullptr) continue;
 
     // The hand-written loop.
-    const double plain = median_seconds(repeats, [&] {
+    const Timing plain_t = median_timing(repeats, [&] {
       PlainCloth cloth(model, initial);
       for (long s = 0; s < static_cast<long>(steps); ++s) cloth.step(kDt, model.particles.mass);
       if (!std::isfinite(cloth.z[0])) std::abort();
     });
+    const double plain = plain_t.wall;
     const double plain_rate = particle_steps / plain;
     std::printf("{\"cloth\": %d, \"springs\": %ld, \"steps\": %.0f, \"method\": \"plain_loop\", \"threads\": 1, "
-                "\"seconds\": %.4g, \"particle_steps_per_s\": %.4g, \"ratio_to_plain\": 1.0}\n",
-                n, static_cast<long>(model.springs.size()), steps, plain, plain_rate);
+                "\"seconds\": %.4g, \"particle_steps_per_s\": %.4g, \"ratio_to_plain\": 1.0, "
+                "\"cpu_seconds\": %.4g, \"particle_steps_per_cpu_s\": %.4g, \"cpu_ratio_to_plain\": 1.0}\n",
+                n, static_cast<long>(model.springs.size()), steps, plain, plain_rate, plain_t.cpu,
+                particle_steps / plain_t.cpu);
     std::fflush(stdout);
 
     struct Config { const char* integrator; int threads, substeps, iterations; };
@@ -208,15 +230,18 @@ int main(int argc, char** argv) {
       settings.substeps = c.substeps;
       settings.iterations = c.iterations;
       bool ok = true;
-      const double seconds = median_seconds(repeats, [&] {
+      const Timing timing = median_timing(repeats, [&] {
         physim::sim::Simulator simulator(model, initial, settings);
         ok = ok && simulator.run(nullptr).exit_code == physim::ExitCode::kSuccess;
       });
+      const double seconds = timing.wall;
       std::printf("{\"cloth\": %d, \"springs\": %ld, \"steps\": %.0f, \"method\": \"%s\", \"threads\": %d, "
                   "\"substeps\": %d, \"iterations\": %d, \"ok\": %s, \"seconds\": %.4g, "
-                  "\"particle_steps_per_s\": %.4g, \"ratio_to_plain\": %.3g}\n",
+                  "\"particle_steps_per_s\": %.4g, \"ratio_to_plain\": %.3g, \"cpu_seconds\": %.4g, "
+                  "\"particle_steps_per_cpu_s\": %.4g, \"cpu_ratio_to_plain\": %.3g}\n",
                   n, static_cast<long>(model.springs.size()), steps, c.integrator, c.threads, c.substeps,
-                  c.iterations, ok ? "true" : "false", seconds, particle_steps / seconds, plain / seconds);
+                  c.iterations, ok ? "true" : "false", seconds, particle_steps / seconds, plain / seconds, timing.cpu,
+                  particle_steps / timing.cpu, plain_t.cpu / timing.cpu);
       std::fflush(stdout);
     }
   }
