@@ -39,8 +39,10 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
   alpha_tilde_.assign(count, 0.0);
   gamma_.assign(count, 0.0);
   inv_denominator_.assign(count, 0.0);
+  for (auto& component : start_vector_) component.assign(count, 0.0);
 }
 
+template <bool kFirstSweep>
 void DistanceProjector::sweep(int begin, int end, const double* x_start, double* p) {
   const bool xpbd = method_ == Method::kXpbd;
   // Raw pointers: the loop reads only the arrays it needs, each sequentially
@@ -54,6 +56,9 @@ void DistanceProjector::sweep(int begin, int end, const double* x_start, double*
   const double* const gamma_of = gamma_.data();
   const double* const inv_denominator_of = inv_denominator_.data();
   double* const lambda = lambda_.data();
+  double* const e0_of = start_vector_[0].data();
+  double* const e1_of = start_vector_[1].data();
+  double* const e2_of = start_vector_[2].data();
   for (int k = begin; k < end; ++k) {
     const double inv_denominator = inv_denominator_of[k];
     if (inv_denominator == 0.0) continue;  // both ends fixed
@@ -68,14 +73,29 @@ void DistanceProjector::sweep(int begin, int end, const double* x_start, double*
     const double n0 = d0 * inv_length, n1 = d1 * inv_length, n2 = d2 * inv_length;
     const double c = length - rest[k];
 
-    // Damping: the constraint's rate over the substep, n.(dp_a - dp_b).
+    // Damping: the constraint's rate over the substep, n.(dp_a - dp_b) =
+    // n.(d - e) with e = x_a - x_b at the substep's start, which the first
+    // sweep gathers and keeps for the others (sequential loads instead of two
+    // more scattered rows per constraint and sweep).
     const double gamma = gamma_of[k];
     double rate_term = 0.0;
     if (gamma != 0.0) {
-      const double* xa = x_start + 3 * ia[k];
-      const double* xb = x_start + 3 * ib[k];
-      rate_term = gamma * (n0 * ((pa0 - xa[0]) - (pb0 - xb[0])) + n1 * ((pa1 - xa[1]) - (pb1 - xb[1])) +
-                           n2 * ((pa2 - xa[2]) - (pb2 - xb[2])));
+      double e0, e1, e2;
+      if constexpr (kFirstSweep) {
+        const double* xa = x_start + 3 * ia[k];
+        const double* xb = x_start + 3 * ib[k];
+        e0 = xa[0] - xb[0];
+        e1 = xa[1] - xb[1];
+        e2 = xa[2] - xb[2];
+        e0_of[k] = e0;
+        e1_of[k] = e1;
+        e2_of[k] = e2;
+      } else {
+        e0 = e0_of[k];
+        e1 = e1_of[k];
+        e2 = e2_of[k];
+      }
+      rate_term = gamma * (n0 * (d0 - e0) + n1 * (d1 - e1) + n2 * (d2 - e2));
     }
     const double memory = xpbd ? alpha_tilde[k] * lambda[k] : 0.0;
     const double dlambda = (-c - memory - rate_term) * inv_denominator;
@@ -127,7 +147,11 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
       const int begin = colouring_offsets_[static_cast<std::size_t>(c)];
       const int end = colouring_offsets_[static_cast<std::size_t>(c) + 1];
       if (tasks == 1 || end - begin < parallel_minimum_) {
-        sweep(begin, end, x_start, p);
+        if (iteration == 0) {
+          sweep<true>(begin, end, x_start, p);
+        } else {
+          sweep<false>(begin, end, x_start, p);
+        }
         continue;
       }
       // Disjoint particles within a colour: any split gives the same bits. The
@@ -135,14 +159,19 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
       struct Job {
         DistanceProjector* self;
         int begin, size, tasks;
+        bool first;
         const double* x_start;
         double* p;
-      } job{this, begin, end - begin, tasks, x_start, p};
+      } job{this, begin, end - begin, tasks, iteration == 0, x_start, p};
       pool_->run(tasks, [&job](int task) {
         const long size = job.size;
         const int lo = job.begin + static_cast<int>(size * task / job.tasks);
         const int hi = job.begin + static_cast<int>(size * (task + 1) / job.tasks);
-        job.self->sweep(lo, hi, job.x_start, job.p);
+        if (job.first) {
+          job.self->sweep<true>(lo, hi, job.x_start, job.p);
+        } else {
+          job.self->sweep<false>(lo, hi, job.x_start, job.p);
+        }
       });
     }
     if (contacts) contacts_.project(x_start, p);

@@ -7,7 +7,7 @@
 /// gamma = alpha beta / h = kd / (k h), each sweep updates the constraint's
 /// multiplier lambda (zero at the start of the substep) by
 ///
-///   dlambda = (-C - alpha~ lambda - gamma n.((p_a - x_a) - (p_b - x_b)))
+///   dlambda = (-C - alpha~ lambda - gamma n.((p_a - p_b) - (x_a - x_b)))
 ///             / ((1 + gamma)(w_a + w_b) + alpha~),
 ///   p_a += w_a dlambda n,  p_b -= w_b dlambda n,  lambda += dlambda,
 ///
@@ -62,7 +62,9 @@ class DistanceProjector final : public integrators::PositionProjector {
   int colour_count() const { return colouring_offsets_.empty() ? 0 : static_cast<int>(colouring_offsets_.size()) - 1; }
 
  private:
-  /// Projects constraints [begin, end) of the coloured order once.
+  /// Projects constraints [begin, end) of the coloured order once; the first
+  /// sweep of a substep also stores each constraint's start vector x_a - x_b.
+  template <bool kFirstSweep>
   void sweep(int begin, int end, const double* x_start, double* p);
 
   Method method_;
@@ -80,6 +82,7 @@ class DistanceProjector final : public integrators::PositionProjector {
   std::vector<double> alpha_tilde_;  ///< alpha / h^2
   std::vector<double> gamma_;        ///< alpha beta / h
   std::vector<double> inv_denominator_;  ///< 1 / ((1 + gamma)(w_a + w_b) + alpha~); 0 when both ends are fixed
+  std::vector<double> start_vector_[3];  ///< x_a - x_b at the substep's start (damped constraints) [m]
   double cached_h_ = 0.0;
   ContactProjector contacts_;
 };
