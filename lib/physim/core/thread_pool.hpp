@@ -8,11 +8,15 @@
 ///
 /// Waking a blocked thread costs microseconds (a futex call, then the
 /// scheduler), about as much as projecting one colour of a small cloth. So a
-/// worker that finishes a job first spins for a while (kSpinIterations pauses,
-/// some tens of microseconds) watching for the next one, and only then blocks;
+/// worker that finishes a job first spins for a while (kSpinIterations pauses:
+/// 44 us on the development machine, whose PAUSE takes ~11 ns; less on CPUs
+/// with a shorter PAUSE) watching for the next one, and only then blocks;
 /// the caller likewise spins before blocking on the last task. Back-to-back
 /// runs, such as the eight colours of an XPBD sweep, then start without a
-/// system call. Spinning changes only who runs a task, never a result.
+/// system call. Spinning changes only who runs a task, never a result. The
+/// price: after every job an idle worker burns up to one spin period of CPU
+/// that other processes on a busy node could have used (OpenMP runtimes make
+/// the same trade, with longer spins by default).
 #include <atomic>
 #include <condition_variable>
 #include <functional>
