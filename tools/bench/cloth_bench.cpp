@@ -3,7 +3,12 @@
 // per second, for physim's symplectic_euler and xpbd (1 and 2 threads) beside a
 // plain hand-written C++ symplectic-Euler spring loop (structure-of-arrays, one
 // thread) in this same binary with the same flags. Each figure is the median of
-// `repeats` timed runs of Simulator::run (no file output) or of the loop.
+// `repeats` timed runs of Simulator::run (no file output) or of the loop, in
+// wall time and in process CPU time: on a shared machine a run waits for a core
+// for part of its wall time, which the CPU time leaves out (for one thread it
+// is the throughput a free core gives; for two it also counts the spinning of
+// the pool, so there only the wall time is a throughput). First, per size, the
+// two kernels alone in thread CPU time (kernel_rows).
 //
 // usage: cloth_bench [repeats]     prints one JSON object per configuration
 #include <algorithm>
@@ -14,6 +19,10 @@
 #include <string>
 #include <vector>
 
+#include <ctime>
+
+#include "physim/forces/spring_force.hpp"
+#include "physim/pbd/distance_projector.hpp"
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
 #include "physim/sim/simulator.hpp"
@@ -31,17 +40,105 @@ std::string cloth_scene(int n, double duration) {
          std::to_string(mass) + ", stiffness: {stretch: 1000, shear: 1000}, damping: 0.01, pin: [top_edge]}\n";
 }
 
+/// CPU time of this thread [s]: under the load of a shared machine wall time
+/// also counts the time the thread waits for a core; the kernel rows use this.
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// CPU time of the whole process [s] (all threads, spinning included).
+double process_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Medians of wall time and of process CPU time over `repeats` runs.
+struct Timing {
+  double wall, cpu;
+};
 template <class Fn>
-double median_seconds(int repeats, Fn&& fn) {
-  std::vector<double> times;
+Timing median_timing(int repeats, Fn&& fn) {
+  std::vector<double> walls, cpus;
   fn();  // warm-up
   for (int r = 0; r < repeats; ++r) {
     const auto start = Clock::now();
+    const double cpu_start = process_seconds();
     fn();
-    times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    cpus.push_back(process_seconds() - cpu_start);
+    walls.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(walls.begin(), walls.end());
+  std::sort(cpus.begin(), cpus.end());
+  return {walls[walls.size() / 2], cpus[cpus.size() / 2]};
+}
+
+template <class Fn>
+double median_cpu_seconds(int repeats, Fn&& fn) {
+  std::vector<double> times;
+  fn();  // warm-up
+  for (int r = 0; r < repeats; ++r) {
+    const double start = thread_seconds();
+    fn();
+    times.push_back(thread_seconds() - start);
   }
   std::sort(times.begin(), times.end());
   return times[times.size() / 2];
+}
+
+/// The two kernels alone, one thread, beside a hand-written fused spring loop:
+/// ns of thread CPU time per spring force and per constraint projection.
+void kernel_rows(int n, int repeats, const physim::Model& model, const physim::State& initial) {
+  const physim::Index particles = model.particle_count();
+  const physim::ConstParticleView view(model.layout, initial.y);
+  const physim::Matrix3Xd x0 = view.x;
+  physim::Matrix3Xd v(3, particles), f(3, particles);
+  for (physim::Index i = 0; i < particles; ++i) v.col(i) = physim::Vec3(0.01 * (i % 7), -0.02 * (i % 5), 0.003 * (i % 3));
+  constexpr int kPasses = 20;
+  {
+    // Baseline in the same run: the hand-written fused scalar loop, forces only.
+    const auto& sp = model.springs;
+    const double plain_s = median_cpu_seconds(repeats, [&] {
+      for (int r = 0; r < kPasses; ++r) {
+        f.setZero();
+        for (std::size_t k = 0; k < sp.i.size(); ++k) {
+          const int i = sp.i[k], j = sp.j[k];
+          const double dx = x0(0, i) - x0(0, j), dy = x0(1, i) - x0(1, j), dz = x0(2, i) - x0(2, j);
+          const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
+          const double inv = 1.0 / len;
+          const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
+          const double rate = (v(0, i) - v(0, j)) * ux + (v(1, i) - v(1, j)) * uy + (v(2, i) - v(2, j)) * uz;
+          const double m = sp.stiffness[k] * (len - sp.rest_length[k]) + sp.damping[k] * rate;
+          f(0, i) -= m * ux; f(1, i) -= m * uy; f(2, i) -= m * uz;
+          f(0, j) += m * ux; f(1, j) += m * uy; f(2, j) += m * uz;
+        }
+      }
+    });
+    std::printf("{\"cloth\": %d, \"kernel\": \"spring_force\", \"path\": \"plain_loop\", \"ns_per_spring\": %.4g}\n", n,
+                1e9 * plain_s / (static_cast<double>(sp.i.size()) * kPasses));
+  }
+  const double spring_s = median_cpu_seconds(repeats, [&] {
+    for (int r = 0; r < kPasses; ++r) {
+      f.setZero();
+      physim::forces::accumulate_springs(model.springs, x0, v, f);
+    }
+  });
+  physim::pbd::DistanceProjector projector(model, physim::pbd::Method::kXpbd, kPasses, nullptr);
+  std::vector<double> p(x0.data(), x0.data() + x0.size());
+  const std::vector<double> start = p;
+  const double project_s = median_cpu_seconds(repeats, [&] {
+    for (std::size_t k = 0; k < p.size(); ++k) p[k] = start[k] + 1e-3 * static_cast<double>(k % 11);
+    projector.project(kDt, start.data(), p.data());
+  });
+  const double springs = static_cast<double>(model.springs.size()) * kPasses;
+  const double projections = static_cast<double>(projector.constraint_count()) * kPasses;
+  std::printf("{\"cloth\": %d, \"kernel\": \"spring_force\", \"path\": \"physim\", \"ns_per_spring\": %.4g}\n", n,
+              1e9 * spring_s / springs);
+  std::printf("{\"cloth\": %d, \"kernel\": \"xpbd_sweep\", \"path\": \"physim\", \"ns_per_constraint\": %.4g}\n", n,
+              1e9 * project_s / projections);
+  std::fflush(stdout);
 }
 
 /// The baseline: symplectic Euler over SoA arrays, what one would write by hand.
@@ -102,16 +199,22 @@ int main(int argc, char** argv) {
     const double steps = std::round(duration / kDt);
     const double particle_steps = steps * static_cast<double>(n) * n;
 
+    kernel_rows(n, repeats, model, initial);
+    if (std::getenv("CLOTH_BENCH_KERNELS_ONLY") != nullptr) continue;
+
     // The hand-written loop.
-    const double plain = median_seconds(repeats, [&] {
+    const Timing plain_t = median_timing(repeats, [&] {
       PlainCloth cloth(model, initial);
       for (long s = 0; s < static_cast<long>(steps); ++s) cloth.step(kDt, model.particles.mass);
       if (!std::isfinite(cloth.z[0])) std::abort();
     });
+    const double plain = plain_t.wall;
     const double plain_rate = particle_steps / plain;
     std::printf("{\"cloth\": %d, \"springs\": %ld, \"steps\": %.0f, \"method\": \"plain_loop\", \"threads\": 1, "
-                "\"seconds\": %.4g, \"particle_steps_per_s\": %.4g, \"ratio_to_plain\": 1.0}\n",
-                n, static_cast<long>(model.springs.size()), steps, plain, plain_rate);
+                "\"seconds\": %.4g, \"particle_steps_per_s\": %.4g, \"ratio_to_plain\": 1.0, "
+                "\"cpu_seconds\": %.4g, \"particle_steps_per_cpu_s\": %.4g, \"cpu_ratio_to_plain\": 1.0}\n",
+                n, static_cast<long>(model.springs.size()), steps, plain, plain_rate, plain_t.cpu,
+                particle_steps / plain_t.cpu);
     std::fflush(stdout);
 
     struct Config { const char* integrator; int threads, substeps, iterations; };
@@ -127,15 +230,18 @@ int main(int argc, char** argv) {
       settings.substeps = c.substeps;
       settings.iterations = c.iterations;
       bool ok = true;
-      const double seconds = median_seconds(repeats, [&] {
+      const Timing timing = median_timing(repeats, [&] {
         physim::sim::Simulator simulator(model, initial, settings);
         ok = ok && simulator.run(nullptr).exit_code == physim::ExitCode::kSuccess;
       });
+      const double seconds = timing.wall;
       std::printf("{\"cloth\": %d, \"springs\": %ld, \"steps\": %.0f, \"method\": \"%s\", \"threads\": %d, "
                   "\"substeps\": %d, \"iterations\": %d, \"ok\": %s, \"seconds\": %.4g, "
-                  "\"particle_steps_per_s\": %.4g, \"ratio_to_plain\": %.3g}\n",
+                  "\"particle_steps_per_s\": %.4g, \"ratio_to_plain\": %.3g, \"cpu_seconds\": %.4g, "
+                  "\"particle_steps_per_cpu_s\": %.4g, \"cpu_ratio_to_plain\": %.3g}\n",
                   n, static_cast<long>(model.springs.size()), steps, c.integrator, c.threads, c.substeps,
-                  c.iterations, ok ? "true" : "false", seconds, particle_steps / seconds, plain / seconds);
+                  c.iterations, ok ? "true" : "false", seconds, particle_steps / seconds, plain / seconds, timing.cpu,
+                  particle_steps / timing.cpu, plain_t.cpu / timing.cpu);
       std::fflush(stdout);
     }
   }

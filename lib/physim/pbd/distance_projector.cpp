@@ -31,59 +31,91 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
     rest_.push_back(model.springs.rest_length[s]);
     compliance_.push_back(1.0 / model.springs.stiffness[s]);
     damping_.push_back(model.springs.damping[s]);
+    wa_.push_back(inv_mass_[static_cast<std::size_t>(a_.back())]);
+    wb_.push_back(inv_mass_[static_cast<std::size_t>(b_.back())]);
   }
   const std::size_t count = a_.size();
   lambda_.assign(count, 0.0);
   alpha_tilde_.assign(count, 0.0);
   gamma_.assign(count, 0.0);
   inv_denominator_.assign(count, 0.0);
+  for (auto& component : start_vector_) component.assign(count, 0.0);
 }
 
+template <bool kFirstSweep>
 void DistanceProjector::sweep(int begin, int end, const double* x_start, double* p) {
   const bool xpbd = method_ == Method::kXpbd;
+  // Raw pointers: the loop reads only the arrays it needs, each sequentially
+  // (the ends' inverse masses are stored per constraint, not gathered).
+  const int* const ia = a_.data();
+  const int* const ib = b_.data();
+  const double* const wa_of = wa_.data();
+  const double* const wb_of = wb_.data();
+  const double* const rest = rest_.data();
+  const double* const alpha_tilde = alpha_tilde_.data();
+  const double* const gamma_of = gamma_.data();
+  const double* const inv_denominator_of = inv_denominator_.data();
+  double* const lambda = lambda_.data();
+  double* const e0_of = start_vector_[0].data();
+  double* const e1_of = start_vector_[1].data();
+  double* const e2_of = start_vector_[2].data();
   for (int k = begin; k < end; ++k) {
-    const auto s = static_cast<std::size_t>(k);
-    const int a = a_[s], b = b_[s];
-    const double inv_denominator = inv_denominator_[s];
+    const double inv_denominator = inv_denominator_of[k];
     if (inv_denominator == 0.0) continue;  // both ends fixed
-    const double wa = inv_mass_[static_cast<std::size_t>(a)];
-    const double wb = inv_mass_[static_cast<std::size_t>(b)];
-    double* pa = p + 3 * a;
-    double* pb = p + 3 * b;
-    const double d0 = pa[0] - pb[0], d1 = pa[1] - pb[1], d2 = pa[2] - pb[2];
+    double* pa = p + 3 * ia[k];
+    double* pb = p + 3 * ib[k];
+    const double pa0 = pa[0], pa1 = pa[1], pa2 = pa[2];
+    const double pb0 = pb[0], pb1 = pb[1], pb2 = pb[2];
+    const double d0 = pa0 - pb0, d1 = pa1 - pb1, d2 = pa2 - pb2;
     const double length = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
     if (!(length > 0.0)) continue;  // no direction: leave it to the other constraints
     const double inv_length = 1.0 / length;
     const double n0 = d0 * inv_length, n1 = d1 * inv_length, n2 = d2 * inv_length;
-    const double c = length - rest_[s];
+    const double c = length - rest[k];
 
-    // Damping: the constraint's rate over the substep, n.(dp_a - dp_b).
-    const double gamma = gamma_[s];
+    // Damping: the constraint's rate over the substep, n.(dp_a - dp_b) =
+    // n.(d - e) with e = x_a - x_b at the substep's start, which the first
+    // sweep gathers and keeps for the others (sequential loads instead of two
+    // more scattered rows per constraint and sweep).
+    const double gamma = gamma_of[k];
     double rate_term = 0.0;
     if (gamma != 0.0) {
-      const double* xa = x_start + 3 * a;
-      const double* xb = x_start + 3 * b;
-      rate_term = gamma * (n0 * ((pa[0] - xa[0]) - (pb[0] - xb[0])) + n1 * ((pa[1] - xa[1]) - (pb[1] - xb[1])) +
-                           n2 * ((pa[2] - xa[2]) - (pb[2] - xb[2])));
+      double e0, e1, e2;
+      if constexpr (kFirstSweep) {
+        const double* xa = x_start + 3 * ia[k];
+        const double* xb = x_start + 3 * ib[k];
+        e0 = xa[0] - xb[0];
+        e1 = xa[1] - xb[1];
+        e2 = xa[2] - xb[2];
+        e0_of[k] = e0;
+        e1_of[k] = e1;
+        e2_of[k] = e2;
+      } else {
+        e0 = e0_of[k];
+        e1 = e1_of[k];
+        e2 = e2_of[k];
+      }
+      rate_term = gamma * (n0 * (d0 - e0) + n1 * (d1 - e1) + n2 * (d2 - e2));
     }
-    const double alpha_tilde = alpha_tilde_[s];
-    const double memory = xpbd ? alpha_tilde * lambda_[s] : 0.0;
+    const double memory = xpbd ? alpha_tilde[k] * lambda[k] : 0.0;
     const double dlambda = (-c - memory - rate_term) * inv_denominator;
-    lambda_[s] += dlambda;
+    lambda[k] += dlambda;
 
     // A fixed end (w = 0) is not touched at all, so that it stays exactly on its
     // path even when dlambda is not finite (0 * inf would make it NaN).
+    const double wa = wa_of[k];
+    const double wb = wb_of[k];
     if (wa != 0.0) {
       const double sa = wa * dlambda;
-      pa[0] += sa * n0;
-      pa[1] += sa * n1;
-      pa[2] += sa * n2;
+      pa[0] = pa0 + sa * n0;
+      pa[1] = pa1 + sa * n1;
+      pa[2] = pa2 + sa * n2;
     }
     if (wb != 0.0) {
       const double sb = wb * dlambda;
-      pb[0] -= sb * n0;
-      pb[1] -= sb * n1;
-      pb[2] -= sb * n2;
+      pb[0] = pb0 - sb * n0;
+      pb[1] = pb1 - sb * n1;
+      pb[2] = pb2 - sb * n2;
     }
   }
 }
@@ -115,7 +147,11 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
       const int begin = colouring_offsets_[static_cast<std::size_t>(c)];
       const int end = colouring_offsets_[static_cast<std::size_t>(c) + 1];
       if (tasks == 1 || end - begin < parallel_minimum_) {
-        sweep(begin, end, x_start, p);
+        if (iteration == 0) {
+          sweep<true>(begin, end, x_start, p);
+        } else {
+          sweep<false>(begin, end, x_start, p);
+        }
         continue;
       }
       // Disjoint particles within a colour: any split gives the same bits. The
@@ -123,14 +159,19 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
       struct Job {
         DistanceProjector* self;
         int begin, size, tasks;
+        bool first;
         const double* x_start;
         double* p;
-      } job{this, begin, end - begin, tasks, x_start, p};
+      } job{this, begin, end - begin, tasks, iteration == 0, x_start, p};
       pool_->run(tasks, [&job](int task) {
         const long size = job.size;
         const int lo = job.begin + static_cast<int>(size * task / job.tasks);
         const int hi = job.begin + static_cast<int>(size * (task + 1) / job.tasks);
-        job.self->sweep(lo, hi, job.x_start, job.p);
+        if (job.first) {
+          job.self->sweep<true>(lo, hi, job.x_start, job.p);
+        } else {
+          job.self->sweep<false>(lo, hi, job.x_start, job.p);
+        }
       });
     }
     if (contacts) contacts_.project(x_start, p);
