@@ -105,6 +105,8 @@ struct RigidBodySet {
   std::vector<ShapeSize> shape;           ///< shape and dimensions (output, later contact)
   std::vector<double> linear_damping;            ///< c_v [N s/m]: F = -c_v v
   std::vector<double> angular_damping;           ///< c_w [N m s]: tau = -c_w omega
+  std::vector<double> restitution;               ///< body-body contact e in [0, 1]
+  std::vector<double> friction;                  ///< body-body contact mu >= 0
   Index size() const { return static_cast<Index>(mass.size()); }
 };
 

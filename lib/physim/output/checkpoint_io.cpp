@@ -55,6 +55,7 @@ void write_checkpoint_group(hid_t physim, const CheckpointRecord& record) {
   h5::set_attribute(group, "integrator", std::string_view(record.integrator));
   write_vector(group, "state", record.state);
   write_vector(group, "integrator_internals", record.integrator_internals);
+  if (!record.contact_cache.empty()) write_vector(group, "contact_cache", record.contact_cache);
 }
 
 ResumePoint read_resume_point(const std::string& path) {
@@ -102,6 +103,7 @@ ResumePoint read_resume_point(const std::string& path) {
     c.integrator = h5::read_string_attribute(group, "integrator");
     c.state = h5::read_doubles(group, "state");
     c.integrator_internals = h5::read_doubles(group, "integrator_internals");
+    if (h5::has_link(group, "contact_cache")) c.contact_cache = h5::read_doubles(group, "contact_cache");
     point.has_checkpoint = true;
   } catch (const h5::H5CallError& error) {
     throw IoError("cannot read '" + path + "': " + error.what());

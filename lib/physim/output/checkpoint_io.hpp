@@ -11,6 +11,7 @@
 ///                        @integrator                                       string
 ///     state                 f64[n]   the state vector y at @time
 ///     integrator_internals  f64[m]   integrators::InternalsArchive
+///     contact_cache         f64[c]   rigid-body contact warm start (only with body contact)
 ///
 /// The sampled series hold at least @sample_rows rows and /physim/solver at
 /// least @solver_rows when a checkpoint is written (it is flushed after them);
@@ -36,6 +37,7 @@ struct CheckpointRecord {
   double next_checkpoint_time = 0.0;    ///< [s] when the next periodic checkpoint is due
   std::string integrator;               ///< registry name, a consistency check
   std::vector<double> integrator_internals;  ///< integrators::InternalsArchive values
+  std::vector<double> contact_cache;  ///< rigid-body contact warm start (BodyContactSolver::save); empty: none
 };
 
 /// What `physim run --resume` needs from a partial file.

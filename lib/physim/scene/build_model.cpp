@@ -68,6 +68,8 @@ void build_bodies(const SceneDesc& scene, Model& model) {
     set.shape.push_back(shape);
     set.linear_damping.push_back(b.linear_damping);
     set.angular_damping.push_back(b.angular_damping);
+    set.restitution.push_back(b.restitution);
+    set.friction.push_back(b.friction);
     model.body_names.push_back(b.name);
   }
   model.layout.body_count = set.size();

@@ -181,6 +181,12 @@ void read_body(DiagnosticSink& sink, MapReader& r, RigidBodyDesc& b, bool& place
   r.vec3("angular_velocity", b.angular_velocity);
   r.number("linear_damping", Bound::kNonNegative, b.linear_damping);
   r.number("angular_damping", Bound::kNonNegative, b.angular_damping);
+  if (r.number("restitution", Bound::kNonNegative, b.restitution) && b.restitution > 1.0) {
+    sink.error(r.find("restitution")->mark(), r.path_of("restitution"),
+               "must be <= 1 (got " + r.find("restitution")->value.Scalar() + "): a restitution above 1 creates energy",
+               "use 0 for no bounce, 1 for a perfectly elastic one");
+  }
+  r.number("friction", Bound::kNonNegative, b.friction);
 }
 
 }  // namespace

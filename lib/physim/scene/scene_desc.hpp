@@ -40,6 +40,7 @@ struct SolverDesc {
   bool constraint_projection = false;   ///< project onto C = 0, C' = 0 after each step
   int substeps = 1;                ///< pbd/xpbd: substeps per step (>= 1)
   int iterations = 10;             ///< pbd/xpbd: projection sweeps per substep (>= 1)
+  int contact_iterations = 10;     ///< rigid-body contact: velocity sweeps per step (>= 1)
 };
 
 /// The camera of `output.frames.camera`; without eye and target, the
@@ -167,6 +168,8 @@ struct RigidBodyDesc {
   Vec3 angular_velocity = Vec3::Zero();  ///< [rad/s] world frame
   double linear_damping = 0.0;      ///< [N s/m] >= 0
   double angular_damping = 0.0;     ///< [N m s] >= 0
+  double restitution = 0.0;         ///< body-body contact, in [0, 1]
+  double friction = 0.5;            ///< body-body contact, Coulomb mu >= 0
 };
 
 /// A loaded, validated scene.

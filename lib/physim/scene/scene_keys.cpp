@@ -40,6 +40,10 @@ const KeySpec kSolverSpecs[] = {
      "pbd and xpbd only: constraint projection sweeps per substep, an integer from 1 to 10000, "
      "default 10",
      "iterations: 10"},
+    {"contact_iterations", KeyShape::kValue, nullptr, false, true,
+     "rigid-body contact: velocity sweeps of the contact solver per step, an integer from 1 to 10000, "
+     "default 10",
+     "contact_iterations: 10"},
 };
 
 constexpr KeySpec kFeedbackSpecs[] = {
@@ -254,6 +258,13 @@ constexpr KeySpec kRigidBodySpecs[] = {
      "the linear drag c [N s/m], F = -c v, >= 0, default 0", "linear_damping: 0.1"},
     {"angular_damping", KeyShape::kValue, nullptr, false, true,
      "the angular drag c [N m s], tau = -c omega, >= 0, default 0", "angular_damping: 0.01"},
+    {"restitution", KeyShape::kValue, nullptr, false, true,
+     "body-body contact: the coefficient of restitution in [0, 1] (a pair bounces with the larger "
+     "of its two), default 0",
+     "restitution: 0.5"},
+    {"friction", KeyShape::kValue, nullptr, false, true,
+     "body-body contact: the Coulomb friction coefficient, >= 0 (a pair uses sqrt(mu_a mu_b)), default 0.5",
+     "friction: 0.5"},
 };
 
 constexpr KeySpec kSpringEndSpecs[] = {

@@ -332,6 +332,7 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
   read_constraint_solver_keys(sink_, solver, s);
   solver.integers("substeps", 1, 1, 10000, &s.substeps);
   solver.integers("iterations", 1, 1, 10000, &s.iterations);
+  solver.integers("contact_iterations", 1, 1, 10000, &s.contact_iterations);
   if (dt_min_ok && dt_max_ok && solver.find("dt_max") != nullptr && !(s.dt_min < s.dt_max)) {
     const Field& f = *solver.find("dt_max");
     sink_.error(f.mark(), solver.path_of("dt_max"),

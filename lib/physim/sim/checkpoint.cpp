@@ -6,6 +6,7 @@
 #include <string>
 
 #include "physim/core/format.hpp"
+#include "physim/collision/body_contact_solver.hpp"
 #include "physim/sim/simulator.hpp"
 
 namespace physim::sim {
@@ -44,6 +45,7 @@ void Simulator::resume_from(const output::CheckpointRecord& record) {
   integrators::InternalsArchive archive(record.integrator_internals);
   integrator_->restore_internals(archive);
   if (!archive.at_end()) throw std::runtime_error("the checkpoint's integrator internals are longer than expected");
+  if (body_contacts_ && !record.contact_cache.empty()) body_contacts_->restore(record.contact_cache);
   initial_energy_content_ = record.initial_energy_content;
   resume_ = record;
   next_checkpoint_time_ = next_checkpoint_after(state_.t);
@@ -83,6 +85,7 @@ bool Simulator::checkpoint_boundary(Recorder* recorder, RunResult& result, std::
     integrators::InternalsArchive archive;
     integrator_->save_internals(archive);
     record.integrator_internals = archive.values();
+    if (body_contacts_) record.contact_cache = body_contacts_->save();
     recorder->checkpoint(record);
   }
   if (due) next_checkpoint_time_ = next_checkpoint_after(state_.t);

@@ -20,6 +20,7 @@ SimulationSettings settings_from_scene(const scene::SceneDesc& scene, int thread
   settings.extrapolate = solver.extrapolate;
   settings.substeps = solver.substeps;
   settings.iterations = solver.iterations;
+  settings.contact_iterations = solver.contact_iterations;
   settings.rate = scene.output.rate;
   settings.duration = scene.duration;
   settings.threads = threads;

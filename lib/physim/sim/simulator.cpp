@@ -13,6 +13,7 @@
 #include "physim/integrators/position_based_integrator.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/pbd/position_based_system.hpp"
+#include "physim/collision/body_contact_solver.hpp"
 #include "physim/collision/body_plane_contact.hpp"
 #include "physim/rigid/body_dynamics.hpp"
 #include "physim/rigid/mass_properties.hpp"
@@ -114,7 +115,10 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   // Body contact is resolved at the end of each step (collision/body_plane_contact.hpp):
   // an adaptive step over free flight could otherwise carry a body far into a
   // plane, so with bodies and planes the adaptive step is capped at solver.dt.
-  if (model.body_count() > 0 && !model.planes.empty() && settings_.control != StepControl::kFixed) {
+  // Bodies touching planes or each other: one contact solver (collision/body_contact_solver.hpp).
+  const bool body_contact = model.body_count() > 1 || (model.body_count() > 0 && !model.planes.empty());
+  if (body_contact) body_contacts_ = std::make_unique<collision::BodyContactSolver>(model);
+  if (body_contact && settings_.control != StepControl::kFixed) {
     settings_.dt_max = std::min(settings_.dt_max, settings_.dt);
   }
   integrators::ErrorControl control = integrator_->default_error_control();
@@ -508,15 +512,15 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
 }
 
 bool Simulator::resolve_body_contacts(double h, output::SolverRow& row) {
-  if (model_.body_count() == 0 || model_.planes.empty()) return false;
+  if (!body_contacts_) return false;
   // Impacts slower than two steps' worth of gravity (or kBodyBounceSpeed) are
   // resting contact, so a body at rest does not bounce on the speed it gains in one step.
   const double resting = model_.collisions ? model_.collisions->resting_speed : 0.0;
   const double bounce = std::max({resting, 2.0 * model_.gravity.norm() * h, collision::kBodyBounceSpeed});
-  collision::BodyContactTotals totals;
-  const bool changed = collision::resolve_body_plane_contacts(model_, state_.y, bounce, totals);
-  row.impulse += totals.impulse;
-  row.impulses += totals.contacts;
+  collision::BodyContactStats stats;
+  const bool changed = body_contacts_->solve(state_.y, h, bounce, settings_.contact_iterations, stats);
+  row.impulse += stats.impulse;
+  row.impulses += stats.contacts;
   return changed;
 }
 

@@ -1,0 +1,316 @@
+#include "physim/collision/body_contact_solver.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "physim/collision/geometry.hpp"
+#include "physim/rigid/quaternion.hpp"
+#include "physim/state/state.hpp"
+
+namespace physim::collision {
+
+namespace {
+
+using Matrix3d = Eigen::Matrix3d;
+
+Matrix3d skew(const Vec3& r) {
+  Matrix3d s;
+  s << 0.0, -r.z(), r.y(), r.z(), 0.0, -r.x(), -r.y(), r.x(), 0.0;
+  return s;
+}
+
+/// A body's share of K for lever r: (1/M) 1 - [r]x I^-1 [r]x.
+Matrix3d mass_matrix(double inv_mass, const Matrix3d& inv_inertia, const Vec3& r) {
+  const Matrix3d s = skew(r);
+  return inv_mass * Matrix3d::Identity() - s * inv_inertia * s;
+}
+
+double material(const std::vector<double>& values, int body, double fallback) {
+  return values.empty() ? fallback : values[static_cast<std::size_t>(body)];
+}
+
+}  // namespace
+
+BodyContactSolver::BodyContactSolver(const Model& model)
+    : model_(model), plane_count_(static_cast<int>(model.planes.size())) {
+  const auto n = static_cast<std::size_t>(model.body_count());
+  rotation_.resize(n);
+  inv_inertia_.resize(n);
+  velocity_.resize(3, model.body_count());
+  omega_.resize(3, model.body_count());
+  lo_.resize(3, model.body_count());
+  hi_.resize(3, model.body_count());
+  poses_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) poses_[k].shape = model.bodies.shape[k];
+  contacts_.reserve(8 * n);
+  previous_.reserve(8 * n);
+}
+
+Vec3 BodyContactSolver::velocity_at(int body, const Vec3& r) const {
+  if (body < 0) return Vec3::Zero();
+  return velocity_.col(body) + omega_.col(body).cross(r);
+}
+
+void BodyContactSolver::apply(int body, const Vec3& r, const Vec3& impulse, double sign) {
+  if (body < 0) return;
+  const auto i = static_cast<std::size_t>(body);
+  velocity_.col(body) += sign * model_.bodies.inv_mass[i] * impulse;
+  omega_.col(body) += sign * (inv_inertia_[i] * r.cross(impulse));
+}
+
+void BodyContactSolver::add_contact(int a, int b, std::uint64_t pair, const ContactPoint& cp,
+                                    const Vec3& lever_point, double h, double bounce_speed, const VectorXd& y) {
+  const ConstBodyView view(model_.layout, y);
+  SolverContact c;
+  c.pair = pair;
+  c.feature = cp.feature;
+  c.a = a;
+  c.b = b;
+  c.normal = cp.normal;
+  c.point = lever_point;
+  c.depth = cp.depth;
+  const Vec3 on_a = cp.position + 0.5 * cp.depth * cp.normal;
+  const Vec3 on_b = cp.position - 0.5 * cp.depth * cp.normal;
+  const Vec3 xa = a >= 0 ? Vec3(view.x.col(a)) : Vec3::Zero();
+  const Vec3 xb = view.x.col(b);
+  c.anchor_a = a >= 0 ? Vec3(rotation_[static_cast<std::size_t>(a)].transpose() * (on_a - xa)) : on_a;
+  c.anchor_b = rotation_[static_cast<std::size_t>(b)].transpose() * (on_b - xb);
+  const Vec3 ra = lever_point - xa, rb = lever_point - xb;
+
+  Matrix3d k = mass_matrix(model_.bodies.inv_mass[static_cast<std::size_t>(b)], inv_inertia_[static_cast<std::size_t>(b)], rb);
+  if (a >= 0) k += mass_matrix(model_.bodies.inv_mass[static_cast<std::size_t>(a)], inv_inertia_[static_cast<std::size_t>(a)], ra);
+  const Vec3& n = c.normal;
+  c.normal_mass = 1.0 / n.dot(k * n);
+  c.t1 = n.unitOrthogonal();
+  c.t2 = n.cross(c.t1);
+  Eigen::Matrix<double, 3, 2> t;
+  t << c.t1, c.t2;
+  c.tangent_mass = (t.transpose() * k * t).inverse();
+
+  if (a < 0) {
+    const Plane& plane = model_.planes[static_cast<std::size_t>(-1 - a + 0)];
+    c.friction = plane.friction;
+    c.restitution = plane.restitution;
+  } else {
+    const double ea = material(model_.bodies.restitution, a, 0.0), eb = material(model_.bodies.restitution, b, 0.0);
+    const double ma = material(model_.bodies.friction, a, 0.0), mb = material(model_.bodies.friction, b, 0.0);
+    c.restitution = std::max(ea, eb);
+    c.friction = std::sqrt(ma * mb);
+  }
+  const double vn = n.dot(velocity_at(b, rb) - velocity_at(a, ra));
+  if (vn < -bounce_speed) {
+    c.target = -c.restitution * vn;
+  } else {
+    c.target = cp.depth < 0.0 ? cp.depth / h : 0.0;
+  }
+  contacts_.push_back(c);
+}
+
+void BodyContactSolver::find_contacts(const VectorXd& y, double h, double bounce_speed) {
+  const ConstBodyView view(model_.layout, y);
+  const int bodies = static_cast<int>(model_.body_count());
+  for (int k = 0; k < bodies; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    rotation_[i] = rigid::unit_quaternion(view.q.col(k)).toRotationMatrix();
+    inv_inertia_[i] = rigid::world_inverse_inertia(rotation_[i], model_.bodies.inv_inertia[i]);
+    velocity_.col(k) = model_.bodies.inv_mass[i] * view.P.col(k);
+    omega_.col(k) = inv_inertia_[i] * view.L.col(k);
+    poses_[i].x = view.x.col(k);
+    poses_[i].rotation = rotation_[i];
+    const Vec3 half = shape_half_extents(poses_[i]);
+    lo_.col(k) = poses_[i].x - half - Vec3::Constant(0.5 * kContactMargin);
+    hi_.col(k) = poses_[i].x + half + Vec3::Constant(0.5 * kContactMargin);
+  }
+
+  // Planes first (they carry whatever rests on them), then pairs in index order.
+  for (int p = 0; p < plane_count_; ++p) {
+    const Plane& plane = model_.planes[static_cast<std::size_t>(p)];
+    const Vec3& n = plane.normal;
+    for (int k = 0; k < bodies; ++k) {
+      const Vec3 half = 0.5 * (hi_.col(k) - lo_.col(k));
+      if (n.dot(poses_[static_cast<std::size_t>(k)].x - plane.point) - half.dot(n.cwiseAbs()) > kContactMargin) continue;
+      std::array<Vec3, 8> support;
+      const int count = support_points(model_, y, k, n, support.data());
+      const std::uint64_t pair = (static_cast<std::uint64_t>(p) << 32) | static_cast<std::uint64_t>(plane_count_ + k);
+      for (int s = 0; s < count; ++s) {
+        const Vec3& q = support[static_cast<std::size_t>(s)];
+        const double gap = n.dot(q - plane.point);
+        if (!(gap < kContactMargin) || !within_extent(plane, q)) continue;
+        // The midpoint convention of ContactPoint, the impulses at the body's own point.
+        const ContactPoint cp{q + 0.5 * gap * n, n, -gap, static_cast<std::uint32_t>(s)};
+        add_contact(-1 - p, k, pair, cp, q, h, bounce_speed, y);
+      }
+    }
+  }
+  if (bodies < 2) return;
+  broad_phase_.find_pairs(lo_, hi_, pairs_);
+  std::sort(pairs_.begin(), pairs_.end());
+  std::array<ContactPoint, kMaxManifoldPoints> manifold;
+  for (const auto& [a, b] : pairs_) {
+    const int count = collide_shapes(poses_[static_cast<std::size_t>(a)], poses_[static_cast<std::size_t>(b)],
+                                     kContactMargin, manifold.data());
+    const std::uint64_t pair = (static_cast<std::uint64_t>(plane_count_ + a) << 32) | static_cast<std::uint64_t>(plane_count_ + b);
+    for (int c = 0; c < count; ++c) {
+      const ContactPoint& cp = manifold[static_cast<std::size_t>(c)];
+      add_contact(a, b, pair, cp, cp.position, h, bounce_speed, y);
+    }
+  }
+}
+
+bool BodyContactSolver::solve(VectorXd& y, double h, double bounce_speed, int iterations, BodyContactStats& stats) {
+  std::swap(previous_, contacts_);
+  contacts_.clear();
+  find_contacts(y, h, bounce_speed);
+  if (contacts_.empty()) return false;
+
+  // Warm start from the previous solve's contact with the same key. Both lists
+  // are sorted by pair (they are built in that order).
+  auto lever = [&](const SolverContact& c, int body) {
+    return Vec3(c.point - (body >= 0 ? Vec3(ConstBodyView(model_.layout, y).x.col(body)) : Vec3::Zero()));
+  };
+  std::vector<SolverContact>::const_iterator from = previous_.begin();
+  for (SolverContact& c : contacts_) {
+    from = std::lower_bound(from, previous_.cend(), c.pair,
+                            [](const SolverContact& p, std::uint64_t key) { return p.pair < key; });
+    for (auto it = from; it != previous_.cend() && it->pair == c.pair; ++it) {
+      if (it->feature != c.feature) continue;
+      c.normal_impulse = it->normal_impulse;
+      c.friction_impulse = it->friction_impulse - it->friction_impulse.dot(c.normal) * c.normal;
+      const double limit = c.friction * c.normal_impulse;
+      if (c.friction_impulse.norm() > limit) c.friction_impulse *= limit / c.friction_impulse.norm();
+      const Vec3 impulse = c.normal_impulse * c.normal + c.friction_impulse;
+      apply(c.a, lever(c, c.a), impulse, -1.0);
+      apply(c.b, lever(c, c.b), impulse, 1.0);
+      ++stats.warm_started;
+      break;
+    }
+  }
+
+  // Levers, once (positions do not move during the velocity iterations).
+  const ConstBodyView view(model_.layout, y);
+  for (int sweep = 0; sweep < iterations; ++sweep) {
+    for (SolverContact& c : contacts_) {
+      const Vec3 ra = c.a >= 0 ? Vec3(c.point - view.x.col(c.a)) : Vec3::Zero();
+      const Vec3 rb = c.point - view.x.col(c.b);
+      const Vec3& n = c.normal;
+      // Normal.
+      const double vn = n.dot(velocity_at(c.b, rb) - velocity_at(c.a, ra));
+      const double jn = std::max(0.0, c.normal_impulse + (c.target - vn) * c.normal_mass);
+      const Vec3 dn = (jn - c.normal_impulse) * n;
+      c.normal_impulse = jn;
+      apply(c.a, ra, dn, -1.0);
+      apply(c.b, rb, dn, 1.0);
+      // Friction, both tangents at once, inside the Coulomb disc.
+      if (c.friction > 0.0) {
+        const Vec3 v = velocity_at(c.b, rb) - velocity_at(c.a, ra);
+        const Eigen::Vector2d vt(c.t1.dot(v), c.t2.dot(v));
+        const Eigen::Vector2d dj = -(c.tangent_mass * vt);
+        Vec3 jt = c.friction_impulse + dj[0] * c.t1 + dj[1] * c.t2;
+        const double limit = c.friction * c.normal_impulse;
+        const double length = jt.norm();
+        if (length > limit) jt *= limit / length;
+        const Vec3 dt = jt - c.friction_impulse;
+        c.friction_impulse = jt;
+        apply(c.a, ra, dt, -1.0);
+        apply(c.b, rb, dt, 1.0);
+      }
+    }
+  }
+
+  // Momenta from the impulses: P += J, L += r x J per contact (exact in the
+  // accumulated impulses, rather than through M v and I omega).
+  BodyView out(model_.layout, y);
+  for (const SolverContact& c : contacts_) {
+    const Vec3 impulse = c.normal_impulse * c.normal + c.friction_impulse;
+    stats.impulse += c.normal_impulse;
+    if (c.a >= 0) {
+      out.P.col(c.a) -= impulse;
+      out.L.col(c.a) -= (c.point - out.x.col(c.a)).cross(impulse);
+    }
+    out.P.col(c.b) += impulse;
+    out.L.col(c.b) += (c.point - out.x.col(c.b)).cross(impulse);
+  }
+  stats.contacts += static_cast<int>(contacts_.size());
+  solve_positions(y);
+  return true;
+}
+
+void BodyContactSolver::solve_positions(VectorXd& y) {
+  BodyView view(model_.layout, y);
+  auto turn = [&](int body, const Vec3& angle) {
+    const auto i = static_cast<std::size_t>(body);
+    const Eigen::Quaterniond q = rigid::unit_quaternion(view.q.col(body));
+    const Eigen::Quaterniond dq(0.0, 0.5 * angle.x(), 0.5 * angle.y(), 0.5 * angle.z());
+    Eigen::Quaterniond r = q;
+    r.coeffs() += (dq * q).coeffs();
+    r.normalize();
+    view.q.col(body) = rigid::to_wxyz(r);
+    rotation_[i] = r.toRotationMatrix();
+  };
+  for (int sweep = 0; sweep < kPositionIterations; ++sweep) {
+    for (const SolverContact& c : contacts_) {
+      const auto ib = static_cast<std::size_t>(c.b);
+      const Vec3 xb = view.x.col(c.b);
+      const Vec3 pb = xb + rotation_[ib] * c.anchor_b;
+      Vec3 pa = c.anchor_a;
+      Vec3 xa = Vec3::Zero();
+      if (c.a >= 0) {
+        xa = view.x.col(c.a);
+        pa = xa + rotation_[static_cast<std::size_t>(c.a)] * c.anchor_a;
+      }
+      const Vec3& n = c.normal;
+      const double separation = n.dot(pb - pa);
+      const double correction = std::clamp(kPositionFraction * (separation + kLinearSlop), -kMaxCorrection, 0.0);
+      if (correction == 0.0) continue;
+      // Plane contacts push at the body's own point, pairs at the midpoint.
+      const Vec3 p = c.a >= 0 ? Vec3(0.5 * (pa + pb)) : pb;
+      const Vec3 ra = p - xa, rb = p - xb;
+      Matrix3d k = mass_matrix(model_.bodies.inv_mass[ib], inv_inertia_[ib], rb);
+      if (c.a >= 0) {
+        const auto ia = static_cast<std::size_t>(c.a);
+        k += mass_matrix(model_.bodies.inv_mass[ia], inv_inertia_[ia], ra);
+      }
+      const Vec3 impulse = (-correction / n.dot(k * n)) * n;
+      if (c.a >= 0) {
+        const auto ia = static_cast<std::size_t>(c.a);
+        view.x.col(c.a) -= model_.bodies.inv_mass[ia] * impulse;
+        turn(c.a, -(inv_inertia_[ia] * ra.cross(impulse)));
+      }
+      view.x.col(c.b) += model_.bodies.inv_mass[ib] * impulse;
+      turn(c.b, inv_inertia_[ib] * rb.cross(impulse));
+    }
+  }
+}
+
+std::vector<double> BodyContactSolver::save() const {
+  std::vector<double> values;
+  values.reserve(1 + 7 * contacts_.size());
+  values.push_back(static_cast<double>(contacts_.size()));
+  for (const SolverContact& c : contacts_) {
+    values.push_back(static_cast<double>(c.pair >> 32));
+    values.push_back(static_cast<double>(c.pair & 0xffffffffULL));
+    values.push_back(static_cast<double>(c.feature));
+    values.push_back(c.normal_impulse);
+    for (Index k = 0; k < 3; ++k) values.push_back(c.friction_impulse[k]);
+  }
+  return values;
+}
+
+void BodyContactSolver::restore(const std::vector<double>& values) {
+  if (values.empty() || values.size() != 1 + 7 * static_cast<std::size_t>(values[0])) {
+    throw std::runtime_error("the checkpoint's contact cache has the wrong length");
+  }
+  contacts_.clear();
+  for (std::size_t k = 1; k < values.size(); k += 7) {
+    SolverContact c;
+    c.pair = (static_cast<std::uint64_t>(values[k]) << 32) | static_cast<std::uint64_t>(values[k + 1]);
+    c.feature = static_cast<std::uint32_t>(values[k + 2]);
+    c.normal_impulse = values[k + 3];
+    c.friction_impulse = Vec3(values[k + 4], values[k + 5], values[k + 6]);
+    contacts_.push_back(c);
+  }
+}
+
+}  // namespace physim::collision

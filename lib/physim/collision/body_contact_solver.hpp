@@ -1,0 +1,130 @@
+#pragma once
+/// The contact solver of rigid bodies: body-plane and body-body contacts in one
+/// projected Gauss-Seidel (sequential impulses), warm-started across steps, then
+/// nonlinear Gauss-Seidel position iterations (issue #6, second landing).
+///
+/// Called by the Simulator after every accepted step (after the quaternion
+/// renormalisation), on the state the integrator produced:
+///  1. Contacts: each body against each plane (the support points of
+///     body_plane_contact.hpp within kContactMargin, one feature per support
+///     point) and each pair whose world boxes overlap (BroadPhase's hashed grid,
+///     pairs sorted) through the narrow phase (body_narrow_phase.hpp). Plane
+///     contacts come first, then body pairs in index order: a fixed order, so
+///     the result is the same on every run.
+///  2. Warm start: a contact with the same (pair, feature) as one of the
+///     previous solve starts from that contact's accumulated normal impulse and
+///     friction impulse (a world vector, projected onto the new tangent plane),
+///     applied before the iterations.
+///  3. Velocity iterations (`iterations` sweeps): per point, the normal impulse
+///     J_n >= 0 towards the target normal speed with effective mass 1/(n K n),
+///     K = (1/M_a + 1/M_b) 1 - [r_a]x I_a^-1 [r_a]x - [r_b]x I_b^-1 [r_b]x; then
+///     the friction impulse J_t (both tangent directions at once, by the 2 x 2
+///     block of K) clamped to the Coulomb disc |J_t| <= mu J_n. Target: -e v_n0
+///     for an approach faster than the bounce speed, 0 for a resting contact,
+///     and -gap/h for a contact not yet touching (speculative: it may close its
+///     gap in the next step but not more).
+///  4. Position iterations (kPositionIterations sweeps, NGS as in Box2D v2):
+///     per point, the current separation s from the two body-frame anchors,
+///     C = clamp(kPositionFraction (s + kLinearSlop), -kMaxCorrection, 0), and a
+///     pseudo-impulse -C/(n K n) that moves and turns the bodies without changing
+///     their velocities. This removes the fall of one step, g h^2 / 2, that the
+///     integrator adds to a body resting on something, without adding energy
+///     (Baumgarte's velocity bias would leave the bodies moving).
+///
+/// Restitution and friction: body-plane contacts use the plane's; body-body
+/// contacts mix the bodies' `restitution` and `friction` as the particles do,
+/// e = max(e_a, e_b), mu = sqrt(mu_a mu_b).
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "physim/collision/body_narrow_phase.hpp"
+#include "physim/collision/body_plane_contact.hpp"
+#include "physim/collision/broad_phase.hpp"
+#include "physim/model/model.hpp"
+
+namespace physim::collision {
+
+/// Contacts are kept down to a gap of this much [m] (speculative contacts, which
+/// keep a resting manifold alive when a point lifts by round-off, and warm-start
+/// it). 1 mm: below what a viewer sees, above a step's fall at dt = 2 ms
+/// (g h^2/2 = 2e-5 m) by fifty times.
+inline constexpr double kContactMargin = 1.0e-3;
+/// Penetration [m] the position iterations leave alone, so a resting contact
+/// stays a contact (and warm-starts) from step to step. See README "Rigid
+/// bodies" for the measurement behind 2e-5 m.
+inline constexpr double kLinearSlop = 2.0e-5;
+/// Fraction of the remaining penetration removed per position iteration.
+inline constexpr double kPositionFraction = 0.5;
+/// Largest correction [m] of one position iteration (deep overlaps at start-up
+/// are pushed apart over several steps, not in one jump).
+inline constexpr double kMaxCorrection = 0.05;
+/// Position iterations per step.
+inline constexpr int kPositionIterations = 4;
+/// Default velocity iterations (solver.contact_iterations), see README.
+inline constexpr int kDefaultContactIterations = 10;
+
+/// One contact point of the solver (public for tests and the checkpoint).
+struct SolverContact {
+  std::uint64_t pair = 0;     ///< (id_a << 32) | id_b; planes are ids 0..P-1, bodies P + index
+  std::uint32_t feature = 0;  ///< narrow-phase feature id, or support point index
+  int a = -1, b = -1;         ///< body indices; a = -1: a plane (static)
+  Vec3 normal = Vec3::UnitZ();  ///< unit, from a to b
+  Vec3 point = Vec3::Zero();    ///< [m] world point the impulses act at
+  Vec3 anchor_a = Vec3::Zero(), anchor_b = Vec3::Zero();  ///< body frame (a plane: world) surface points
+  double depth = 0.0;           ///< [m] at detection, > 0 penetrating
+  double friction = 0.0, restitution = 0.0;
+  double target = 0.0;          ///< [m/s] normal speed the impulses aim for
+  double normal_mass = 0.0;     ///< 1/(n K n)
+  Vec3 t1 = Vec3::UnitX(), t2 = Vec3::UnitY();
+  Eigen::Matrix2d tangent_mass = Eigen::Matrix2d::Zero();  ///< inverse of the tangent block of K
+  double normal_impulse = 0.0;  ///< [N s] accumulated, >= 0
+  Vec3 friction_impulse = Vec3::Zero();  ///< [N s] accumulated, |.| <= mu J_n
+};
+
+struct BodyContactStats {
+  double impulse = 0.0;  ///< [N s] sum of the normal impulses
+  int contacts = 0;      ///< contact points (touching or speculative)
+  int warm_started = 0;  ///< of which matched the previous solve
+};
+
+class BodyContactSolver {
+ public:
+  explicit BodyContactSolver(const Model& model);
+
+  /// Resolves every contact of the bodies at state y after a step of length h
+  /// [s]; `bounce_speed` [m/s]: slower approaches are inelastic. Returns true
+  /// when y changed.
+  bool solve(VectorXd& y, double h, double bounce_speed, int iterations, BodyContactStats& stats);
+
+  /// The contacts of the last solve (their accumulated impulses are the next
+  /// solve's warm start).
+  const std::vector<SolverContact>& contacts() const { return contacts_; }
+
+  /// The warm-start cache as numbers (pair key halves, feature, J_n, J_t), for
+  /// checkpoints; restore() reads it back exactly.
+  std::vector<double> save() const;
+  /// @throws std::runtime_error when `values` is not a saved cache.
+  void restore(const std::vector<double>& values);
+
+ private:
+  void find_contacts(const VectorXd& y, double h, double bounce_speed);
+  void add_contact(int a, int b, std::uint64_t pair, const ContactPoint& cp, const Vec3& lever_point, double h,
+                   double bounce_speed, const VectorXd& y);
+  Vec3 velocity_at(int body, const Vec3& r) const;
+  void apply(int body, const Vec3& r, const Vec3& impulse, double sign);
+  void solve_positions(VectorXd& y);
+
+  const Model& model_;
+  int plane_count_ = 0;
+  // Per body, for one solve.
+  std::vector<Eigen::Matrix3d> rotation_, inv_inertia_;
+  Matrix3Xd velocity_, omega_;
+  Matrix3Xd lo_, hi_;
+  std::vector<ShapePose> poses_;
+  BroadPhase broad_phase_;
+  std::vector<std::pair<int, int>> pairs_;
+  std::vector<SolverContact> contacts_, previous_;
+};
+
+}  // namespace physim::collision
