@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "constraints/constraint_test_support.hpp"
+#include "physim/collision/body_contact_solver.hpp"
 #include "physim/collision/body_plane_contact.hpp"
 
 namespace physim::collision {
@@ -42,15 +43,21 @@ TEST_CASE("a sliding sphere rolls at 5/7 v0 from t = 2 v0 / (7 mu g)", "[rigid][
       CHECK(v == Approx(5.0 / 7.0 * v0).margin(1e-12));
       CHECK(spin == Approx(5.0 / 7.0 * v0).margin(1e-12));
     }
-    CHECK(b.x(2, 0) == Approx(0.1).margin(1e-12));  // stays on the plane
+    // Stays on the plane: it settles into the contact solver's slop (no deeper
+    // than one step's fall g h^2/2 below it, what the integrator adds before the
+    // position pass) and never rises above its resting height.
+    CHECK(b.x(2, 0) <= 0.1);
+    CHECK(b.x(2, 0) >= 0.1 - kLinearSlop - 0.5 * g * 1e-6);
   }
 }
 
 TEST_CASE("a ball bounces to e^2 of its drop height", "[rigid][collision]") {
   // Dropped with its bottom 1 m above the floor, e = 0.5: apex 0.25 m after the first
-  // bounce. The impact is found at the end of a step (projection, not backtracking):
-  // the impact speed is off by at most g h = 0.01 m/s of 4.43 and the position
-  // by at most v h = 4.4 mm, so the apex is within 5 mm.
+  // bounce. The impact is found at the end of a step (not located inside it): the
+  // impact speed v_i = 4.43 m/s is off by at most g h, which moves the apex
+  // e^2 v_i g h / g = e^2 v_i h; and the ball leaves from where the step started
+  // (x_0 + h v', collision/body_contact_solver.hpp), up to v_i h above the
+  // floor. Together (1 + e^2) v_i h = 5.5 mm.
   const std::string yaml =
       "duration: 1.4\ngravity: [0, 0, -9.81]\nsolver: {integrator: rk4, dt: 1.0e-3}\noutput: {rate: 1000}\n"
       "planes:\n  - {point: [0, 0, 0], normal: [0, 0, 1], restitution: 0.5}\n"
@@ -64,7 +71,7 @@ TEST_CASE("a ball bounces to e^2 of its drop height", "[rigid][collision]") {
     if (sample.t > t_impact + 0.01) apex = std::max(apex, ConstBodyView(s.model->layout, sample.y).x(2, 0) - 0.1);
   }
   INFO("apex " << apex << " m");
-  CHECK(apex == Approx(0.25).margin(5e-3));
+  CHECK(apex == Approx(0.25).margin((1 + 0.25) * std::sqrt(2 * 9.81) * 1e-3));
 }
 
 TEST_CASE("dropped bodies come to rest on the floor without sinking", "[rigid][collision]") {
@@ -95,18 +102,21 @@ TEST_CASE("dropped bodies come to rest on the floor without sinking", "[rigid][c
     for (const Sample& sample : out.samples) {
       if (sample.t >= 2.0) CHECK(sample.observables.kinetic_energy < 1e-8);
     }
-    // Not sunk: every support point within one step's fall g h^2 = 1e-5 m of the floor.
+    // Not sunk: every support point at most the slop plus one step's fall
+    // g h^2 / 2 = 4.9e-6 m below the floor (the position iterations leave the
+    // slop, collision/body_contact_solver.hpp), and not above it by more than that.
+    const double sink = kLinearSlop + 0.5 * 9.81 * 1e-6;
     const Sample& last = out.samples.back();
     for (Index k = 0; k < s.model->body_count(); ++k) {
       std::array<Vec3, 8> points;
       const int count = support_points(*s.model, last.y, k, Vec3::UnitZ(), points.data());
       double lowest = 1e9;
       for (int c = 0; c < count; ++c) lowest = std::min(lowest, points[static_cast<std::size_t>(c)].z());
-      CHECK(lowest > -1e-5);
-      CHECK(lowest < 1e-5);
+      CHECK(lowest > -sink);
+      CHECK(lowest < sink);
     }
     // The flat box rests on its face: centre at half its height.
-    CHECK(ConstBodyView(s.model->layout, last.y).x(2, 0) == Approx(0.1).margin(1e-5));
+    CHECK(ConstBodyView(s.model->layout, last.y).x(2, 0) == Approx(0.1).margin(sink));
   }
 }
 

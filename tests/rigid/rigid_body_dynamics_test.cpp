@@ -181,7 +181,9 @@ TEST_CASE("a body on a spring oscillates at sqrt(k/m) without turning", "[rigid]
 TEST_CASE("two bodies on an off-centre spring: momenta exact, energy to the tolerance", "[rigid]") {
   // The spring's anchors are off the centres, so it exerts torques: total P and
   // the angular momentum about the origin, sum (L + x x P), are conserved only
-  // if each torque is (p - x) x f with the right sign.
+  // if each torque is (p - x) x f with the right sign. Rest length 1 m keeps the
+  // bodies apart (at 0.5 m they met once body-body contact existed, and the
+  // inelastic contact took 0.08 J: that is the contact tests' business).
   const std::string yaml =
       "duration: 4.0\nsolver: {integrator: dopri5, rtol: 1.0e-10, atol: 1.0e-13}\n"
       "rigid_bodies:\n"
@@ -189,7 +191,7 @@ TEST_CASE("two bodies on an off-centre spring: momenta exact, energy to the tole
       "  - {name: b, shape: capsule, size: [0.05, 0.3], mass: 0.5, position: [1, 0.2, 0], velocity: [0, 0.3, 0.1],\n"
       "     orientation: [0.8660254037844387, 0, 0.5, 0]}\n"
       "springs:\n  - {between: [{body: a, anchor: [0.2, 0.1, 0]}, {body: b, anchor: [0, 0, -0.15]}], stiffness: 50,\n"
-      "     rest_length: 0.5}\n";
+      "     rest_length: 1.0}\n";
   const LoadedScene s = load(yaml);
   const auto out = run(s);
   REQUIRE(out.result.exit_code == ExitCode::kSuccess);

@@ -27,6 +27,9 @@ Matrix3d mass_matrix(double inv_mass, const Matrix3d& inv_inertia, const Vec3& r
   return inv_mass * Matrix3d::Identity() - s * inv_inertia * s;
 }
 
+/// Numbers per contact in save(): pair (2), feature, J_n, J_t (3), anchor_b (3).
+constexpr std::size_t kSavedValues = 10;
+
 double material(const std::vector<double>& values, int body, double fallback) {
   return values.empty() ? fallback : values[static_cast<std::size_t>(body)];
 }
@@ -43,6 +46,7 @@ BodyContactSolver::BodyContactSolver(const Model& model)
   lo_.resize(3, model.body_count());
   hi_.resize(3, model.body_count());
   poses_.resize(n);
+  pushed_.resize(n);
   for (std::size_t k = 0; k < n; ++k) poses_[k].shape = model.bodies.shape[k];
   contacts_.reserve(8 * n);
   previous_.reserve(8 * n);
@@ -159,7 +163,8 @@ void BodyContactSolver::find_contacts(const VectorXd& y, double h, double bounce
   }
 }
 
-bool BodyContactSolver::solve(VectorXd& y, double h, double bounce_speed, int iterations, BodyContactStats& stats) {
+bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, double bounce_speed, int iterations,
+                              BodyContactStats& stats) {
   std::swap(previous_, contacts_);
   contacts_.clear();
   find_contacts(y, h, bounce_speed);
@@ -170,22 +175,37 @@ bool BodyContactSolver::solve(VectorXd& y, double h, double bounce_speed, int it
   auto lever = [&](const SolverContact& c, int body) {
     return Vec3(c.point - (body >= 0 ? Vec3(ConstBodyView(model_.layout, y).x.col(body)) : Vec3::Zero()));
   };
-  std::vector<SolverContact>::const_iterator from = previous_.begin();
+  std::vector<SolverContact>::iterator from = previous_.begin();
   for (SolverContact& c : contacts_) {
-    from = std::lower_bound(from, previous_.cend(), c.pair,
+    from = std::lower_bound(from, previous_.end(), c.pair,
                             [](const SolverContact& p, std::uint64_t key) { return p.pair < key; });
-    for (auto it = from; it != previous_.cend() && it->pair == c.pair; ++it) {
-      if (it->feature != c.feature) continue;
-      c.normal_impulse = it->normal_impulse;
-      c.friction_impulse = it->friction_impulse - it->friction_impulse.dot(c.normal) * c.normal;
-      const double limit = c.friction * c.normal_impulse;
-      if (c.friction_impulse.norm() > limit) c.friction_impulse *= limit / c.friction_impulse.norm();
-      const Vec3 impulse = c.normal_impulse * c.normal + c.friction_impulse;
-      apply(c.a, lever(c, c.a), impulse, -1.0);
-      apply(c.b, lever(c, c.b), impulse, 1.0);
-      ++stats.warm_started;
-      break;
+    // The same feature; else the nearest unused point of the same pair within
+    // kWarmStartDistance in b's frame (equal boxes face on face trade corner
+    // features whenever one shifts by round-off).
+    SolverContact* match = nullptr;
+    double nearest = kWarmStartDistance * kWarmStartDistance;
+    for (auto it = from; it != previous_.end() && it->pair == c.pair; ++it) {
+      if (it->matched) continue;
+      if (it->feature == c.feature) {
+        match = &*it;
+        break;
+      }
+      const double d2 = (it->anchor_b - c.anchor_b).squaredNorm();
+      if (d2 < nearest) {
+        nearest = d2;
+        match = &*it;
+      }
     }
+    if (match == nullptr) continue;
+    match->matched = true;
+    c.normal_impulse = match->normal_impulse;
+    c.friction_impulse = match->friction_impulse - match->friction_impulse.dot(c.normal) * c.normal;
+    const double limit = c.friction * c.normal_impulse;
+    if (c.friction_impulse.norm() > limit) c.friction_impulse *= limit / c.friction_impulse.norm();
+    const Vec3 impulse = c.normal_impulse * c.normal + c.friction_impulse;
+    apply(c.a, lever(c, c.a), impulse, -1.0);
+    apply(c.b, lever(c, c.b), impulse, 1.0);
+    ++stats.warm_started;
   }
 
   // Levers, once (positions do not move during the velocity iterations).
@@ -195,14 +215,8 @@ bool BodyContactSolver::solve(VectorXd& y, double h, double bounce_speed, int it
       const Vec3 ra = c.a >= 0 ? Vec3(c.point - view.x.col(c.a)) : Vec3::Zero();
       const Vec3 rb = c.point - view.x.col(c.b);
       const Vec3& n = c.normal;
-      // Normal.
-      const double vn = n.dot(velocity_at(c.b, rb) - velocity_at(c.a, ra));
-      const double jn = std::max(0.0, c.normal_impulse + (c.target - vn) * c.normal_mass);
-      const Vec3 dn = (jn - c.normal_impulse) * n;
-      c.normal_impulse = jn;
-      apply(c.a, ra, dn, -1.0);
-      apply(c.b, rb, dn, 1.0);
-      // Friction, both tangents at once, inside the Coulomb disc.
+      // Friction first (Box2D's order: the normal impulse, solved last, is then
+      // the most accurate), both tangents at once, inside the Coulomb disc.
       if (c.friction > 0.0) {
         const Vec3 v = velocity_at(c.b, rb) - velocity_at(c.a, ra);
         const Eigen::Vector2d vt(c.t1.dot(v), c.t2.dot(v));
@@ -216,15 +230,27 @@ bool BodyContactSolver::solve(VectorXd& y, double h, double bounce_speed, int it
         apply(c.a, ra, dt, -1.0);
         apply(c.b, rb, dt, 1.0);
       }
+      // Normal.
+      const double vn = n.dot(velocity_at(c.b, rb) - velocity_at(c.a, ra));
+      const double jn = std::max(0.0, c.normal_impulse + (c.target - vn) * c.normal_mass);
+      const Vec3 dn = (jn - c.normal_impulse) * n;
+      c.normal_impulse = jn;
+      apply(c.a, ra, dn, -1.0);
+      apply(c.b, rb, dn, 1.0);
     }
   }
 
   // Momenta from the impulses: P += J, L += r x J per contact (exact in the
   // accumulated impulses, rather than through M v and I omega).
   BodyView out(model_.layout, y);
+  std::fill(pushed_.begin(), pushed_.end(), 0);
   for (const SolverContact& c : contacts_) {
     const Vec3 impulse = c.normal_impulse * c.normal + c.friction_impulse;
     stats.impulse += c.normal_impulse;
+    if (c.normal_impulse > 0.0) {
+      if (c.a >= 0) pushed_[static_cast<std::size_t>(c.a)] = 1;
+      pushed_[static_cast<std::size_t>(c.b)] = 1;
+    }
     if (c.a >= 0) {
       out.P.col(c.a) -= impulse;
       out.L.col(c.a) -= (c.point - out.x.col(c.a)).cross(impulse);
@@ -233,6 +259,19 @@ bool BodyContactSolver::solve(VectorXd& y, double h, double bounce_speed, int it
     out.L.col(c.b) += (c.point - out.x.col(c.b)).cross(impulse);
   }
   stats.contacts += static_cast<int>(contacts_.size());
+  // Bodies that took an impulse move from the step's start with their new velocities.
+  if (y_start != nullptr) {
+    const ConstBodyView start(model_.layout, *y_start);
+    for (int k = 0; k < static_cast<int>(model_.body_count()); ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      if (!pushed_[i]) continue;
+      out.x.col(k) = start.x.col(k) + h * model_.bodies.inv_mass[i] * out.P.col(k);
+      const Eigen::Quaterniond q =
+          rigid::rotate_by(rigid::unit_quaternion(start.q.col(k)), inv_inertia_[i] * out.L.col(k), h);
+      out.q.col(k) = rigid::to_wxyz(q);
+      rotation_[i] = q.toRotationMatrix();
+    }
+  }
   solve_positions(y);
   return true;
 }
@@ -286,7 +325,7 @@ void BodyContactSolver::solve_positions(VectorXd& y) {
 
 std::vector<double> BodyContactSolver::save() const {
   std::vector<double> values;
-  values.reserve(1 + 7 * contacts_.size());
+  values.reserve(1 + kSavedValues * contacts_.size());
   values.push_back(static_cast<double>(contacts_.size()));
   for (const SolverContact& c : contacts_) {
     values.push_back(static_cast<double>(c.pair >> 32));
@@ -294,21 +333,23 @@ std::vector<double> BodyContactSolver::save() const {
     values.push_back(static_cast<double>(c.feature));
     values.push_back(c.normal_impulse);
     for (Index k = 0; k < 3; ++k) values.push_back(c.friction_impulse[k]);
+    for (Index k = 0; k < 3; ++k) values.push_back(c.anchor_b[k]);
   }
   return values;
 }
 
 void BodyContactSolver::restore(const std::vector<double>& values) {
-  if (values.empty() || values.size() != 1 + 7 * static_cast<std::size_t>(values[0])) {
+  if (values.empty() || values.size() != 1 + kSavedValues * static_cast<std::size_t>(values[0])) {
     throw std::runtime_error("the checkpoint's contact cache has the wrong length");
   }
   contacts_.clear();
-  for (std::size_t k = 1; k < values.size(); k += 7) {
+  for (std::size_t k = 1; k < values.size(); k += kSavedValues) {
     SolverContact c;
     c.pair = (static_cast<std::uint64_t>(values[k]) << 32) | static_cast<std::uint64_t>(values[k + 1]);
     c.feature = static_cast<std::uint32_t>(values[k + 2]);
     c.normal_impulse = values[k + 3];
     c.friction_impulse = Vec3(values[k + 4], values[k + 5], values[k + 6]);
+    c.anchor_b = Vec3(values[k + 7], values[k + 8], values[k + 9]);
     contacts_.push_back(c);
   }
 }

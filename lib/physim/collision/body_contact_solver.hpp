@@ -12,7 +12,8 @@
 ///     contacts come first, then body pairs in index order: a fixed order, so
 ///     the result is the same on every run.
 ///  2. Warm start: a contact with the same (pair, feature) as one of the
-///     previous solve starts from that contact's accumulated normal impulse and
+///     previous solve (else the nearest one of the pair within
+///     kWarmStartDistance) starts from that contact's accumulated normal impulse and
 ///     friction impulse (a world vector, projected onto the new tangent plane),
 ///     applied before the iterations.
 ///  3. Velocity iterations (`iterations` sweeps): per point, the normal impulse
@@ -23,7 +24,15 @@
 ///     for an approach faster than the bounce speed, 0 for a resting contact,
 ///     and -gap/h for a contact not yet touching (speculative: it may close its
 ///     gap in the next step but not more).
-///  4. Position iterations (kPositionIterations sweeps, NGS as in Box2D v2):
+///  4. Positions of the bodies that took an impulse, from the step's start with
+///     the new velocities (x = x_0 + h v', q = exp(h omega'/2) q_0: the step
+///     becomes a symplectic Euler step for them, as in Box2D, whose order is
+///     "forces, contact velocities, positions"). The integrator has moved them
+///     with the velocities before contact: a body resting on the floor fell
+///     g h^2/2 into it every step, which the position iterations below would
+///     have to undo through every box of a stack (measured: a ten-box stack
+///     sank 0.9 mm and crept sideways by centimetres with 10 sweeps).
+///  5. Position iterations (kPositionIterations sweeps, NGS as in Box2D v2):
 ///     per point, the current separation s from the two body-frame anchors,
 ///     C = clamp(kPositionFraction (s + kLinearSlop), -kMaxCorrection, 0), and a
 ///     pseudo-impulse -C/(n K n) that moves and turns the bodies without changing
@@ -61,6 +70,10 @@ inline constexpr double kPositionFraction = 0.5;
 inline constexpr double kMaxCorrection = 0.05;
 /// Position iterations per step.
 inline constexpr int kPositionIterations = 4;
+/// A contact without a feature match warm-starts from the nearest point of the
+/// same pair of the previous solve closer than this [m] (in b's frame): 5 mm,
+/// a tenth of the smallest shapes in the example scenes.
+inline constexpr double kWarmStartDistance = 5.0e-3;
 /// Default velocity iterations (solver.contact_iterations), see README.
 inline constexpr int kDefaultContactIterations = 10;
 
@@ -80,6 +93,7 @@ struct SolverContact {
   Eigen::Matrix2d tangent_mass = Eigen::Matrix2d::Zero();  ///< inverse of the tangent block of K
   double normal_impulse = 0.0;  ///< [N s] accumulated, >= 0
   Vec3 friction_impulse = Vec3::Zero();  ///< [N s] accumulated, |.| <= mu J_n
+  bool matched = false;         ///< taken as a warm start by the next solve
 };
 
 struct BodyContactStats {
@@ -93,9 +107,11 @@ class BodyContactSolver {
   explicit BodyContactSolver(const Model& model);
 
   /// Resolves every contact of the bodies at state y after a step of length h
-  /// [s]; `bounce_speed` [m/s]: slower approaches are inelastic. Returns true
-  /// when y changed.
-  bool solve(VectorXd& y, double h, double bounce_speed, int iterations, BodyContactStats& stats);
+  /// [s] from `y_start` (the state at the step's start; null: keep the
+  /// integrator's positions); `bounce_speed` [m/s]: slower approaches are
+  /// inelastic. Returns true when y changed.
+  bool solve(VectorXd& y, const VectorXd* y_start, double h, double bounce_speed, int iterations,
+             BodyContactStats& stats);
 
   /// The contacts of the last solve (their accumulated impulses are the next
   /// solve's warm start).
@@ -125,6 +141,7 @@ class BodyContactSolver {
   BroadPhase broad_phase_;
   std::vector<std::pair<int, int>> pairs_;
   std::vector<SolverContact> contacts_, previous_;
+  std::vector<char> pushed_;  ///< per body: took a contact impulse in this solve
 };
 
 }  // namespace physim::collision

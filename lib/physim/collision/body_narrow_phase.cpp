@@ -227,14 +227,20 @@ struct ClipVertex {
   std::uint32_t id;
 };
 
-/// Sutherland-Hodgman: the part of `in` with n.(p - c) <= d, into `out`.
+/// Sutherland-Hodgman: the part of `in` with n.(p - c) <= d + kClipTolerance,
+/// into `out`. The tolerance matters for equal boxes stacked face on face: their
+/// vertices lie on the side planes, and without it round-off would decide from
+/// step to step whether a corner is kept or cut (new feature ids, no warm start).
 int clip_polygon(const ClipVertex* in, int count, const Vec3& n, double d, std::uint32_t plane,
                  ClipVertex* out) {
+  // 1e-9 m: far above the round-off of metre-scale coordinates (1e-16 m), far
+  // below any size a contact point's position matters at.
+  constexpr double kClipTolerance = 1e-9;
   int written = 0;
   for (int k = 0; k < count; ++k) {
     const ClipVertex& a = in[k];
     const ClipVertex& b = in[(k + 1) % count];
-    const double da = n.dot(a.p) - d, db = n.dot(b.p) - d;
+    const double da = n.dot(a.p) - d - kClipTolerance, db = n.dot(b.p) - d - kClipTolerance;
     if (da <= 0.0) out[written++] = a;
     if ((da <= 0.0) != (db <= 0.0)) {
       const double s = da / (da - db);

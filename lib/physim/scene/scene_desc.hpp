@@ -40,7 +40,7 @@ struct SolverDesc {
   bool constraint_projection = false;   ///< project onto C = 0, C' = 0 after each step
   int substeps = 1;                ///< pbd/xpbd: substeps per step (>= 1)
   int iterations = 10;             ///< pbd/xpbd: projection sweeps per substep (>= 1)
-  int contact_iterations = 10;     ///< rigid-body contact: velocity sweeps per step (>= 1)
+  int contact_iterations = 20;     ///< rigid-body contact: velocity sweeps per step (>= 1)
 };
 
 /// The camera of `output.frames.camera`; without eye and target, the

@@ -42,8 +42,8 @@ const KeySpec kSolverSpecs[] = {
      "iterations: 10"},
     {"contact_iterations", KeyShape::kValue, nullptr, false, true,
      "rigid-body contact: velocity sweeps of the contact solver per step, an integer from 1 to 10000, "
-     "default 10",
-     "contact_iterations: 10"},
+     "default 20",
+     "contact_iterations: 20"},
 };
 
 constexpr KeySpec kFeedbackSpecs[] = {

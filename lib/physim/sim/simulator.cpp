@@ -330,6 +330,7 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       double t = state_.t;
       const double t_prev = t;
       if (events_) y_prev_ = state_.y;
+      if (body_contacts_) y_body_start_ = state_.y;
       const integrators::StepResult r = integrator_->step(system_, t, h, state_.y);
       result.stats.rhs_evaluations += r.rhs_evaluations;
       if (!r.status.is_ok()) {
@@ -409,6 +410,7 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
 
     double t = state_.t;
     if (events_) y_prev_ = state_.y;
+    if (body_contacts_) y_body_start_ = state_.y;
     const integrators::StepResult r = integrator_->step(system_, t, h, state_.y);
     result.stats.rhs_evaluations += r.rhs_evaluations;
     evaluations_this_step += r.rhs_evaluations;
@@ -472,7 +474,7 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
     // The one place where quaternion drift is removed (rigid/body_dynamics.hpp);
     // f(t, y) reads q / |q| anyway, so the method's cached derivative stays exact.
     if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
-    if (resolve_body_contacts(r.h_taken, row)) collided = true;
+    if (resolve_body_contacts(row.dt, row)) collided = true;
     if (!project_if_asked(result)) return result;
     if (!state_.y.allFinite()) {
       fail(result, describe_non_finite(state_.t, step));
@@ -518,7 +520,7 @@ bool Simulator::resolve_body_contacts(double h, output::SolverRow& row) {
   const double resting = model_.collisions ? model_.collisions->resting_speed : 0.0;
   const double bounce = std::max({resting, 2.0 * model_.gravity.norm() * h, collision::kBodyBounceSpeed});
   collision::BodyContactStats stats;
-  const bool changed = body_contacts_->solve(state_.y, h, bounce, settings_.contact_iterations, stats);
+  const bool changed = body_contacts_->solve(state_.y, &y_body_start_, h, bounce, settings_.contact_iterations, stats);
   row.impulse += stats.impulse;
   row.impulses += stats.contacts;
   return changed;

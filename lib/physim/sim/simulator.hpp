@@ -49,7 +49,7 @@ struct SimulationSettings {
   bool extrapolate = false; ///< doubling: local extrapolation
   int substeps = 1;         ///< pbd/xpbd: substeps per step
   int iterations = 10;      ///< pbd/xpbd: projection sweeps per substep
-  int contact_iterations = 10;  ///< rigid bodies: contact solver velocity sweeps per step
+  int contact_iterations = 20;  ///< rigid bodies: contact solver velocity sweeps per step
   /// adaptive: consecutive rejections before the run fails.
   int max_consecutive_rejections = 100;
 };
@@ -202,6 +202,7 @@ class Simulator {
   std::unique_ptr<pbd::PositionBasedSystem> position_based_;
   /// Rigid-body contact (bodies with planes or with each other), warm-started across steps.
   std::unique_ptr<collision::BodyContactSolver> body_contacts_;
+  VectorXd y_body_start_;  ///< the state at the start of the step (body contact only)
   CheckpointPolicy checkpoint_policy_;
   double next_checkpoint_time_ = std::numeric_limits<double>::infinity();  ///< [s] next periodic checkpoint
   std::optional<output::CheckpointRecord> resume_;  ///< set by resume_from()
