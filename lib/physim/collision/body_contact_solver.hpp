@@ -68,14 +68,16 @@ inline constexpr double kPositionFraction = 0.5;
 /// Largest correction [m] of one position iteration (deep overlaps at start-up
 /// are pushed apart over several steps, not in one jump).
 inline constexpr double kMaxCorrection = 0.05;
-/// Position iterations per step.
-inline constexpr int kPositionIterations = 4;
+/// Position iterations per step (2: see README "Rigid bodies" for the
+/// measurements of 1, 2, 4 and 10 on the ten-box stack).
+inline constexpr int kPositionIterations = 2;
 /// A contact without a feature match warm-starts from the nearest point of the
 /// same pair of the previous solve closer than this [m] (in b's frame): 5 mm,
 /// a tenth of the smallest shapes in the example scenes.
 inline constexpr double kWarmStartDistance = 5.0e-3;
-/// Default velocity iterations (solver.contact_iterations), see README.
-inline constexpr int kDefaultContactIterations = 10;
+/// Default velocity iterations (solver.contact_iterations), see README: the
+/// ten-box stack drifts by centimetres at 10, stands to 0.5 mm at 15 and 20.
+inline constexpr int kDefaultContactIterations = 20;
 
 /// One contact point of the solver (public for tests and the checkpoint).
 struct SolverContact {
