@@ -38,23 +38,19 @@ int support_points(const Model& model, const VectorXd& y, Index k, const Vec3& n
       return 2;
     }
     case BodyShape::kCylinder: {
-      // The deepest rim point of each end disc: towards -n within the disc's plane
-      // (any rim point when n is along the axis: then two opposite ones, so a
-      // cylinder standing on an end is supported on a line, not a point).
+      // Four rim points of each end disc, 90 degrees apart, starting from the
+      // deepest one (towards -n within the disc's plane; any rim point when n
+      // is along the axis). A cylinder on its side touches with the first point
+      // of each disc; one standing on an end, even slightly tilted, with the
+      // four of that disc (with only the deepest point it would pivot on its rim).
       const Vec3 half = 0.5 * shape.size[1] * axis;
       const Vec3 in_plane = -n + n.dot(axis) * axis;
       const double length = in_plane.norm();
-      if (length > 1e-9) {
-        const Vec3 rim = r * in_plane / length;
-        points[0] = x + half + rim;
-        points[1] = x - half + rim;
-        return 2;
-      }
-      const Vec3 u = axis.unitOrthogonal() * r;
+      const Vec3 u = (length > 1e-9 ? Vec3(in_plane / length) : axis.unitOrthogonal()) * r;
       const Vec3 w = axis.cross(u);
       int count = 0;
       for (const Vec3& end : {Vec3(x + half), Vec3(x - half)}) {
-        for (const Vec3& rim : {u, Vec3(-u), w, Vec3(-w)}) points[count++] = end + rim;
+        for (const Vec3& rim : {u, w, Vec3(-u), Vec3(-w)}) points[count++] = end + rim;
       }
       return count;
     }

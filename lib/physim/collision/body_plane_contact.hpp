@@ -11,7 +11,7 @@
 /// impact faster than the bounce threshold, else 0 (resting). Then the body is
 /// moved along n out of the plane by its deepest penetration (projection).
 /// Support points: sphere 1 (centre - r n), box 8 vertices, capsule its two cap
-/// centres - r n, cylinder the deepest rim point of each end disc.
+/// centres - r n, cylinder four rim points of each end disc (from the deepest).
 #include "physim/model/model.hpp"
 
 namespace physim::collision {
