@@ -99,6 +99,10 @@ def pile_scene(name, boxes_only, duration, dt, comment):
                 z = 0.3 + 0.4 * layer
                 q = random_quaternion(rng)
                 shape = "box" if boxes_only else shapes[k % 4]
+                # Point contacts do not resist rolling or spinning on the spot: a little
+                # angular damping stands in for rolling resistance (time constant
+                # I_roll / c, about 1 s for the balls), so the pile comes to rest.
+                rolling = "" if boxes_only else ", angular_damping: 0.02"
                 if shape == "box":
                     size = vec([0.15 + 0.1 * rng.uniform(), 0.15 + 0.1 * rng.uniform(), 0.1 + 0.1 * rng.uniform()])
                 elif shape == "sphere":
@@ -108,16 +112,17 @@ def pile_scene(name, boxes_only, duration, dt, comment):
                 else:
                     size = vec([0.06 + 0.03 * rng.uniform(), 0.15 + 0.08 * rng.uniform()])
                 lines.append(f"  - {{name: b{k}, shape: {shape}, size: {size}, density: 500.0, "
-                             f"position: {vec([x, y, z])}, orientation: {vec(q)}, friction: 0.5}}\n")
+                             f"position: {vec([x, y, z])}, orientation: {vec(q)}, friction: 0.5{rolling}}}\n")
                 k += 1
     return "".join(lines)
 
 
 def mixed_pile():
-    return pile_scene("mixed_pile", False, 5.0, "2.0e-3",
+    return pile_scene("mixed_pile", False, 8.0, "2.0e-3",
                       "# 100 bodies (25 each of boxes, spheres, capsules, cylinders), randomly\n"
                       "# oriented on a lattice, dropped into a 2 m bin: they fall, collide and settle\n"
-                      "# into a pile at rest (written by tools/make_rigid_scenes.py).\n")
+                      "# into a pile at rest (written by tools/make_rigid_scenes.py). angular_damping\n"
+                      "# stands in for rolling resistance, which point contacts do not have.\n")
 
 
 def box_pile(duration=3.0):
