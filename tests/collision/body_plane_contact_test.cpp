@@ -55,9 +55,9 @@ TEST_CASE("a ball bounces to e^2 of its drop height", "[rigid][collision]") {
   // Dropped with its bottom 1 m above the floor, e = 0.5: apex 0.25 m after the first
   // bounce. The impact is found at the end of a step (not located inside it): the
   // impact speed v_i = 4.43 m/s is off by at most g h, which moves the apex
-  // e^2 v_i g h / g = e^2 v_i h; and the ball leaves from where the step started
-  // (x_0 + h v', collision/body_contact_solver.hpp), up to v_i h above the
-  // floor. Together (1 + e^2) v_i h = 5.5 mm.
+  // e^2 v_i g h / g = e^2 v_i h; and the ball leaves from up to v_i h inside
+  // the floor, of which the position iterations remove 3/4 (two sweeps of
+  // half). Together at most (1 + e^2) v_i h = 5.5 mm.
   const std::string yaml =
       "duration: 1.4\ngravity: [0, 0, -9.81]\nsolver: {integrator: rk4, dt: 1.0e-3}\noutput: {rate: 1000}\n"
       "planes:\n  - {point: [0, 0, 0], normal: [0, 0, 1], restitution: 0.5}\n"

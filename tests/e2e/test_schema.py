@@ -191,8 +191,9 @@ particles:
 rigid_bodies:
   - {name: crate, shape: box, size: [1, 0.5, 0.25], density: 500, inertia: [[2, 0, 0], [0, 3, 0], [0, 0, 4]],
      position: [0, 0, 1], orientation: [1, 0, 0, 0], velocity: [0, 0, 0], angular_velocity: [0, 0, 1],
-     linear_damping: 0.1, angular_damping: 0.01}
+     linear_damping: 0.1, angular_damping: 0.01, restitution: 0.5, friction: 0.4}
   - {name: ball, shape: sphere, size: 0.1, mass: 1, position: [1, 0, 1]}
+solver: {contact_iterations: 30}
 springs:
   - {between: [hook, {body: crate, anchor: [0, 0, 0.125]}], stiffness: 100.0}
   - {between: [{body: 0}, {body: ball, anchor: [0, 0, 0.1]}], stiffness: 10.0}

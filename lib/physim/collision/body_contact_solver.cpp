@@ -104,10 +104,16 @@ void BodyContactSolver::add_contact(int a, int b, std::uint64_t pair, const Cont
     c.friction = std::sqrt(ma * mb);
   }
   const double vn = n.dot(velocity_at(b, rb) - velocity_at(a, ra));
-  if (vn < -bounce_speed) {
+  // Bounce when approaching faster than the bounce speed and the gap (if any)
+  // would close within the next step; a contact still further away than that
+  // may close its gap but not more (a bounce there would start from above the
+  // surface: a box kept hopping on the 1 mm margin forever).
+  const double gap = -cp.depth;
+  if (vn < -bounce_speed && -vn * h >= gap) {
     c.target = -c.restitution * vn;
+    c.bounce = c.restitution;
   } else {
-    c.target = cp.depth < 0.0 ? cp.depth / h : 0.0;
+    c.target = gap > 0.0 ? -gap / h : 0.0;
   }
   contacts_.push_back(c);
 }
@@ -247,9 +253,11 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
   for (const SolverContact& c : contacts_) {
     const Vec3 impulse = c.normal_impulse * c.normal + c.friction_impulse;
     stats.impulse += c.normal_impulse;
+    // 1: took a resting impulse; 2: bounced (restitution) somewhere.
+    const char mark = c.bounce > 0.0 ? 2 : 1;
     if (c.normal_impulse > 0.0) {
-      if (c.a >= 0) pushed_[static_cast<std::size_t>(c.a)] = 1;
-      pushed_[static_cast<std::size_t>(c.b)] = 1;
+      if (c.a >= 0) pushed_[static_cast<std::size_t>(c.a)] = std::max(pushed_[static_cast<std::size_t>(c.a)], mark);
+      pushed_[static_cast<std::size_t>(c.b)] = std::max(pushed_[static_cast<std::size_t>(c.b)], mark);
     }
     if (c.a >= 0) {
       out.P.col(c.a) -= impulse;
@@ -259,12 +267,16 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
     out.L.col(c.b) += (c.point - out.x.col(c.b)).cross(impulse);
   }
   stats.contacts += static_cast<int>(contacts_.size());
-  // Bodies that took an impulse move from the step's start with their new velocities.
+  // Bodies that took a resting impulse move from the step's start with their new
+  // velocities. Bodies that bounced keep the integrator's end (the position
+  // pass moves them out): leaving from the step's start, up to v h above the
+  // surface, a box on e = 0.5 kept hopping at 2 g h / (1 - e^2) = 0.052 m/s,
+  // above the bounce threshold, forever.
   if (y_start != nullptr) {
     const ConstBodyView start(model_.layout, *y_start);
     for (int k = 0; k < static_cast<int>(model_.body_count()); ++k) {
       const auto i = static_cast<std::size_t>(k);
-      if (!pushed_[i]) continue;
+      if (pushed_[i] != 1) continue;
       out.x.col(k) = start.x.col(k) + h * model_.bodies.inv_mass[i] * out.P.col(k);
       const Eigen::Quaterniond q =
           rigid::rotate_by(rigid::unit_quaternion(start.q.col(k)), inv_inertia_[i] * out.L.col(k), h);

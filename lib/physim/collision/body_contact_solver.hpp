@@ -21,10 +21,15 @@
 ///     K = (1/M_a + 1/M_b) 1 - [r_a]x I_a^-1 [r_a]x - [r_b]x I_b^-1 [r_b]x; then
 ///     the friction impulse J_t (both tangent directions at once, by the 2 x 2
 ///     block of K) clamped to the Coulomb disc |J_t| <= mu J_n. Target: -e v_n0
-///     for an approach faster than the bounce speed, 0 for a resting contact,
-///     and -gap/h for a contact not yet touching (speculative: it may close its
-///     gap in the next step but not more).
-///  4. Positions of the bodies that took an impulse, from the step's start with
+///     (Newton's restitution) for an approach faster than the bounce speed
+///     that closes the gap within a step (-v_n0 h >= gap), 0 for a resting
+///     contact, -gap/h for one not yet touching (speculative: it may close
+///     its gap in the next step but not more). Per-point Newton targets can
+///     gain a little energy when several points of one body bounce at e = 1
+///     (measured below 1e-5 of the energy, README); Poisson's e J0 after the
+///     sweeps was tried and gained far more with warm starting and friction.
+///  4. Positions of the bodies that took a resting impulse (none of their
+///     contacts bounced), from the step's start with
 ///     the new velocities (x = x_0 + h v', q = exp(h omega'/2) q_0: the step
 ///     becomes a symplectic Euler step for them, as in Box2D, whose order is
 ///     "forces, contact velocities, positions"). The integrator has moved them
@@ -90,6 +95,7 @@ struct SolverContact {
   double depth = 0.0;           ///< [m] at detection, > 0 penetrating
   double friction = 0.0, restitution = 0.0;
   double target = 0.0;          ///< [m/s] normal speed the impulses aim for
+  double bounce = 0.0;          ///< restitution of a bouncing contact (0: none)
   double normal_mass = 0.0;     ///< 1/(n K n)
   Vec3 t1 = Vec3::UnitX(), t2 = Vec3::UnitY();
   Eigen::Matrix2d tangent_mass = Eigen::Matrix2d::Zero();  ///< inverse of the tangent block of K
