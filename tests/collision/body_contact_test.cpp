@@ -257,7 +257,7 @@ TEST_CASE("dominoes topple one after the other and all end down", "[rigid][conta
 
 TEST_CASE("a pile of 100 mixed shapes comes to rest without interpenetrating", "[rigid][contact]") {
   // scenes/mixed_pile.yaml: 25 boxes, spheres, capsules and cylinders dropped
-  // into a bin. At the end (8 s) 99 bodies are below 1.6e-3 m/s; one capsule
+  // into a bin. At the end (8 s) 99 bodies are below 1.2e-3 m/s; one capsule
   // lying across a box edge still creeps at 5e-3 m/s (1.4 mm/s measured over the
   // last second: the capsule-box contact is an approximation, README), so the
   // bar here is 1 cm/s, and the total kinetic energy below 1e-4 J. No pair

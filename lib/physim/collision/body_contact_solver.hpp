@@ -80,8 +80,10 @@ inline constexpr int kPositionIterations = 2;
 /// same pair of the previous solve closer than this [m] (in b's frame): 5 mm,
 /// a tenth of the smallest shapes in the example scenes.
 inline constexpr double kWarmStartDistance = 5.0e-3;
-/// Default velocity iterations (solver.contact_iterations), see README: the
-/// ten-box stack drifts by centimetres at 10, stands to 0.5 mm at 15 and 20.
+/// Default velocity iterations (solver.contact_iterations), see README: the top
+/// of the ten-box stack drifts 1.3 mm over 10 s at 10 sweeps, 0.9 mm at 15,
+/// 0.5 mm at 20 (and, not understood yet, 4.7 mm and 1.8 mm at 30 and 40,
+/// where the stack keeps rocking at 0.04 m/s).
 inline constexpr int kDefaultContactIterations = 20;
 
 /// One contact point of the solver (public for tests and the checkpoint).
