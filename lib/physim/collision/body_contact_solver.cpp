@@ -49,6 +49,7 @@ BodyContactSolver::BodyContactSolver(const Model& model)
   pushed_.resize(n);
   for (std::size_t k = 0; k < n; ++k) poses_[k].shape = model.bodies.shape[k];
   contacts_.reserve(8 * n);
+  rows_.reserve(8 * n);
   previous_.reserve(8 * n);
 }
 
@@ -214,18 +215,55 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
     ++stats.warm_started;
   }
 
-  // Levers, once (positions do not move during the velocity iterations).
+  // The rows of the sweeps, once (positions do not move during them): per body
+  // end the lever cross products r x d and their images I^-1 (r x d) for d = n,
+  // t1, t2, so that a sweep is dot products and scaled additions only
+  // (measured: the sweeps were 75 % of a pile's step with the 3 x 3 products
+  // recomputed at every application).
   const ConstBodyView view(model_.layout, y);
+  rows_.resize(contacts_.size());
+  for (std::size_t m = 0; m < contacts_.size(); ++m) {
+    const SolverContact& c = contacts_[m];
+    Row& row = rows_[m];
+    row.a = c.a;
+    row.b = c.b;
+    const Vec3 rb = c.point - view.x.col(c.b);
+    const auto ib = static_cast<std::size_t>(c.b);
+    row.mb = model_.bodies.inv_mass[ib];
+    row.rnb = rb.cross(c.normal);
+    row.rt1b = rb.cross(c.t1);
+    row.rt2b = rb.cross(c.t2);
+    row.inb = inv_inertia_[ib] * row.rnb;
+    row.it1b = inv_inertia_[ib] * row.rt1b;
+    row.it2b = inv_inertia_[ib] * row.rt2b;
+    if (c.a >= 0) {
+      const Vec3 ra = c.point - view.x.col(c.a);
+      const auto ia = static_cast<std::size_t>(c.a);
+      row.ma = model_.bodies.inv_mass[ia];
+      row.rna = ra.cross(c.normal);
+      row.rt1a = ra.cross(c.t1);
+      row.rt2a = ra.cross(c.t2);
+      row.ina = inv_inertia_[ia] * row.rna;
+      row.it1a = inv_inertia_[ia] * row.rt1a;
+      row.it2a = inv_inertia_[ia] * row.rt2a;
+    }
+  }
   for (int sweep = 0; sweep < iterations; ++sweep) {
-    for (SolverContact& c : contacts_) {
-      const Vec3 ra = c.a >= 0 ? Vec3(c.point - view.x.col(c.a)) : Vec3::Zero();
-      const Vec3 rb = c.point - view.x.col(c.b);
+    for (std::size_t m = 0; m < contacts_.size(); ++m) {
+      SolverContact& c = contacts_[m];
+      const Row& row = rows_[m];
       const Vec3& n = c.normal;
+      auto vb = velocity_.col(row.b);
+      auto wb = omega_.col(row.b);
       // Friction first (Box2D's order: the normal impulse, solved last, is then
       // the most accurate), both tangents at once, inside the Coulomb disc.
       if (c.friction > 0.0) {
-        const Vec3 v = velocity_at(c.b, rb) - velocity_at(c.a, ra);
-        const Eigen::Vector2d vt(c.t1.dot(v), c.t2.dot(v));
+        Eigen::Vector2d vt(c.t1.dot(vb) + row.rt1b.dot(wb), c.t2.dot(vb) + row.rt2b.dot(wb));
+        if (row.a >= 0) {
+          const auto va = velocity_.col(row.a);
+          const auto wa = omega_.col(row.a);
+          vt -= Eigen::Vector2d(c.t1.dot(va) + row.rt1a.dot(wa), c.t2.dot(va) + row.rt2a.dot(wa));
+        }
         const Eigen::Vector2d dj = -(c.tangent_mass * vt);
         Vec3 jt = c.friction_impulse + dj[0] * c.t1 + dj[1] * c.t2;
         const double limit = c.friction * c.normal_impulse;
@@ -233,16 +271,26 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
         if (length > limit) jt *= limit / length;
         const Vec3 dt = jt - c.friction_impulse;
         c.friction_impulse = jt;
-        apply(c.a, ra, dt, -1.0);
-        apply(c.b, rb, dt, 1.0);
+        const double d1 = dt.dot(c.t1), d2 = dt.dot(c.t2);
+        vb += row.mb * dt;
+        wb += d1 * row.it1b + d2 * row.it2b;
+        if (row.a >= 0) {
+          velocity_.col(row.a) -= row.ma * dt;
+          omega_.col(row.a) -= d1 * row.it1a + d2 * row.it2a;
+        }
       }
       // Normal.
-      const double vn = n.dot(velocity_at(c.b, rb) - velocity_at(c.a, ra));
+      double vn = n.dot(vb) + row.rnb.dot(wb);
+      if (row.a >= 0) vn -= n.dot(velocity_.col(row.a)) + row.rna.dot(omega_.col(row.a));
       const double jn = std::max(0.0, c.normal_impulse + (c.target - vn) * c.normal_mass);
-      const Vec3 dn = (jn - c.normal_impulse) * n;
+      const double d = jn - c.normal_impulse;
       c.normal_impulse = jn;
-      apply(c.a, ra, dn, -1.0);
-      apply(c.b, rb, dn, 1.0);
+      vb += (row.mb * d) * n;
+      wb += d * row.inb;
+      if (row.a >= 0) {
+        velocity_.col(row.a) -= (row.ma * d) * n;
+        omega_.col(row.a) -= d * row.ina;
+      }
     }
   }
 

@@ -151,6 +151,16 @@ class BodyContactSolver {
   BroadPhase broad_phase_;
   std::vector<std::pair<int, int>> pairs_;
   std::vector<SolverContact> contacts_, previous_;
+  /// Per contact, for the sweeps: levers' cross products with n, t1, t2 and
+  /// their images under the world inverse inertia, per body end (a: zero for a plane).
+  struct Row {
+    int a = -1, b = -1;
+    double ma = 0.0, mb = 0.0;
+    Vec3 rna = Vec3::Zero(), rt1a = Vec3::Zero(), rt2a = Vec3::Zero();
+    Vec3 ina = Vec3::Zero(), it1a = Vec3::Zero(), it2a = Vec3::Zero();
+    Vec3 rnb, rt1b, rt2b, inb, it1b, it2b;
+  };
+  std::vector<Row> rows_;
   std::vector<char> pushed_;  ///< per body: took a contact impulse in this solve
 };
 
