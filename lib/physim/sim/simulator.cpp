@@ -112,9 +112,9 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
       grid_(make_time_grid(settings)),
       workspace_(model, settings.threads),
       integrator_(make_stepper(settings)) {
-  // Body contact is resolved at the end of each step (collision/body_plane_contact.hpp):
+  // Body contact is resolved at the end of each step (collision/body_contact_solver.hpp):
   // an adaptive step over free flight could otherwise carry a body far into a
-  // plane, so with bodies and planes the adaptive step is capped at solver.dt.
+  // plane or another body, so with body contact the adaptive step is capped at solver.dt.
   // Bodies touching planes or each other: one contact solver (collision/body_contact_solver.hpp).
   const bool body_contact = model.body_count() > 1 || (model.body_count() > 0 && !model.planes.empty());
   if (body_contact) body_contacts_ = std::make_unique<collision::BodyContactSolver>(model);

@@ -155,8 +155,8 @@ class Simulator {
   /// (after every accepted step, before its end-of-step sample; dense samples
   /// inside the step come from the unprojected interpolant). False, with
   /// result failed, when it fails.
-  /// Rigid bodies against planes after an accepted step of length h
-  /// (collision/body_plane_contact.hpp); true when the state changed.
+  /// Rigid-body contact (planes and body pairs) after an accepted step of
+  /// length h (collision/body_contact_solver.hpp); true when the state changed.
   bool resolve_body_contacts(double h, output::SolverRow& row);
   bool project_if_asked(RunResult& result);
   /// Marks result failed (exit 5) at time t with `reason`.
