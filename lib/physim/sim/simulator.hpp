@@ -21,6 +21,9 @@
 namespace physim::pbd {
 class PositionBasedSystem;
 }
+namespace physim::collision {
+class BodyContactSolver;
+}
 
 namespace physim::sim {
 
@@ -46,6 +49,7 @@ struct SimulationSettings {
   bool extrapolate = false; ///< doubling: local extrapolation
   int substeps = 1;         ///< pbd/xpbd: substeps per step
   int iterations = 10;      ///< pbd/xpbd: projection sweeps per substep
+  int contact_iterations = 20;  ///< rigid bodies: contact solver velocity sweeps per step
   /// adaptive: consecutive rejections before the run fails.
   int max_consecutive_rejections = 100;
 };
@@ -151,8 +155,8 @@ class Simulator {
   /// (after every accepted step, before its end-of-step sample; dense samples
   /// inside the step come from the unprojected interpolant). False, with
   /// result failed, when it fails.
-  /// Rigid bodies against planes after an accepted step of length h
-  /// (collision/body_plane_contact.hpp); true when the state changed.
+  /// Rigid-body contact (planes and body pairs) after an accepted step of
+  /// length h (collision/body_contact_solver.hpp); true when the state changed.
   bool resolve_body_contacts(double h, output::SolverRow& row);
   bool project_if_asked(RunResult& result);
   /// Marks result failed (exit 5) at time t with `reason`.
@@ -196,6 +200,9 @@ class Simulator {
   bool watch_energy_ = true;             ///< off when kinematic fixed particles can feed energy
   /// pbd/xpbd: external forces and the spring constraints (pbd/), bound to the integrator.
   std::unique_ptr<pbd::PositionBasedSystem> position_based_;
+  /// Rigid-body contact (bodies with planes or with each other), warm-started across steps.
+  std::unique_ptr<collision::BodyContactSolver> body_contacts_;
+  VectorXd y_body_start_;  ///< the state at the start of the step (body contact only)
   CheckpointPolicy checkpoint_policy_;
   double next_checkpoint_time_ = std::numeric_limits<double>::infinity();  ///< [s] next periodic checkpoint
   std::optional<output::CheckpointRecord> resume_;  ///< set by resume_from()
