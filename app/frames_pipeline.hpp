@@ -8,7 +8,8 @@
 
 #include "physim/model/model.hpp"
 #include "physim/render/frame_clock.hpp"
-#include "physim/render/frame_writer.hpp"
+#include "physim/render/frame_setup.hpp"
+#include "physim/render/module_loader.hpp"
 #include "physim/scene/scene_desc.hpp"
 
 namespace physim::app {
@@ -17,20 +18,20 @@ namespace physim::app {
 /// directory replaced by `dir` when that is not empty.
 render::FrameSettings frame_settings(const scene::SceneDesc& scene, const std::string& dir);
 
-/// An OSMesa context, a FrameWriter and the FrameSequencer that feeds it,
-/// with progress on stderr when asked.
+/// A FrameSink from the render module (loaded here, on first use) and the
+/// FrameSequencer that feeds it, with progress on stderr when asked.
 class FramePipeline {
  public:
   /// `x0`: the first sample's positions; `range`: the frames to write, of
   /// which there are `frame_count` (for progress).
-  /// @throws render::RenderError, IoError.
+  /// @throws render::RenderError (no render module, no GL context), IoError.
   FramePipeline(const Model& model, const render::FrameSettings& settings, const Matrix3Xd& x0,
                 const std::string& scene_sha256, render::FrameRange range, std::int64_t frame_count,
                 bool progress);
   ~FramePipeline();
 
   render::FrameSequencer& sequencer() { return sequencer_; }
-  std::int64_t frames_written() const { return writer_.frames_written(); }
+  std::int64_t frames_written() const { return sink_->frames_written(); }
   /// Wall time spent rendering and writing frames [s].
   double render_seconds() const { return render_seconds_; }
   /// Ends the progress line.
@@ -39,8 +40,8 @@ class FramePipeline {
  private:
   void emit(std::int64_t frame, double t, const Matrix3Xd& x);
 
-  std::unique_ptr<render::GlContext> context_;
-  render::FrameWriter writer_;
+  render::FrameSinkPtr sink_;
+  render::FrameState state_;
   render::FrameSequencer sequencer_;
   std::int64_t frame_count_;
   bool progress_;

@@ -3,6 +3,11 @@
 file(GLOB_RECURSE PHYSIM_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/physim/*.cpp)
 
+# The renderer's GL and libpng code goes into the render module, not the engine
+# (physim/render/render_module.cmake).
+include(physim/render/render_module.cmake)
+list(FILTER PHYSIM_LIB_SOURCES EXCLUDE REGEX "${PHYSIM_RENDER_MODULE_REGEX}")
+
 configure_file(physim/core/version.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/physim/core/version.hpp @ONLY)
 
@@ -28,8 +33,7 @@ configure_file(physim/scene/schema_text.cpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/physim/scene/schema_text.cpp @ONLY)
 target_sources(physim_lib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/physim/scene/schema_text.cpp)
 
-# render/: OSMesa (Mesa's off-screen software GL, no display or GPU) and libpng.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-find_package(PNG REQUIRED)
-target_link_libraries(physim_lib PRIVATE PkgConfig::OSMESA PNG::PNG)
+# render/: the GL half is a module that physim loads with dlopen when frames are
+# asked for (physim/render/render_module.cmake); the engine only needs dlopen.
+target_link_libraries(physim_lib PRIVATE ${CMAKE_DL_LIBS})
+add_render_module_targets()

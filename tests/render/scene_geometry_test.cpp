@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "physim/collision/geometry.hpp"
-#include "physim/render/frame_writer.hpp"
+#include "physim/render/frame_setup.hpp"
 
 using namespace physim;
 

@@ -26,7 +26,7 @@ target_link_libraries(constraint_bench PRIVATE physim_lib)
 # Render benchmark (tools/bench/run_render): ms per 1280 x 720 frame.
 add_executable(render_bench render_bench.cpp)
 target_compile_options(render_bench PRIVATE ${PHYSIM_CXX_FLAGS})
-target_link_libraries(render_bench PRIVATE physim_lib)
+target_link_libraries(render_bench PRIVATE physim_lib physim_render_objects)
 
 # Cloth throughput (tools/bench/run_cloth): physim's symplectic_euler and xpbd
 # against a hand-written spring loop; not part of the test suite.

@@ -26,18 +26,31 @@ def wall(cmd, cwd, repeats):
     return statistics.median(times[1:])  # the first run warms the page cache
 
 
-def end_to_end(repeats):
+def peak_rss_mb(cmd, cwd):
+    """Peak resident set of one run of `cmd` [MB], from the kernel's rusage of that child."""
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(proc.pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 0, cmd
+    return usage.ru_maxrss / 1024.0  # ru_maxrss is in KiB on Linux
+
+
+def end_to_end(repeats, physim=PHYSIM):
     scene = REPO / "tools" / "bench" / "tiny.yaml"
     with tempfile.TemporaryDirectory() as tmp:
-        startup = wall([PHYSIM, "--version"], tmp, repeats)
-        validate = wall([PHYSIM, "validate", "-q", scene], tmp, repeats)
-        run = wall([PHYSIM, "run", scene, "-o", "tiny.h5", "--threads", "1"], tmp, repeats)
+        startup = wall([physim, "--version"], tmp, repeats)
+        validate = wall([physim, "validate", "-q", scene], tmp, repeats)
+        run = wall([physim, "run", scene, "-o", "tiny.h5", "--threads", "1"], tmp, repeats)
+        rss = {"physim --version": peak_rss_mb([physim, "--version"], tmp),
+               "run": peak_rss_mb([physim, "run", scene, "-o", "tiny.h5", "--threads", "1"], tmp)}
     return {
         "benchmark": "end_to_end_tiny_scene",
+        "binary": str(physim),
         "repeats": repeats,
         "median_ms": {"physim --version": 1e3 * startup, "validate": 1e3 * validate, "run": 1e3 * run},
+        "peak_rss_mb": rss,
         "run_over_startup": run / startup,
         "target_ms": 20.0,
+        "load_average": os.getloadavg(),
     }
 
 
@@ -56,8 +69,15 @@ def constraint_chains(repeats):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeats", type=int, default=21)
+    parser.add_argument("--startup-only", action="store_true", help="only the end-to-end figures")
+    parser.add_argument("--compare", type=pathlib.Path, action="append", default=[],
+                        help="another physim binary timed in the same run, interleaved (e.g. an older build)")
     args = parser.parse_args()
     print(json.dumps(end_to_end(args.repeats), indent=2))
+    for other in args.compare:
+        print(json.dumps(end_to_end(args.repeats, other), indent=2))
+    if args.startup_only:
+        return
     for row in pairwise(max(5, args.repeats // 2)):
         print(json.dumps(row))
     for row in constraint_chains(max(21, args.repeats)):

@@ -19,7 +19,8 @@ constexpr double kNearFraction = 0.01;
 /// of the horizon, where it has faded into the horizon colour.
 constexpr double kPlaneExtentFactor = 20.0;
 
-Bounds initial_bounds(const SceneGeometry& geometry, const Matrix3Xd& x0) {
+Bounds initial_bounds(const SceneGeometry& geometry, const FrameState& first) {
+  const Matrix3Xd& x0 = first.x;
   Bounds bounds;
   for (Index k = 0; k < x0.cols(); ++k) {
     const auto i = static_cast<std::size_t>(k);
@@ -50,43 +51,6 @@ std::string format_time(double t) {
 
 }  // namespace
 
-SceneGeometry scene_geometry(const Model& model) {
-  SceneGeometry geometry;
-  geometry.radius = model.particles.radius;
-  // Cloth is drawn as its surface: springs between two of its mesh vertices
-  // (stretch, shear, bend) are not drawn as lines on top of it.
-  geometry.triangles = model.triangles;
-  std::vector<bool> on_mesh(static_cast<std::size_t>(model.particle_count()), false);
-  for (const std::array<int, 3>& t : model.triangles) {
-    for (const int v : t) on_mesh[static_cast<std::size_t>(v)] = true;
-  }
-  geometry.markers_listed = true;
-  for (Index k = 0; k < model.particle_count(); ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    if (!on_mesh[i] || model.particles.radius[i] > 0.0) geometry.markers.push_back(static_cast<int>(k));
-  }
-  for (Index k = 0; k < model.springs.size(); ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    const int a = model.springs.i[i];
-    const int b = model.springs.j[i];
-    if (on_mesh[static_cast<std::size_t>(a)] && on_mesh[static_cast<std::size_t>(b)]) continue;
-    geometry.springs.push_back({a, b});
-  }
-  // Collision planes, as the collision pass sees them (axis_u x axis_v = normal).
-  for (const Plane& plane : model.planes) {
-    RenderPlane shape;
-    shape.point = plane.point;
-    shape.normal = plane.normal;
-    shape.finite = plane.finite;
-    shape.axis_u = plane.axis_u;
-    shape.axis_v = plane.axis_v;
-    shape.half_u = plane.half_u;
-    shape.half_v = plane.half_v;
-    geometry.planes.push_back(shape);
-  }
-  return geometry;
-}
-
 std::string frame_file_name(std::int64_t frame) {
   char name[40];
   std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(frame));
@@ -94,14 +58,14 @@ std::string frame_file_name(std::int64_t frame) {
 }
 
 FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const FrameSettings& settings,
-                         const Matrix3Xd& x0, std::string scene_sha256)
+                         const FrameState& first, std::string scene_sha256)
     : geometry_(std::move(geometry)),
       settings_(settings),
       scene_sha256_(std::move(scene_sha256)),
       renderer_(context, settings.image),
       camera_(CameraDesc{}, 1.0, 0.1, 1.0) {
   // Stage and camera from the first sample's extent.
-  const Bounds bounds = initial_bounds(geometry_, x0);
+  const Bounds bounds = initial_bounds(geometry_, first);
   const double radius = bounds.radius();
   const CameraDesc desc = choose_camera(settings_, bounds);
   const double distance = (desc.target - desc.eye).norm();
@@ -123,7 +87,8 @@ FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const Frame
   }
 }
 
-void FrameWriter::fill_draw_list(const Matrix3Xd& x) {
+void FrameWriter::fill_draw_list(const FrameState& state) {
+  const Matrix3Xd& x = state.x;
   list_.planes = geometry_.planes;
   // Every particle, or the listed ones (scene_geometry(): mesh vertices are drawn by their mesh).
   const bool all = !geometry_.markers_listed;
@@ -149,8 +114,8 @@ void FrameWriter::fill_draw_list(const Matrix3Xd& x) {
   if (!geometry_.triangles.empty()) list_.meshes.push_back({x, geometry_.triangles});
 }
 
-Image FrameWriter::render(const Matrix3Xd& x) {
-  fill_draw_list(x);
+Image FrameWriter::render(const FrameState& state) {
+  fill_draw_list(state);
   return renderer_.render(list_, camera_, stage_);
 }
 
@@ -158,8 +123,8 @@ std::string FrameWriter::frame_path(std::int64_t frame) const {
   return (std::filesystem::path(settings_.dir) / frame_file_name(frame)).string();
 }
 
-void FrameWriter::write(std::int64_t frame, double t, const Matrix3Xd& x) {
-  const Image image = render(x);
+void FrameWriter::write(std::int64_t frame, double t, const FrameState& state) {
+  const Image image = render(state);
   const PngText text = {
       {"Software", std::string("physim ") + kVersion},
       {"physim:scene_sha256", scene_sha256_},

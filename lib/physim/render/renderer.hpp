@@ -10,6 +10,7 @@
 
 #include "physim/render/camera.hpp"
 #include "physim/render/draw_list.hpp"
+#include "physim/render/frame_setup.hpp"
 #include "physim/render/gl_context.hpp"
 
 namespace physim::render {
@@ -25,14 +26,6 @@ struct Image {
                                static_cast<std::size_t>(x));
     return {rgb[i], rgb[i + 1], rgb[i + 2]};
   }
-};
-
-struct RenderSettings {
-  int width = 640;   ///< [px] output image
-  int height = 480;  ///< [px]
-  /// Supersampling factor per axis: the frame is drawn at (samples * width) x
-  /// (samples * height) and each output pixel averages samples^2 of them.
-  int samples = 2;
 };
 
 /// Sizes that do not change from frame to frame, derived from the scene's

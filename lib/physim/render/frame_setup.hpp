@@ -1,0 +1,65 @@
+#pragma once
+/// What `physim` hands to the render module (render/module_api.hpp) for a
+/// sequence of frames: the scene's static geometry, the resolved
+/// `output.frames` settings and one frame's state. Plain data only: this
+/// header and what it includes need neither OpenGL nor libpng, so the CLI can
+/// prepare frames without linking them.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "physim/core/types.hpp"
+#include "physim/model/model.hpp"
+#include "physim/render/camera.hpp"
+#include "physim/render/draw_list.hpp"
+
+namespace physim::render {
+
+/// Size and supersampling of the images.
+struct RenderSettings {
+  int width = 640;   ///< [px] output image
+  int height = 480;  ///< [px]
+  /// Supersampling factor per axis: the frame is drawn at (samples * width) x
+  /// (samples * height) and each output pixel averages samples^2 of them.
+  int samples = 2;
+};
+
+/// What a frame draws besides positions, fixed for the run.
+struct SceneGeometry {
+  std::vector<double> radius;                 ///< [m] per particle; 0: a point
+  std::vector<std::array<int, 2>> springs;    ///< particle index pairs, drawn as lines
+  std::vector<std::array<int, 3>> triangles;  ///< particle index triples, one two-sided mesh
+  /// With markers_listed, the particles drawn as spheres (scene_geometry(): all but
+  /// the radius-less mesh vertices); otherwise every particle is.
+  std::vector<int> markers;
+  bool markers_listed = false;
+  std::vector<RenderPlane> planes;
+  /// Rigid bodies, one entry per body (model.hpp's ShapeSize: shape and dimensions).
+  std::vector<ShapeSize> bodies;
+};
+
+/// The geometry of a Model: radii, springs, cloth triangles, collision planes
+/// and rigid-body shapes.
+SceneGeometry scene_geometry(const Model& model);
+
+/// `output.frames` resolved.
+struct FrameSettings {
+  std::string dir = "frames";        ///< where the PNG files go (created if missing)
+  double fps = 30.0;                 ///< frames per simulated second, > 0
+  RenderSettings image;              ///< size and supersampling
+  std::optional<CameraDesc> camera;  ///< none: auto_camera() with fov_deg and up
+  double fov_deg = 40.0;             ///< automatic camera: vertical field of view [deg]
+  Vec3 up = Vec3::UnitZ();           ///< automatic camera: image up
+};
+
+/// The moving part of one frame.
+struct FrameState {
+  Matrix3Xd x;                        ///< [m] particle positions, 3 x N
+  Matrix3Xd body_x;                   ///< [m] body centres of mass, 3 x B
+  Eigen::Matrix<double, 4, Eigen::Dynamic> body_q;  ///< unit orientations (w, x, y, z), 4 x B
+};
+
+}  // namespace physim::render

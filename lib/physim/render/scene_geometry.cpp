@@ -1,0 +1,45 @@
+// The geometry frames draw, from a Model: compiled into physim itself (no GL),
+// handed to the render module with each sequence of frames.
+#include "physim/render/frame_setup.hpp"
+
+namespace physim::render {
+
+SceneGeometry scene_geometry(const Model& model) {
+  SceneGeometry geometry;
+  geometry.radius = model.particles.radius;
+  // Cloth is drawn as its surface: springs between two of its mesh vertices
+  // (stretch, shear, bend) are not drawn as lines on top of it.
+  geometry.triangles = model.triangles;
+  std::vector<bool> on_mesh(static_cast<std::size_t>(model.particle_count()), false);
+  for (const std::array<int, 3>& t : model.triangles) {
+    for (const int v : t) on_mesh[static_cast<std::size_t>(v)] = true;
+  }
+  geometry.markers_listed = true;
+  for (Index k = 0; k < model.particle_count(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (!on_mesh[i] || model.particles.radius[i] > 0.0) geometry.markers.push_back(static_cast<int>(k));
+  }
+  for (Index k = 0; k < model.springs.size(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const int a = model.springs.i[i];
+    const int b = model.springs.j[i];
+    if (on_mesh[static_cast<std::size_t>(a)] && on_mesh[static_cast<std::size_t>(b)]) continue;
+    geometry.springs.push_back({a, b});
+  }
+  // Collision planes, as the collision pass sees them (axis_u x axis_v = normal).
+  for (const Plane& plane : model.planes) {
+    RenderPlane shape;
+    shape.point = plane.point;
+    shape.normal = plane.normal;
+    shape.finite = plane.finite;
+    shape.axis_u = plane.axis_u;
+    shape.axis_v = plane.axis_v;
+    shape.half_u = plane.half_u;
+    shape.half_v = plane.half_v;
+    geometry.planes.push_back(shape);
+  }
+  geometry.bodies = model.bodies.shape;
+  return geometry;
+}
+
+}  // namespace physim::render
