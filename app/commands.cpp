@@ -115,7 +115,10 @@ int run_command(const RunOptions& given) {
     std::string planned = options.output_path.empty() ? default_output_path(scene) : options.output_path;
     if (options.output_path.empty() && !options.output_dir.empty()) planned = options.output_dir + "/" + planned;
     if (!options.resume.empty()) planned = options.resume;
-    if (const int code = check_resources(scene, settings, options.max_memory, planned, estimate); code != 0) return code;
+    const bool frames = !options.frames_dir.empty();
+    if (const int code = check_resources(scene, settings, options.max_memory, planned, estimate, frames); code != 0) {
+      return code;
+    }
   }
 
   const Model model = scene::build_model(scene);
@@ -202,8 +205,8 @@ int run_command(const RunOptions& given) {
     // Frames, when the scene or --frames asks: made from the samples as they come.
     if (scene.output.frames || !options.frames_dir.empty()) {
       const render::FrameSettings frame_options = frame_settings(scene, options.frames_dir);
-      const Matrix3Xd x0 = ConstParticleView(model.layout, simulator.state().y).x;
-      frames.emplace(model, frame_options, x0, info.scene_sha256, render::FrameRange{},
+      frames.emplace(model, frame_options, sim::frame_state(model, simulator.state().y), info.scene_sha256,
+                     render::FrameRange{},
                      render::last_frame_at_or_before(settings.duration, frame_options.fps) + 1,
                      show_progress(options.quiet));
     }

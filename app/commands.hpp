@@ -77,9 +77,11 @@ int apply_sweep_point(RunOptions& options);
 /// "2G" -> 2e9, "512Mi" -> 536870912, "1e9" -> 1e9. @throws UsageError.
 double parse_byte_size(const std::string& text);
 /// Exit 6, with the estimate, when the run would exceed the memory limit or the
-/// free space where `output_path` goes (resource_check.cpp); else 0.
+/// free space where `output_path` goes (resource_check.cpp); else 0. `frames`:
+/// --frames was given (the scene's output.frames counts as well).
 int check_resources(const scene::SceneDesc& scene, const sim::SimulationSettings& settings,
-                    const std::string& max_memory, const std::string& output_path, sim::ResourceEstimate& estimate);
+                    const std::string& max_memory, const std::string& output_path, sim::ResourceEstimate& estimate,
+                    bool frames = false);
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
                      bool quiet);
 int info_command(const std::string& path, bool json);

@@ -31,26 +31,22 @@ render::FrameSettings frame_settings(const scene::SceneDesc& scene, const std::s
 bool show_progress(bool quiet) { return !quiet && isatty(STDERR_FILENO) == 1; }
 
 FramePipeline::FramePipeline(const Model& model, const render::FrameSettings& settings,
-                             const Matrix3Xd& x0, const std::string& scene_sha256,
+                             const render::FrameState& first, const std::string& scene_sha256,
                              render::FrameRange range, std::int64_t frame_count, bool progress)
     : sequencer_(settings.fps, range,
-                 [this](std::int64_t frame, double t, const Matrix3Xd& x) { emit(frame, t, x); }),
+                 [this](std::int64_t frame, double t, const render::FrameState& state) { emit(frame, t, state); }),
       frame_count_(frame_count),
       progress_(progress) {
   const render::SceneGeometry geometry = render::scene_geometry(model);
-  state_.x = x0;
-  state_.body_x.resize(3, 0);
-  state_.body_q.resize(4, 0);
-  sink_ = render::make_frame_sink({&geometry, &settings, &state_, &scene_sha256});
+  sink_ = render::make_frame_sink({&geometry, &settings, &first, &scene_sha256});
 }
 
 FramePipeline::~FramePipeline() = default;
 
-void FramePipeline::emit(std::int64_t frame, double t, const Matrix3Xd& x) {
+void FramePipeline::emit(std::int64_t frame, double t, const render::FrameState& state) {
   const auto start = std::chrono::steady_clock::now();
-  state_.x = x;
   render::ModuleError error;
-  if (!sink_->write(frame, t, state_, error)) render::raise(error);
+  if (!sink_->write(frame, t, state, error)) render::raise(error);
   render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (progress_) {
     std::fprintf(stderr, "\rphysim: frame %lld (%lld of %lld)", static_cast<long long>(frame),

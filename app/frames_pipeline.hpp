@@ -22,10 +22,10 @@ render::FrameSettings frame_settings(const scene::SceneDesc& scene, const std::s
 /// FrameSequencer that feeds it, with progress on stderr when asked.
 class FramePipeline {
  public:
-  /// `x0`: the first sample's positions; `range`: the frames to write, of
+  /// `first`: the first sample's state; `range`: the frames to write, of
   /// which there are `frame_count` (for progress).
   /// @throws render::RenderError (no render module, no GL context), IoError.
-  FramePipeline(const Model& model, const render::FrameSettings& settings, const Matrix3Xd& x0,
+  FramePipeline(const Model& model, const render::FrameSettings& settings, const render::FrameState& first,
                 const std::string& scene_sha256, render::FrameRange range, std::int64_t frame_count,
                 bool progress);
   ~FramePipeline();
@@ -38,10 +38,9 @@ class FramePipeline {
   void finish();
 
  private:
-  void emit(std::int64_t frame, double t, const Matrix3Xd& x);
+  void emit(std::int64_t frame, double t, const render::FrameState& state);
 
   render::FrameSinkPtr sink_;
-  render::FrameState state_;
   render::FrameSequencer sequencer_;
   std::int64_t frame_count_;
   bool progress_;

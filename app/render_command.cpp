@@ -100,13 +100,27 @@ int render_command(const RenderOptions& options) {
     const auto after = std::upper_bound(times.begin(), times.end(), t_first);
     const std::size_t start = after == times.begin() ? 0 : static_cast<std::size_t>(after - times.begin() - 1);
 
-    Matrix3Xd x, v;
-    trajectory.read_sample(0, x, v);
-    FramePipeline frames(model, settings, x, trajectory.scene_sha256(), range, range.last - range.first + 1,
+    if (model.body_count() != trajectory.body_count()) {
+      print_error("'" + options.trajectory + "' holds " + std::to_string(trajectory.body_count()) +
+                  " rigid bodies but its scene has " + std::to_string(model.body_count()));
+      return to_int(ExitCode::kIo);
+    }
+    const bool bodies = model.body_count() > 0;
+    Matrix3Xd x, v, body_v;
+    render::FrameState first;
+    trajectory.read_sample(0, first.x, v);
+    if (bodies) trajectory.read_body_sample(0, first.body_x, body_v, first.body_q);
+    FramePipeline frames(model, settings, first, trajectory.scene_sha256(), range, range.last - range.first + 1,
                          show_progress(options.quiet));
+    render::FrameState sample;
     for (std::size_t i = start; i < times.size() && !frames.sequencer().done(); ++i) {
       trajectory.read_sample(i, x, v);
-      frames.sequencer().add_sample(times[i], x, v);
+      if (!bodies) {
+        frames.sequencer().add_sample(times[i], x, v);
+        continue;
+      }
+      trajectory.read_body_sample(i, sample.body_x, body_v, sample.body_q);
+      frames.sequencer().add_sample(times[i], x, v, sample.body_x, body_v, sample.body_q);
     }
     frames.finish();
     if (!options.quiet) {

@@ -41,7 +41,8 @@ double parse_byte_size(const std::string& text) {
 }
 
 int check_resources(const scene::SceneDesc& scene, const sim::SimulationSettings& settings,
-                    const std::string& max_memory, const std::string& output_path, sim::ResourceEstimate& e) {
+                    const std::string& max_memory, const std::string& output_path, sim::ResourceEstimate& e,
+                    bool frames) {
   // The counts the estimate needs; the sample clock is the simulator's own.
   sim::ResourceInputs in;
   in.scene_bytes = static_cast<double>(scene.source_text.size());
@@ -60,6 +61,10 @@ int check_resources(const scene::SceneDesc& scene, const sim::SimulationSettings
     in.solver_rows = intervals * std::ceil((1.0 / settings.rate) / settings.dt * (1.0 - 1e-9));
   } else if (std::isfinite(settings.dt_max)) {
     in.solver_rows = settings.duration / settings.dt_max;
+  }
+  if (frames || scene.output.frames) {
+    const scene::FramesDesc f = scene.output.frames.value_or(scene::FramesDesc{});
+    in.frame_pixels = static_cast<double>(f.samples * f.width) * static_cast<double>(f.samples * f.height);
   }
   e = sim::estimate_resources(in);
 

@@ -18,7 +18,7 @@ EXIT_USAGE, EXIT_RESOURCE = 2, 6
 # The memory estimate must be an upper bound of the measured peak, and not a
 # wild one: at most MEMORY_SLACK times it (the model is per-byte-of-YAML and
 # per-vector; measured 1.4x on the 20000-bead chain, 2.5x on a 2-particle scene,
-# where the fixed 24 MiB allowance dominates a 17 MB process).
+# where the fixed allowances dominate a 17 MB process).
 MEMORY_SLACK = 3.0
 # The output estimate: an upper bound within OUTPUT_SLACK of the file's size
 # (measured 1.13x; the rest is HDF5's object headers and heap slack), plus the
@@ -56,6 +56,29 @@ def test_estimates_bound_the_real_memory_and_output(tmp_path, n, integrator, ada
     if not os.environ.get("PHYSIM_SANITIZED"):
         assert rss <= memory <= MEMORY_SLACK * rss, f"memory: measured {rss}, estimated {memory}"
     assert size <= output <= OUTPUT_SLACK * size + OUTPUT_FIXED, f"output: written {size}, estimated {output}"
+
+
+@pytest.mark.parametrize("size,flag", [("[64, 48]", False), ("[1280, 720]", False), (None, True)])
+def test_the_estimate_bounds_a_run_with_frames(tmp_path, size, flag):
+    """Frames load the render module (OSMesa, libLLVM, llvmpipe's threads) and
+    draw into supersampled buffers: the estimate counts both, whether frames
+    come from output.frames or from --frames."""
+    scene = chain(2, duration=0.05)
+    frames = f"  frames: {{fps: 20, size: {size}, samples: 2}}\n"
+    if flag:  # --frames alone: the default 640 x 480 at samples 2
+        args = ["--frames", "f"]
+    else:
+        scene = scene.replace("output: {rate: 20}", "output:\n  rate: 20\n" + frames.rstrip("\n"))
+        args = []
+    (tmp_path / "s.yaml").write_text(scene)
+    proc = subprocess.run([BIN, "run", "s.yaml", "-o", "s.h5", "-q", *args, "--summary-json", "-"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads(proc.stdout)
+    assert summary["frames"] > 0
+    rss, memory = summary["peak_memory_bytes"], summary["estimated_memory_bytes"]
+    if not os.environ.get("PHYSIM_SANITIZED"):
+        assert rss <= memory <= MEMORY_SLACK * rss, f"memory: measured {rss}, estimated {memory}"
 
 
 def test_max_memory_refuses_with_the_estimate_and_writes_nothing(tmp_path):

@@ -79,7 +79,8 @@ TEST_CASE("the sequencer emits every frame once, in order, at exact times", "[re
     Matrix3Xd x;
   };
   std::vector<Frame> frames;
-  FrameSequencer sequencer(fps, FrameRange{}, [&](std::int64_t k, double t, const Matrix3Xd& x) {
+  FrameSequencer sequencer(fps, FrameRange{}, [&](std::int64_t k, double t, const FrameState& s) {
+    const Matrix3Xd& x = s.x;
     frames.push_back({k, t, x});
   });
   std::vector<Matrix3Xd> samples;
@@ -102,9 +103,9 @@ TEST_CASE("a range starts from the sample before it and gives the same frames", 
   const double rate = 60.0, fps = 24.0;
   const CubicMotion motion(2);
   std::vector<std::pair<std::int64_t, Matrix3Xd>> all, part;
-  FrameSequencer full(fps, FrameRange{}, [&](std::int64_t k, double, const Matrix3Xd& x) { all.push_back({k, x}); });
+  FrameSequencer full(fps, FrameRange{}, [&](std::int64_t k, double, const FrameState& s) { all.push_back({k, s.x}); });
   FrameSequencer ranged(fps, FrameRange{7, 12},
-                        [&](std::int64_t k, double, const Matrix3Xd& x) { part.push_back({k, x}); });
+                        [&](std::int64_t k, double, const FrameState& s) { part.push_back({k, s.x}); });
   const double t_first = frame_time(7, fps);
   for (int j = 0; j <= 60; ++j) {
     const double t = j / rate;
@@ -120,4 +121,83 @@ TEST_CASE("a range starts from the sample before it and gives the same frames", 
   CHECK(part.front().first == 7);
   CHECK(part.back().first == 12);
   CHECK(ranged.done());
+}
+
+namespace {
+
+/// The unit quaternion (w, x, y, z) of a rotation by `angle` about unit `axis`.
+Eigen::Vector4d axis_angle(const Vec3& axis, double angle) {
+  const Vec3 s = std::sin(0.5 * angle) * axis;
+  return Eigen::Vector4d(std::cos(0.5 * angle), s.x(), s.y(), s.z());
+}
+
+/// The rotation angle between two unit quaternions [rad].
+double angle_between(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+  return 2.0 * std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized()))));
+}
+
+/// Round-off of acos near 1 loses half the digits: acos(1 - e) ~ sqrt(2e), so
+/// an angle computed from a dot product of unit vectors (error ~4 eps) is good
+/// to 2 sqrt(8 eps) ~ 4e-8 rad at worst; 1e-7 rad covers it.
+constexpr double kAngleRoundOff = 1.0e-7;
+
+}  // namespace
+
+TEST_CASE("slerp is exact for a rotation about a fixed axis at a constant rate", "[render]") {
+  const Vec3 axis = Vec3(1.0, -2.0, 0.5).normalized();
+  for (const double total : {0.01, 0.3, 1.5, 3.0}) {  // below and above the nlerp switch (0.028 rad)
+    Matrix4Xd q0(4, 1), q1(4, 1), out;
+    q0.col(0) = axis_angle(axis, 0.2);
+    q1.col(0) = axis_angle(axis, 0.2 + total);
+    for (const double s : {0.0, 0.1, 0.25, 0.5, 0.9, 1.0}) {
+      slerp(q0, q1, s, out);
+      // nlerp's deviation below the switch: at most 9.1e-8 rad (frame_clock.hpp).
+      const double tolerance = total < 0.028 ? 9.1e-8 + kAngleRoundOff : kAngleRoundOff;
+      CHECK(angle_between(out.col(0), axis_angle(axis, 0.2 + s * total)) < tolerance);
+      CHECK(std::abs(out.col(0).norm() - 1.0) < 1e-15);
+    }
+  }
+  // Linear interpolation of the components would be wrong by ~0.2 rad at s = 1/4
+  // for a 3 rad turn: this test can tell the two apart.
+  Matrix4Xd q0(4, 1), q1(4, 1);
+  q0.col(0) = axis_angle(axis, 0.0);
+  q1.col(0) = axis_angle(axis, 3.0);
+  const Eigen::Vector4d linear = (0.75 * q0.col(0) + 0.25 * q1.col(0)).normalized();
+  CHECK(angle_between(linear, axis_angle(axis, 0.75)) > 0.1);
+}
+
+TEST_CASE("slerp takes the shorter arc: q and -q are the same rotation", "[render]") {
+  const Vec3 axis = Vec3::UnitZ();
+  Matrix4Xd q0(4, 1), q1(4, 1), out;
+  q0.col(0) = axis_angle(axis, 0.1);
+  q1.col(0) = -axis_angle(axis, 0.5);  // the same rotation as +q, 0.4 rad from q0
+  slerp(q0, q1, 0.5, out);
+  CHECK(angle_between(out.col(0), axis_angle(axis, 0.3)) < kAngleRoundOff);
+}
+
+TEST_CASE("the sequencer interpolates body centres by Hermite and orientations by slerp", "[render]") {
+  // Two bodies: centres in cubic motion (exact under Hermite), spinning about
+  // fixed axes at constant rates (exact under slerp). Samples at 10 Hz, frames at 25 fps.
+  const double rate = 10.0, fps = 25.0;
+  const CubicMotion centres(2);
+  const Vec3 axes[2] = {Vec3::UnitZ(), Vec3(1.0, 1.0, 0.0).normalized()};
+  const double spin[2] = {2.0, -5.0};  // [rad/s]: 0.2 and 0.5 rad per sample interval
+  const auto orientation = [&](double t) {
+    Matrix4Xd q(4, 2);
+    for (int k = 0; k < 2; ++k) q.col(k) = axis_angle(axes[k], spin[k] * t);
+    return q;
+  };
+  std::vector<std::pair<double, FrameState>> frames;
+  FrameSequencer sequencer(fps, FrameRange{}, [&](std::int64_t, double t, const FrameState& s) { frames.push_back({t, s}); });
+  const Matrix3Xd none(3, 0);
+  for (int j = 0; j <= 10; ++j) {
+    const double t = j / rate;
+    sequencer.add_sample(t, none, none, centres.x(t), centres.v(t), orientation(t));
+  }
+  REQUIRE(frames.size() == 26);
+  for (const auto& [t, s] : frames) {
+    REQUIRE(s.body_x.cols() == 2);
+    CHECK((s.body_x - centres.x(t)).cwiseAbs().maxCoeff() < kCubicRoundOff);
+    for (int k = 0; k < 2; ++k) CHECK(angle_between(s.body_q.col(k), orientation(t).col(k)) < kAngleRoundOff);
+  }
 }

@@ -1,7 +1,8 @@
 // Render benchmark (tools/bench/run_render): milliseconds per 1280 x 720
 // frame for a 64 x 64 particle/spring grid (a cloth stand-in, drawn as lines,
 // and again as a two-sided mesh) and for a pile of 100 spheres on a ground
-// plane, against the fixed cost of a frame measured in the same run (an empty
+// plane, and a pile of 100 rigid bodies (boxes, balls, capsules, cans) on one,
+// against the fixed cost of a frame measured in the same run (an empty
 // scene: clear, sky, read-back, box filter). Medians; JSON on stdout.
 #include <algorithm>
 #include <chrono>
@@ -29,6 +30,7 @@ struct Case {
   std::string name;
   SceneGeometry geometry;
   Matrix3Xd x;
+  FrameState state;  // set by cases with rigid bodies; otherwise x alone
 };
 
 Case grid(bool mesh) {
@@ -63,7 +65,28 @@ Case pile() {
   return c;
 }
 
-Case empty() { return Case{"empty_frame", {}, Matrix3Xd(3, 0)}; }
+Case empty() { return Case{"empty_frame", {}, Matrix3Xd(3, 0), {}}; }
+
+Case body_pile() {
+  // 100 rigid bodies (crates 20 x 15 x 10 cm, balls r = 6 cm, capsules and
+  // cans r = 4 cm, 15 cm long, in turn) in a 5 x 5 x 4 stack on the ground,
+  // each turned about a different axis: 100 meshes, 100 blob shadows.
+  Case c{"pile_100_bodies", {}, Matrix3Xd(3, 0), {}};
+  c.state.x.resize(3, 0);
+  c.state.body_x.resize(3, 100);
+  c.state.body_q.resize(4, 100);
+  const BodyShape kinds[4] = {BodyShape::kBox, BodyShape::kSphere, BodyShape::kCapsule, BodyShape::kCylinder};
+  const Vec3 sizes[4] = {Vec3(0.2, 0.15, 0.1), Vec3(0.06, 0, 0), Vec3(0.04, 0.15, 0), Vec3(0.04, 0.15, 0)};
+  for (int k = 0; k < 100; ++k) {
+    c.geometry.bodies.push_back(ShapeSize{kinds[k % 4], sizes[k % 4]});
+    c.state.body_x.col(k) = Vec3(0.25 * (k % 5) + 0.03 * (k / 25), 0.25 * ((k / 5) % 5), 0.1 + 0.22 * (k / 25));
+    const Vec3 axis = Vec3(std::sin(k), std::cos(2.0 * k), 1.0).normalized();
+    const double angle = 0.37 * k;
+    c.state.body_q.col(k) << std::cos(0.5 * angle), std::sin(0.5 * angle) * axis;
+  }
+  c.geometry.planes.push_back(RenderPlane{});
+  return c;
+}
 
 }  // namespace
 
@@ -74,14 +97,16 @@ int main() {
   settings.image = {1280, 720, 2};
   std::printf("{\n  \"size\": [1280, 720], \"samples\": 2, \"repeats\": %d,\n", kRepeats);
   double baseline = 0.0;
-  const std::vector<Case> cases = {empty(), grid(false), grid(true), pile()};
+  const std::vector<Case> cases = {empty(), grid(false), grid(true), pile(), body_pile()};
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const Case& c = cases[i];
-    FrameWriter writer(*context, c.geometry, settings, c.x, "bench");
+    const bool bodies = !c.geometry.bodies.empty();
+    FrameWriter writer = bodies ? FrameWriter(*context, c.geometry, settings, c.state, "bench")
+                                : FrameWriter(*context, c.geometry, settings, c.x, "bench");
     std::vector<double> render_ms, png_ms;
     for (int r = 0; r < kWarmup + kRepeats; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
-      const Image image = writer.render(c.x);
+      const Image image = bodies ? writer.render(c.state) : writer.render(c.x);
       const auto t1 = std::chrono::steady_clock::now();
       const std::vector<unsigned char> png = encode_png(image, {{"physim:frame", "0"}});
       const auto t2 = std::chrono::steady_clock::now();

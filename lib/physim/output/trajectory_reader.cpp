@@ -1,5 +1,7 @@
 #include "physim/output/trajectory_reader.hpp"
 
+#include <algorithm>
+
 #include "physim/core/errors.hpp"
 #include "physim/output/h5_handles.hpp"
 
@@ -11,19 +13,24 @@ constexpr const char* kPositionValue = "/particles/points/position/value";
 constexpr const char* kVelocityValue = "/particles/points/velocity/value";
 constexpr const char* kPositionTime = "/particles/points/position/time";
 constexpr const char* kObservableTime = "/observables/kinetic_energy/time";
+constexpr const char* kBodyPositionValue = "/particles/rigid_bodies/position/value";
+constexpr const char* kBodyVelocityValue = "/particles/rigid_bodies/velocity/value";
+constexpr const char* kBodyOrientationValue = "/particles/rigid_bodies/orientation/value";
+constexpr const char* kBodyPositionTime = "/particles/rigid_bodies/position/time";
 
-/// Reads sample `i` (a [1][N][3] slab) of the [T][N][3] dataset `path` into `out`.
-void read_slab(hid_t file, const char* path, std::size_t i, Index n, Matrix3Xd& out) {
-  out.resize(3, n);
+/// Reads sample `i` (a [1][N][R] slab) of the [T][N][R] dataset `path` into `out` (R x N).
+template <int R>
+void read_slab(hid_t file, const char* path, std::size_t i, Index n, Eigen::Matrix<double, R, Eigen::Dynamic>& out) {
+  out.resize(R, n);
   if (n == 0) return;
   h5::Dataset dataset(h5::check_id(H5Dopen2(file, path, H5P_DEFAULT), "H5Dopen2", path));
   h5::Dataspace space(h5::check_id(H5Dget_space(dataset), "H5Dget_space", path));
   const hsize_t start[3] = {i, 0, 0};
-  const hsize_t count[3] = {1, static_cast<hsize_t>(n), 3};
+  const hsize_t count[3] = {1, static_cast<hsize_t>(n), static_cast<hsize_t>(R)};
   h5::check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr),
             "H5Sselect_hyperslab", path);
   h5::Dataspace memory(h5::check_id(H5Screate_simple(3, count, nullptr), "H5Screate_simple", path));
-  // Row-major [N][3] is exactly the column-major 3 x N layout of out.
+  // Row-major [N][R] is exactly the column-major R x N layout of out.
   h5::check(H5Dread(dataset, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, out.data()), "H5Dread", path);
 }
 
@@ -59,10 +66,26 @@ TrajectoryReader::TrajectoryReader(const std::string& path) : impl_(std::make_un
       times_ = h5::read_doubles(file, kPositionTime);
       // A .partial file may have the clock one flush ahead of the values.
       if (times_.size() > dims[0]) times_.resize(static_cast<std::size_t>(dims[0]));
+    } else if (h5::has_link(file, kBodyPositionTime)) {
+      times_ = h5::read_doubles(file, kBodyPositionTime);
     } else if (h5::has_link(file, kObservableTime)) {
       times_ = h5::read_doubles(file, kObservableTime);
     } else {
       throw IoError("cannot read '" + path + "': it holds no samples (no " + std::string(kPositionTime) + ")");
+    }
+    // Rigid bodies: B from their positions' shape; every body element has as
+    // many rows as the clock (the writer appends the body row first).
+    if (h5::has_link(file, kBodyPositionValue)) {
+      const std::vector<hsize_t> dims = h5::dataset_dims(file, kBodyPositionValue);
+      const std::vector<hsize_t> q_dims = h5::dataset_dims(file, kBodyOrientationValue);
+      if (dims.size() != 3 || dims[2] != 3 || q_dims.size() != 3 || q_dims[2] != 4 || q_dims[1] != dims[1] ||
+          !h5::has_link(file, kBodyVelocityValue)) {
+        throw IoError("cannot read '" + path + "': " + kBodyPositionValue +
+                      " and its orientation are not [T][B][3] and [T][B][4] datasets with velocities");
+      }
+      body_count_ = static_cast<Index>(dims[1]);
+      const hsize_t rows = std::min({dims[0], q_dims[0], h5::dataset_dims(file, kBodyVelocityValue).at(0)});
+      if (times_.size() > rows) times_.resize(static_cast<std::size_t>(rows));
     }
   } catch (const h5::H5CallError& error) {
     throw IoError("cannot read '" + path + "': " + error.what());
@@ -77,6 +100,17 @@ void TrajectoryReader::read_sample(std::size_t i, Matrix3Xd& x, Matrix3Xd& v) co
     read_slab(impl_->file, kVelocityValue, i, particle_count_, v);
   } catch (const h5::H5CallError& error) {
     throw IoError("cannot read sample " + std::to_string(i) + " of '" + path_ + "': " + error.what());
+  }
+}
+
+void TrajectoryReader::read_body_sample(std::size_t i, Matrix3Xd& x, Matrix3Xd& v,
+                                        Eigen::Matrix<double, 4, Eigen::Dynamic>& q) const {
+  try {
+    read_slab(impl_->file, kBodyPositionValue, i, body_count_, x);
+    read_slab(impl_->file, kBodyVelocityValue, i, body_count_, v);
+    read_slab(impl_->file, kBodyOrientationValue, i, body_count_, q);
+  } catch (const h5::H5CallError& error) {
+    throw IoError("cannot read rigid-body sample " + std::to_string(i) + " of '" + path_ + "': " + error.what());
   }
 }
 

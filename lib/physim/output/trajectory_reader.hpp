@@ -27,6 +27,12 @@ class TrajectoryReader {
   Index particle_count() const { return particle_count_; }
   /// Positions [m] and velocities [m/s] (3 x N) of sample `i`. @throws IoError.
   void read_sample(std::size_t i, Matrix3Xd& x, Matrix3Xd& v) const;
+  /// Rigid bodies in the file (/particles/rigid_bodies), 0 without.
+  Index body_count() const { return body_count_; }
+  /// Centres [m], their velocities [m/s] (3 x B) and orientations (w, x, y, z;
+  /// 4 x B) of sample `i`. @throws IoError.
+  void read_body_sample(std::size_t i, Matrix3Xd& x, Matrix3Xd& v,
+                        Eigen::Matrix<double, 4, Eigen::Dynamic>& q) const;
 
   const std::string& scene_yaml() const { return scene_yaml_; }
   const std::string& scene_path() const { return scene_path_; }
@@ -39,6 +45,7 @@ class TrajectoryReader {
   std::string path_;
   std::vector<double> times_;
   Index particle_count_ = 0;
+  Index body_count_ = 0;
   std::string scene_yaml_, scene_path_, scene_sha256_;
   std::vector<std::string> overrides_;
 };

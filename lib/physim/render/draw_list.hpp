@@ -44,11 +44,25 @@ struct TriangleMesh {
   std::vector<std::array<int, 3>> triangles;
 };
 
+/// Closed opaque triangle meshes (rigid bodies), counter-clockwise seen from
+/// outside, shaded in one colour (palette::kBodyColor); flat where vertices are
+/// not shared (box faces, cylinder caps), smooth where they are.
+using SolidMesh = TriangleMesh;
+
+/// Extra casters of blob shadows besides the spheres: a disc of radius[k]
+/// under centers.col(k), as a sphere of that radius would cast (rigid bodies).
+struct ShadowCasters {
+  Matrix3Xd centers;
+  std::vector<double> radius;
+};
+
 struct DrawList {
   std::vector<RenderPlane> planes;
   SphereBatch spheres;
   LineBatch lines;
   std::vector<TriangleMesh> meshes;
+  std::vector<SolidMesh> solids;
+  ShadowCasters casters;
 };
 
 }  // namespace physim::render

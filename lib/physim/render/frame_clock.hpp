@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "physim/core/types.hpp"
+#include "physim/render/frame_setup.hpp"
 
 namespace physim::render {
 
@@ -24,6 +25,22 @@ std::int64_t last_frame_at_or_before(double t, double fps);
 void hermite(double t0, const Matrix3Xd& x0, const Matrix3Xd& v0, double t1, const Matrix3Xd& x1,
              const Matrix3Xd& v1, double t, Matrix3Xd& out);
 
+/// Unit quaternions (w, x, y, z), 4 x B.
+using Matrix4Xd = Eigen::Matrix<double, 4, Eigen::Dynamic>;
+
+/// Spherical linear interpolation of the rotations q0 -> q1 (4 x B, unit or
+/// nearly so, each column normalised first) at s in [0, 1], along the shorter
+/// arc (q1 is negated where q0 . q1 < 0: q and -q are one rotation). Uniform
+/// angular speed over the interval: exact for a rotation about a fixed axis at
+/// constant rate, C0 (not C1) across consecutive intervals. Columns whose
+/// quaternions are closer than kSlerpLinearCosine (half-angle < 0.01414 rad)
+/// use normalised linear interpolation instead, which avoids dividing by a
+/// vanishing sin and deviates from slerp there by at most 9.1e-8 rad of
+/// rotation (max over s of |atan2(s sin a, 1 - s + s cos a) - s a|, doubled).
+void slerp(const Matrix4Xd& q0, const Matrix4Xd& q1, double s, Matrix4Xd& out);
+/// cos of the half-angle between two rotations above which slerp() uses nlerp.
+constexpr double kSlerpLinearCosine = 0.9999;
+
 /// Inclusive range of frame numbers.
 struct FrameRange {
   std::int64_t first = 0;
@@ -32,18 +49,25 @@ struct FrameRange {
 
 /// Receives samples in time order and emits every frame of its range whose
 /// time falls in (t_previous, t] as soon as sample t arrives: frame times equal
-/// to a sample time take the sample's positions as they are, the others the
-/// Hermite interpolant of the two samples around them.
+/// to a sample time take the sample's state as it is, the others the Hermite
+/// interpolant of the two samples around them for particle positions and body
+/// centres, and slerp() for body orientations.
 class FrameSequencer {
  public:
-  /// Called with the frame number, its time [s] and the positions (3 x N).
-  using Emit = std::function<void(std::int64_t frame, double t, const Matrix3Xd& x)>;
+  /// Called with the frame number, its time [s] and the state.
+  using Emit = std::function<void(std::int64_t frame, double t, const FrameState& state)>;
 
   FrameSequencer(double fps, FrameRange range, Emit emit);
 
-  /// The next sample, at time t later than the previous one.
+  /// The next sample, at time t later than the previous one: particle
+  /// positions and velocities (3 x N), no rigid bodies.
   void add_sample(double t, const Eigen::Ref<const Matrix3Xd>& x,
                   const Eigen::Ref<const Matrix3Xd>& v);
+  /// The same with rigid bodies: centres and their velocities (3 x B) and
+  /// orientations (4 x B, w x y z).
+  void add_sample(double t, const Eigen::Ref<const Matrix3Xd>& x, const Eigen::Ref<const Matrix3Xd>& v,
+                  const Eigen::Ref<const Matrix3Xd>& body_x, const Eigen::Ref<const Matrix3Xd>& body_v,
+                  const Eigen::Ref<const Matrix4Xd>& body_q);
 
   /// The next frame still to be emitted.
   std::int64_t next_frame() const { return next_; }
@@ -56,7 +80,14 @@ class FrameSequencer {
   std::int64_t next_;
   bool have_previous_ = false;
   double t_previous_ = 0.0;
-  Matrix3Xd x_previous_, v_previous_, x_, v_, frame_;
+  /// One sample: the state and the velocities of what it holds.
+  struct Sample {
+    FrameState state;
+    Matrix3Xd v, body_v;
+  };
+  void advance(double t);
+  Sample previous_, current_;
+  FrameState frame_;
 };
 
 }  // namespace physim::render

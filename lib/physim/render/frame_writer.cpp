@@ -1,11 +1,13 @@
 #include "physim/render/frame_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "physim/core/errors.hpp"
 #include "physim/core/version.hpp"
+#include "physim/render/body_meshes.hpp"
 #include "physim/render/png_writer.hpp"
 
 namespace physim::render {
@@ -25,6 +27,10 @@ Bounds initial_bounds(const SceneGeometry& geometry, const FrameState& first) {
   for (Index k = 0; k < x0.cols(); ++k) {
     const auto i = static_cast<std::size_t>(k);
     bounds.add(x0.col(k), i < geometry.radius.size() ? geometry.radius[i] : 0.0);
+  }
+  for (Index k = 0; k < first.body_x.cols(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    bounds.add(first.body_x.col(k), i < geometry.bodies.size() ? bounding_radius(geometry.bodies[i]) : 0.0);
   }
   for (const RenderPlane& plane : geometry.planes) {
     if (!plane.finite) continue;
@@ -78,6 +84,7 @@ FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const Frame
   const double far = 3.0 * stage_.plane_extent + distance;
   camera_ = Camera(desc, aspect, near, far);
   point_radius_ = kPointRadiusFraction * radius;
+  for (const ShapeSize& shape : geometry_.bodies) body_meshes_.push_back(body_mesh(shape));
 
   std::error_code ec;
   std::filesystem::create_directories(settings_.dir, ec);
@@ -112,6 +119,37 @@ void FrameWriter::fill_draw_list(const FrameState& state) {
   }
   list_.meshes.clear();
   if (!geometry_.triangles.empty()) list_.meshes.push_back({x, geometry_.triangles});
+  fill_bodies(state);
+}
+
+void FrameWriter::fill_bodies(const FrameState& state) {
+  // All bodies as one solid mesh (one draw call): each body's mesh rotated and
+  // moved into the world.
+  const Index bodies = std::min<Index>(state.body_x.cols(), static_cast<Index>(body_meshes_.size()));
+  list_.solids.clear();
+  list_.casters.centers.resize(3, bodies);
+  list_.casters.radius.resize(static_cast<std::size_t>(bodies));
+  if (bodies == 0) return;
+  Index vertices = 0;
+  for (Index k = 0; k < bodies; ++k) vertices += body_meshes_[static_cast<std::size_t>(k)].vertices.cols();
+  SolidMesh solid;
+  solid.vertices.resize(3, vertices);
+  Index offset = 0;
+  for (Index k = 0; k < bodies; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const BodyMesh& mesh = body_meshes_[i];
+    const Eigen::Matrix3d r = rotation(state.body_q.col(k));
+    const Vec3 c = state.body_x.col(k);
+    for (Index v = 0; v < mesh.vertices.cols(); ++v) solid.vertices.col(offset + v) = r * mesh.vertices.col(v) + c;
+    for (const std::array<int, 3>& t : mesh.triangles) {
+      const int o = static_cast<int>(offset);
+      solid.triangles.push_back({t[0] + o, t[1] + o, t[2] + o});
+    }
+    offset += mesh.vertices.cols();
+    list_.casters.centers.col(k) = c;
+    list_.casters.radius[i] = shadow_radius(geometry_.bodies[i]);
+  }
+  list_.solids.push_back(std::move(solid));
 }
 
 Image FrameWriter::render(const FrameState& state) {

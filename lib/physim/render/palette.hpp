@@ -15,6 +15,7 @@ inline constexpr float kSphereColor[3] = {0.90f, 0.42f, 0.18f};
 inline constexpr float kLineColor[3] = {0.12f, 0.12f, 0.14f};
 inline constexpr float kMeshFront[3] = {0.25f, 0.50f, 0.85f};
 inline constexpr float kMeshBack[3] = {0.85f, 0.72f, 0.30f};
+inline constexpr float kBodyColor[3] = {0.32f, 0.62f, 0.42f};  // rigid bodies, both sides
 inline constexpr float kAmbient[2] = {0.20f, 0.40f};  // normals facing the ground, the sky
 inline constexpr float kDiffuse = 0.70f;
 inline constexpr float kSpecular = 0.25f;

@@ -1,5 +1,5 @@
 // The passes, in drawing order: planes, blob shadows (multiplied into the
-// planes), lines, meshes, spheres, and the sky behind everything; then the
+// planes), lines, meshes, solids (rigid bodies), spheres, and the sky behind everything; then the
 // read-back and the box filter from the supersampled framebuffer.
 #define GL_GLEXT_PROTOTYPES
 #include "physim/render/renderer.hpp"
@@ -201,19 +201,16 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
     // plane, a disc that widens and fades with height (a penumbra of slope
     // kPenumbraSlope, the darkness spread over the wider disc).
     const double cos_light = plane.normal.dot(light);
-    if (list.spheres.radius.empty() || cos_light < kShadowMinCosine) continue;
+    if ((list.spheres.radius.empty() && list.casters.radius.empty()) || cos_light < kShadowMinCosine) continue;
     a.clear();
     b.clear();
     std::size_t blobs = 0;
-    for (Index k = 0; k < list.spheres.centers.cols(); ++k) {
-      const Vec3 c = list.spheres.centers.col(k);
-      const double r = list.spheres.radius[static_cast<std::size_t>(k)];
+    const auto blob = [&](const Vec3& c, double r) {
       const double height = plane.normal.dot(c - plane.point);
-      if (height < 0.0) continue;  // behind the plane
+      if (height < 0.0) return;  // behind the plane
       const Vec3 foot = c - (height / cos_light) * light;
       const double rb = r + kPenumbraSlope * std::max(height - r, 0.0);
-      if (rb > kMaxBlobGrowth * r) continue;
-      if (!list.spheres.shadow.empty() && list.spheres.shadow[static_cast<std::size_t>(k)] == 0) continue;
+      if (rb > kMaxBlobGrowth * r) return;
       const double darkness = kShadowDarkness * (r / rb) * (r / rb);
       for (const auto& [x, y] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
         push(a, foot + x * rb * u + y * rb * v);
@@ -222,6 +219,13 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
         b.push_back(static_cast<float>(darkness));
       }
       ++blobs;
+    };
+    for (Index k = 0; k < list.spheres.centers.cols(); ++k) {
+      if (!list.spheres.shadow.empty() && list.spheres.shadow[static_cast<std::size_t>(k)] == 0) continue;
+      blob(list.spheres.centers.col(k), list.spheres.radius[static_cast<std::size_t>(k)]);
+    }
+    for (Index k = 0; k < list.casters.centers.cols(); ++k) {
+      blob(list.casters.centers.col(k), list.casters.radius[static_cast<std::size_t>(k)]);
     }
     if (blobs == 0) continue;
     const Program& p = programs_->shadow;
@@ -260,9 +264,10 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
     glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(list.lines.ends.cols()));
   }
 
-  // Meshes, with area-weighted vertex normals of this frame's positions.
-  for (const TriangleMesh& mesh : list.meshes) {
-    if (mesh.triangles.empty()) continue;
+  // Meshes (cloth, two colours) and solids (rigid bodies, one colour), with
+  // area-weighted vertex normals of this frame's positions.
+  const auto draw_mesh = [&](const TriangleMesh& mesh, const float (&front)[3], const float (&back)[3]) {
+    if (mesh.triangles.empty()) return;
     Matrix3Xd normals = Matrix3Xd::Zero(3, mesh.vertices.cols());
     for (const auto& t : mesh.triangles) {
       const Vec3 p0 = mesh.vertices.col(t[0]);
@@ -274,8 +279,8 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
     p.set("u_view_projection", view_projection);
     p.set_lighting(light, up);
     p.set("u_eye", eye);
-    p.set("u_front", kMeshFront);
-    p.set("u_back", kMeshBack);
+    p.set("u_front", front);
+    p.set("u_back", back);
     a.clear();
     b.clear();
     for (Index k = 0; k < mesh.vertices.cols(); ++k) {
@@ -292,7 +297,9 @@ Image Renderer::render(const DrawList& list, const Camera& camera, const Stage& 
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, b.data());
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices_.size()), GL_UNSIGNED_INT, indices_.data());
     glDisableVertexAttribArray(1);
-  }
+  };
+  for (const TriangleMesh& mesh : list.meshes) draw_mesh(mesh, kMeshFront, kMeshBack);
+  for (const SolidMesh& mesh : list.solids) draw_mesh(mesh, kBodyColor, kBodyColor);
 
   // Spheres: four corners each, lit in eye space.
   if (!list.spheres.radius.empty()) {

@@ -8,6 +8,25 @@
 
 namespace physim::sim {
 
+/// Body centre velocities P / M (3 x B) of state y, column by column exactly as
+/// WriterRecorder writes /particles/rigid_bodies/velocity, so that frames made
+/// during the run and from the file interpolate the same numbers.
+inline void body_velocities(const Model& model, const VectorXd& y, Matrix3Xd& out) {
+  const ConstBodyView b(model.layout, y);
+  out = b.P;
+  for (Index k = 0; k < model.body_count(); ++k) out.col(k) *= model.bodies.inv_mass[static_cast<std::size_t>(k)];
+}
+
+/// The state a frame of y shows: particle positions, body centres and orientations.
+inline render::FrameState frame_state(const Model& model, const VectorXd& y) {
+  render::FrameState state;
+  state.x = ConstParticleView(model.layout, y).x;
+  const ConstBodyView b(model.layout, y);
+  state.body_x = b.x;
+  state.body_q = b.q;
+  return state;
+}
+
 class FramesRecorder : public Recorder {
  public:
   /// `inner` may be null (frames only).
@@ -17,7 +36,13 @@ class FramesRecorder : public Recorder {
               const output::Observables& observables) override {
     if (inner_ != nullptr) inner_->sample(model, step, t, y, observables);
     const ConstParticleView p(model.layout, y);
-    frames_.add_sample(t, p.x, p.v);
+    if (model.body_count() == 0) {
+      frames_.add_sample(t, p.x, p.v);
+      return;
+    }
+    const ConstBodyView b(model.layout, y);
+    body_velocities(model, y, body_v_);
+    frames_.add_sample(t, p.x, p.v, b.x, body_v_, b.q);
   }
   void solver_row(const output::SolverRow& row) override {
     if (inner_ != nullptr) inner_->solver_row(row);
@@ -29,6 +54,7 @@ class FramesRecorder : public Recorder {
  private:
   Recorder* inner_;
   render::FrameSequencer& frames_;
+  Matrix3Xd body_v_;
 };
 
 }  // namespace physim::sim

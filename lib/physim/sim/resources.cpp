@@ -13,10 +13,18 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// The process before any scene data: code, libraries, allocator arenas. Measured:
-/// a one-particle run peaks at 66 MB resident (63 MiB) with the OSMesa/LLVM and
-/// libpng libraries the frames need, against 40 MB before they were linked; with
+/// a five-body run without frames peaks at 16.4 MiB resident since the renderer
+/// is a module loaded only for frames (63 MiB while physim linked OSMesa); with
 /// kWriterBytes this keeps the estimate above the measured peak (tests/e2e/test_resources.py).
-constexpr double kFixedBytes = 56.0 * 1024 * 1024;
+constexpr double kFixedBytes = 16.0 * 1024 * 1024;
+/// Frames: the render module with OSMesa, libLLVM, llvmpipe's threads and its
+/// compiled shaders. Measured: a 64 x 48 frames run peaks 79 MiB above the same
+/// run without frames; rounded up by 10%.
+constexpr double kFramesFixedBytes = 88.0 * 1024 * 1024;
+/// Per supersampled pixel of a frame: colour and depth buffers, the read-back,
+/// llvmpipe's tiles, the image and its PNG. Measured: 1280 x 720 at samples 2
+/// (3.7 Mpx) peaks 59 MiB above 64 x 48, 16.9 bytes per pixel; rounded up.
+constexpr double kBytesPerFramePixel = 20.0;
 constexpr double kBytesPerSceneByte = 100.0;
 constexpr double kWriterBytes = 16.0 * 1024 * 1024;
 
@@ -45,6 +53,7 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
   double per_spring = 40.0;
   if (in.integrator == "implicit_euler") per_spring += 36.0 * 3.0 * 12.0 + 36.0 * 8.0;
   e.memory_bytes = kFixedBytes + kWriterBytes + kBytesPerSceneByte * in.scene_bytes + in.particles * per_particle + 8.0 * n * vectors + in.springs * per_spring;
+  if (in.frame_pixels > 0.0) e.memory_bytes += kFramesFixedBytes + kBytesPerFramePixel * in.frame_pixels;
 
   const double sample_bytes = in.particles * 48.0 + 104.0;
   e.output_bytes = 98304.0 + in.scene_bytes + in.samples * sample_bytes + in.solver_rows * 32.0 +

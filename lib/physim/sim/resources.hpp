@@ -40,6 +40,7 @@ struct ResourceInputs {
   double threads = 1.0;
   double samples = 0.0;         ///< samples the run writes
   double solver_rows = 0.0;     ///< accepted steps, or a lower bound for adaptive runs
+  double frame_pixels = 0.0;    ///< frames: pixels drawn per frame (supersampled); 0 without frames
 };
 
 struct ResourceEstimate {
