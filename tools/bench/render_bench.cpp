@@ -36,7 +36,7 @@ struct Case {
 Case grid(bool mesh) {
   // 64 x 64 particles 1 cm apart in a vertical sheet, structural springs.
   const int n = 64;
-  Case c{mesh ? "grid_64x64_mesh" : "grid_64x64_springs", {}, Matrix3Xd(3, n * n)};
+  Case c{mesh ? "grid_64x64_mesh" : "grid_64x64_springs", {}, Matrix3Xd(3, n * n), {}};
   c.geometry.radius.assign(n * n, 0.0);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
@@ -56,7 +56,7 @@ Case grid(bool mesh) {
 
 Case pile() {
   // 100 spheres of 5 cm in a loose 5 x 5 x 4 stack on the ground.
-  Case c{"pile_100_spheres", {}, Matrix3Xd(3, 100)};
+  Case c{"pile_100_spheres", {}, Matrix3Xd(3, 100), {}};
   for (int k = 0; k < 100; ++k) {
     c.x.col(k) = Vec3(0.11 * (k % 5) + 0.02 * (k / 25), 0.11 * ((k / 5) % 5), 0.05 + 0.1 * (k / 25));
     c.geometry.radius.push_back(0.05);
