@@ -120,6 +120,39 @@ int main() {
                 c.name.c_str(), render, encode, render + encode, render / baseline,
                 ",");
   }
+  // PNG encodings of the same frames: ms and bytes against the one frames use
+  // (frame_png_encoding()), on the rendered images of three of the cases.
+  std::printf("  \"png_encodings\": [\n");
+  using F = PngEncoding::Filter;
+  const std::pair<const char*, PngEncoding> encodings[] = {
+      {"level6_adaptive", {6, false, F::kAdaptive}}, {"level1_adaptive", {1, false, F::kAdaptive}},
+      {"level3_adaptive", {3, false, F::kAdaptive}}, {"level1_up", {1, false, F::kUp}},
+      {"level1_sub", {1, false, F::kSub}},           {"level1_paeth", {1, false, F::kPaeth}},
+      {"level1_none", {1, false, F::kNone}},         {"rle_up", {6, true, F::kUp}},
+      {"rle_sub", {6, true, F::kSub}},               {"rle_paeth", {6, true, F::kPaeth}},
+      {"rle_adaptive", {6, true, F::kAdaptive}},     {"level6_up", {6, false, F::kUp}}};
+  bool first_row = true;
+  for (const std::size_t i : {std::size_t{1}, std::size_t{3}, std::size_t{4}}) {
+    const Case& c = cases[i];
+    const bool bodies = !c.geometry.bodies.empty();
+    FrameWriter writer = bodies ? FrameWriter(*context, c.geometry, settings, c.state, "bench")
+                                : FrameWriter(*context, c.geometry, settings, c.x, "bench");
+    const Image image = bodies ? writer.render(c.state) : writer.render(c.x);
+    for (const auto& [name, encoding] : encodings) {
+      std::vector<double> ms;
+      std::size_t bytes = 0;
+      for (int r = 0; r < kWarmup + kRepeats; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        bytes = encode_png(image, {{"physim:frame", "0"}}, encoding).size();
+        const auto t1 = std::chrono::steady_clock::now();
+        if (r >= kWarmup) ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      }
+      std::printf("%s    {\"case\": \"%s\", \"encoding\": \"%s\", \"png_ms\": %.2f, \"bytes\": %zu}",
+                  first_row ? "" : ",\n", c.name.c_str(), name, median(ms), bytes);
+      first_row = false;
+    }
+  }
+  std::printf("\n  ],\n");
   std::printf("  \"renderer\": \"%s\"\n}\n", context->describe().c_str());
   return 0;
 }

@@ -3,6 +3,7 @@
 #include "physim/render/png_writer.hpp"
 
 #include <png.h>
+#include <zlib.h>
 
 #include <cerrno>
 #include <csetjmp>
@@ -16,8 +17,17 @@ namespace physim::render {
 
 namespace {
 
-/// zlib's default level: a fixed choice so that the bytes never depend on a library default.
-constexpr int kCompressionLevel = 6;
+int png_filter(PngEncoding::Filter filter) {
+  switch (filter) {
+    case PngEncoding::Filter::kNone: return PNG_FILTER_NONE;
+    case PngEncoding::Filter::kSub: return PNG_FILTER_SUB;
+    case PngEncoding::Filter::kUp: return PNG_FILTER_UP;
+    case PngEncoding::Filter::kAverage: return PNG_FILTER_AVG;
+    case PngEncoding::Filter::kPaeth: return PNG_FILTER_PAETH;
+    case PngEncoding::Filter::kAdaptive: return PNG_ALL_FILTERS;
+  }
+  return PNG_ALL_FILTERS;
+}
 
 struct Sink {
   std::vector<unsigned char>* bytes;
@@ -40,8 +50,8 @@ void on_error(png_structp png, png_const_charp message) {
 void on_warning(png_structp, png_const_charp) {}
 
 /// Returns false (with sink->message) when libpng reports an error.
-bool encode_into(Sink* sink, const Image* image, png_text* text, int text_count,
-                 png_bytep* rows) {
+bool encode_into(Sink* sink, const Image* image, png_text* text, int text_count, png_bytep* rows,
+                 const PngEncoding* encoding) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, sink, on_error, on_warning);
   if (png == nullptr) {
     std::snprintf(sink->message, sizeof sink->message, "out of memory");
@@ -53,8 +63,9 @@ bool encode_into(Sink* sink, const Image* image, png_text* text, int text_count,
     return false;
   }
   png_set_write_fn(png, sink, on_write, on_flush);
-  png_set_compression_level(png, kCompressionLevel);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
+  png_set_compression_level(png, encoding->level);
+  png_set_compression_strategy(png, encoding->rle ? Z_RLE : Z_DEFAULT_STRATEGY);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, png_filter(encoding->filter));
   png_set_IHDR(png, info, static_cast<png_uint_32>(image->width),
                static_cast<png_uint_32>(image->height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
@@ -68,7 +79,15 @@ bool encode_into(Sink* sink, const Image* image, png_text* text, int text_count,
 
 }  // namespace
 
-std::vector<unsigned char> encode_png(const Image& image, const PngText& text) {
+PngEncoding frame_png_encoding() {
+  // zlib level 1 with the Sub filter on every row: 2.7-4.6x faster to encode
+  // than level 6 with libpng's adaptive filters, for 11-33% more bytes, on the
+  // render_bench frames (README "Frames"). Sub suits rendered images: smooth
+  // gradients along rows become runs of small differences.
+  return PngEncoding{1, false, PngEncoding::Filter::kSub};
+}
+
+std::vector<unsigned char> encode_png(const Image& image, const PngText& text, const PngEncoding& encoding) {
   std::vector<unsigned char> bytes;
   Sink sink{&bytes, {}};
   std::vector<png_text> chunks(text.size());
@@ -84,7 +103,7 @@ std::vector<unsigned char> encode_png(const Image& image, const PngText& text) {
     rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(
         image.rgb.data() + 3 * static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width));
   }
-  if (!encode_into(&sink, &image, chunks.data(), static_cast<int>(chunks.size()), rows.data())) {
+  if (!encode_into(&sink, &image, chunks.data(), static_cast<int>(chunks.size()), rows.data(), &encoding)) {
     throw IoError(std::string("cannot encode a PNG image: ") + sink.message);
   }
   return bytes;
