@@ -137,3 +137,14 @@ def test_the_explicit_module_path_renders_the_same_frames(tmp_path):
                env_extra={"PHYSIM_RENDER_MODULE": str(module_path())}).returncode == 0
     a = sorted((tmp_path / "a").iterdir())
     assert a and [p.read_bytes() for p in a] == [(tmp_path / "b" / p.name).read_bytes() for p in a]
+
+
+def test_the_main_unit_test_binary_links_no_gl_either():
+    """physim_tests stays free of OSMesa/LLVM (sanitizers abort on their library
+    constructors); the GL unit tests are physim_render_tests."""
+    build = pathlib.Path(BIN).resolve().parents[1]
+    tests, render_tests = build / "tests" / "physim_tests", build / "tests" / "physim_render_tests"
+    if not tests.is_file():
+        pytest.skip(f"no {tests}: PHYSIM_BIN is not a build tree's binary")
+    assert not [lib for lib in needed(tests) if GL_LIBRARIES.search(lib)], needed(tests)
+    assert any("OSMesa" in lib for lib in needed(render_tests)), needed(render_tests)
