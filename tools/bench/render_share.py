@@ -8,11 +8,14 @@ medians of --repeats runs:
   8064 lines);
 - pile: 100 spheres of radius 5 cm in a 5 x 5 x 4 block falling under gravity
   (no planes or collisions in this build), rk4 at dt = 1e-3 s: the simulation
-  costs almost nothing, so this is rendering's share at its largest.
+  costs almost nothing, so this is rendering's share at its largest;
+- bodies: 100 rigid bodies (boxes, balls, capsules, cans in turn) in a 10 x 10
+  grid 0.5 m apart, dropped from 0.3-0.6 m onto a floor (restitution 0.3,
+  friction 0.5), some spinning, rk4 at dt = 1e-3 s.
 The share is the summary's render_seconds / wall_seconds of the run with frames;
 the extra wall time against the run without frames is reported too.
 
-usage: render_share.py [--physim PATH] [--repeats N] [--json OUT]
+usage: render_share.py [--physim PATH] [--repeats N] [--json OUT] [--only NAME]
 """
 import argparse
 import json
@@ -51,6 +54,19 @@ def pile_scene():
     return "\n".join(lines) + "\n"
 
 
+def bodies_scene():
+    lines = ["duration: 1.0", "gravity: [0, 0, -9.81]", "solver: {integrator: rk4, dt: 1.0e-3}",
+             "output: {rate: 30}", "planes:", "  - {point: [0, 0, 0], normal: [0, 0, 1], restitution: 0.3, friction: 0.5}",
+             "rigid_bodies:"]
+    shapes = ["shape: box, size: [0.2, 0.15, 0.1]", "shape: sphere, size: 0.06",
+              "shape: capsule, size: [0.04, 0.15]", "shape: cylinder, size: [0.04, 0.15]"]
+    for k in range(100):
+        x, y, z = 0.5 * (k % 10), 0.5 * (k // 10), 0.3 + 0.03 * (k % 11)
+        lines.append(f"  - {{name: b{k}, {shapes[k % 4]}, density: 500.0, position: [{x:.2f}, {y:.2f}, {z:.2f}], "
+                     f"angular_velocity: [{(k % 3) - 1}, {(k % 5) - 2}, 1]}}")
+    return "\n".join(lines) + "\n"
+
+
 def run(physim, scene, folder, frames):
     args = [physim, "run", scene, "-o", str(folder / "out.h5"), "--summary-json", "-", "--threads", "1", "--quiet"]
     if frames:
@@ -65,11 +81,16 @@ def main():
     parser.add_argument("--physim", default=str(REPO / "build" / "app" / "physim"))
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--json")
+    parser.add_argument("--only", help="one scene: grid_64x64, pile_100_spheres or bodies_100_on_floor")
     args = parser.parse_args()
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
         folder = pathlib.Path(tmp)
-        for name, text in (("grid_64x64", grid_scene()), ("pile_100_spheres", pile_scene())):
+        scenes = (("grid_64x64", grid_scene()), ("pile_100_spheres", pile_scene()),
+                  ("bodies_100_on_floor", bodies_scene()))
+        for name, text in scenes:
+            if args.only and name != args.only:
+                continue
             scene = folder / f"{name}.yaml"
             scene.write_text(text)
             with_frames, without = [], []
