@@ -148,3 +148,16 @@ def test_the_main_unit_test_binary_links_no_gl_either():
         pytest.skip(f"no {tests}: PHYSIM_BIN is not a build tree's binary")
     assert not [lib for lib in needed(tests) if GL_LIBRARIES.search(lib)], needed(tests)
     assert any("OSMesa" in lib for lib in needed(render_tests)), needed(render_tests)
+
+
+def test_a_relative_module_path_is_taken_from_the_working_directory(tmp_path):
+    """PHYSIM_RENDER_MODULE=physim_render.so means ./physim_render.so, not a library-path lookup."""
+    import shutil
+    (tmp_path / "scene.yaml").write_text(SCENE)
+    shutil.copy(module_path(), tmp_path / "physim_render.so")
+    proc = run("run", "scene.yaml", "-o", "out.h5", "-q", cwd=tmp_path, env_extra={"PHYSIM_RENDER_MODULE": "physim_render.so"})
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "frames" / "frame_000000.png").is_file()
+    proc = run("run", tmp_path / "scene.yaml", "-o", "out2.h5", "-q", cwd=tmp_path / "frames",
+               env_extra={"PHYSIM_RENDER_MODULE": "physim_render.so"})
+    assert proc.returncode == EXIT_IO and str(tmp_path / "frames" / "physim_render.so") in proc.stderr

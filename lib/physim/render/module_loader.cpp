@@ -64,7 +64,12 @@ const ModuleTable* try_load(const std::string& path, std::string& why) {
 
 std::vector<std::string> module_search_path() {
   const char* override_path = std::getenv(kModuleEnvironment);
-  if (override_path != nullptr && override_path[0] != '\0') return {override_path};
+  if (override_path != nullptr && override_path[0] != '\0') {
+    // Made absolute: dlopen would look a bare file name up in the library path.
+    std::error_code ec;
+    const std::filesystem::path absolute = std::filesystem::absolute(override_path, ec);
+    return {ec ? std::string(override_path) : absolute.string()};
+  }
   std::vector<std::string> paths;
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);

@@ -17,7 +17,7 @@ inline constexpr const char* kModuleFileName = "physim_render.so";
 inline constexpr const char* kModuleEnvironment = "PHYSIM_RENDER_MODULE";
 
 /// Where the module is looked for, in order: $PHYSIM_RENDER_MODULE alone when
-/// set and not empty; otherwise the directory of the running executable
+/// set and not empty (relative to the working directory); otherwise the directory of the running executable
 /// (/proc/self/exe: the build tree puts the module beside `physim`), then
 /// ../lib/physim/ from it (the installed layout).
 std::vector<std::string> module_search_path();
