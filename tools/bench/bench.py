@@ -34,6 +34,29 @@ def peak_rss_mb(cmd, cwd):
     return usage.ru_maxrss / 1024.0  # ru_maxrss is in KiB on Linux
 
 
+def interleaved_startup(binaries, repeats):
+    """--version and the tiny run of several binaries, alternating run by run
+    (A B A B ...), so that a change in the machine's load hits all of them alike."""
+    scene = REPO / "tools" / "bench" / "tiny.yaml"
+    commands = {"physim --version": lambda b: [b, "--version"],
+                "run": lambda b: [b, "run", scene, "-o", "tiny.h5", "--threads", "1"]}
+    times = {(b, name): [] for b in binaries for name in commands}
+    with tempfile.TemporaryDirectory() as tmp:
+        for r in range(repeats + 1):
+            for name, make in commands.items():
+                for b in binaries:
+                    start = time.perf_counter()
+                    subprocess.run(make(b), cwd=tmp, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                    if r > 0:  # the first round warms the page cache
+                        times[(b, name)].append(time.perf_counter() - start)
+    return {
+        "benchmark": "startup_interleaved",
+        "repeats": repeats,
+        "median_ms": {str(b): {name: 1e3 * statistics.median(times[(b, name)]) for name in commands} for b in binaries},
+        "load_average": os.getloadavg(),
+    }
+
+
 def end_to_end(repeats, physim=PHYSIM):
     scene = REPO / "tools" / "bench" / "tiny.yaml"
     with tempfile.TemporaryDirectory() as tmp:
@@ -76,6 +99,8 @@ def main():
     print(json.dumps(end_to_end(args.repeats), indent=2))
     for other in args.compare:
         print(json.dumps(end_to_end(args.repeats, other), indent=2))
+    if args.compare:
+        print(json.dumps(interleaved_startup([PHYSIM, *args.compare], args.repeats), indent=2))
     if args.startup_only:
         return
     for row in pairwise(max(5, args.repeats // 2)):
