@@ -205,10 +205,19 @@ int run_command(const RunOptions& given) {
     // Frames, when the scene or --frames asks: made from the samples as they come.
     if (scene.output.frames || !options.frames_dir.empty()) {
       const render::FrameSettings frame_options = frame_settings(scene, options.frames_dir);
-      frames.emplace(model, frame_options, sim::frame_state(model, simulator.state().y), info.scene_sha256,
-                     render::FrameRange{},
-                     render::last_frame_at_or_before(settings.duration, frame_options.fps) + 1,
-                     show_progress(options.quiet));
+      const std::int64_t last = render::last_frame_at_or_before(settings.duration, frame_options.fps);
+      if (options.resume.empty()) {
+        frames.emplace(model, frame_options, sim::frame_state(model, simulator.state().y), info.scene_sha256,
+                       render::FrameRange{0, last}, last + 1, show_progress(options.quiet));
+      } else {
+        // Resumed: the camera from the file's first sample, as the first run
+        // had it; the frames after the checkpoint, interpolated from its state.
+        const double t = resume.checkpoint.time;
+        const render::FrameRange range{render::last_frame_at_or_before(t, frame_options.fps) + 1, last};
+        frames.emplace(model, frame_options, first_sample_state(options.resume, model), info.scene_sha256, range,
+                       range.last - range.first + 1, show_progress(options.quiet));
+        if (!frames->sequencer().done()) sim::add_frame_sample(model, t, simulator.state().y, frames->sequencer());
+      }
     }
     output::WriterOptions writer_options;
     writer_options.flush_interval_seconds = options.flush_interval;

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <iostream>
 
+#include "physim/core/errors.hpp"
+#include "physim/output/trajectory_reader.hpp"
+
 namespace physim::app {
 
 render::FrameSettings frame_settings(const scene::SceneDesc& scene, const std::string& dir) {
@@ -26,6 +29,24 @@ render::FrameSettings frame_settings(const scene::SceneDesc& scene, const std::s
     settings.camera = camera;
   }
   return settings;
+}
+
+render::FrameState first_sample_state(const std::string& path, const Model& model) {
+  const output::TrajectoryReader trajectory(path);
+  if (trajectory.times().empty() || trajectory.particle_count() != model.particle_count() ||
+      trajectory.body_count() != model.body_count()) {
+    throw IoError("cannot read the first sample of '" + path + "' for the frames' camera: it holds " +
+                  std::to_string(trajectory.times().size()) + " samples of " +
+                  std::to_string(trajectory.particle_count()) + " particles and " +
+                  std::to_string(trajectory.body_count()) + " rigid bodies");
+  }
+  render::FrameState state;
+  Matrix3Xd v;
+  trajectory.read_sample(0, state.x, v);
+  state.body_x.resize(3, 0);
+  state.body_q.resize(4, 0);
+  if (model.body_count() > 0) trajectory.read_body_sample(0, state.body_x, v, state.body_q);
+  return state;
 }
 
 bool show_progress(bool quiet) { return !quiet && isatty(STDERR_FILENO) == 1; }

@@ -48,6 +48,10 @@ class FramePipeline {
   double render_seconds_ = 0.0;
 };
 
+/// The state of sample 0 of the trajectory at `path` (positions, and body
+/// centres and orientations when `model` has bodies). @throws IoError.
+render::FrameState first_sample_state(const std::string& path, const Model& model);
+
 /// True when progress should be shown: not quiet and stderr is a terminal.
 bool show_progress(bool quiet);
 

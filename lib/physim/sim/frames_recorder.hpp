@@ -27,6 +27,19 @@ inline render::FrameState frame_state(const Model& model, const VectorXd& y) {
   return state;
 }
 
+/// Feeds `frames` the state y at time t as a sample (a resumed run's
+/// checkpoint, so that the frames after it interpolate from it).
+inline void add_frame_sample(const Model& model, double t, const VectorXd& y, render::FrameSequencer& frames) {
+  const ConstParticleView p(model.layout, y);
+  if (model.body_count() == 0) {
+    frames.add_sample(t, p.x, p.v);
+    return;
+  }
+  Matrix3Xd body_v;
+  body_velocities(model, y, body_v);
+  frames.add_sample(t, p.x, p.v, ConstBodyView(model.layout, y).x, body_v, ConstBodyView(model.layout, y).q);
+}
+
 class FramesRecorder : public Recorder {
  public:
   /// `inner` may be null (frames only).
@@ -49,6 +62,9 @@ class FramesRecorder : public Recorder {
   }
   void tick() override {
     if (inner_ != nullptr) inner_->tick();
+  }
+  void checkpoint(const output::CheckpointRecord& record) override {
+    if (inner_ != nullptr) inner_->checkpoint(record);
   }
 
  private:
