@@ -25,10 +25,13 @@ target_include_directories(physim_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_compile_options(physim_render_tests PRIVATE ${PHYSIM_CXX_FLAGS})
 target_compile_definitions(physim_render_tests PRIVATE PHYSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(physim_render_tests PRIVATE physim_lib physim_render_objects Catch2::Catch2)
+# Labelled gl (not unit: catch_discover_tests flattens a list of labels), so
+# that `ctest -LE gl` skips them, e.g. under ASan, which OSMesa's and LLVM's
+# library constructors trip before it is initialised.
 catch_discover_tests(physim_render_tests
   TEST_SPEC "~[bench]"
   TEST_PREFIX "render: "
-  PROPERTIES LABELS unit)
+  PROPERTIES LABELS gl)
 
 # A module with the right entry point but another ABI version, for the
 # loader's mismatch message (tests/e2e/test_render_module.py).

@@ -35,6 +35,11 @@ function(add_render_module_targets)
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   target_compile_options(physim_render PRIVATE ${PHYSIM_CXX_FLAGS})
   # No undefined symbols left for the executable to provide: physim exports none.
-  target_link_options(physim_render PRIVATE -Wl,--no-undefined)
+  # Except in sanitizer builds (tools/sanitize.sh passes -fsanitize in
+  # CMAKE_CXX_FLAGS but links only executables with it): there the module's
+  # __asan_/__ubsan_ references are left to the runtime in the executable.
+  if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    target_link_options(physim_render PRIVATE -Wl,--no-undefined)
+  endif()
   target_link_libraries(physim_render PRIVATE physim_render_objects)
 endfunction()
