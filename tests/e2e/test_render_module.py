@@ -1,6 +1,6 @@
 """End-to-end: the renderer is a module (physim_render.so) that physim loads
 only when frames are asked for. physim itself must not link OpenGL, OSMesa,
-LLVM or libpng (they cost every process ~12 ms and ~26 MB at start-up, README
+LLVM or libpng (they cost every process 12-20 ms and ~46 MB at start-up, README
 "Performance"); a missing or foreign module is an I/O error (exit 4) naming
 the path tried and the loader's reason."""
 import os

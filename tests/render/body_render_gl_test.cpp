@@ -144,7 +144,7 @@ TEST_CASE("a box turned 45 degrees about the line of sight shows a diamond", "[r
   const auto at = [&](double x, double z) { return pixel(camera.to_pixel(Vec3(x, -1.0, z), w, h)); };
   const auto is_covered = [&](std::pair<int, int> p) { return covered(image, empty, p.first, p.second); };
   // The top corner (0, sqrt 2): covered 2 px below it, not 2 px above it
-  // (the corner projects ~31 px from the centre; edges are sharp to a pixel).
+  // (the corner projects 28 px from the centre; edges are sharp to a pixel).
   const double s2 = std::sqrt(2.0);
   // One pixel on the face, 9 m away: the image's height spans 2 * 9 tan 20 deg.
   const double px = 2.0 * 9.0 * std::tan(20.0 * kPi / 180.0) / h;

@@ -3,7 +3,8 @@
 /// everything that needs OpenGL (OSMesa, and through it libLLVM) or libpng
 /// lives in the module, which `physim` loads with dlopen only when a run or
 /// `physim render` asks for frames. Without frames, the process maps none of
-/// those libraries (they cost about 12 ms and 26 MB at start-up).
+/// those libraries (measured: they cost 12-20 ms and 46 MB of resident memory
+/// at start-up, README "Performance").
 ///
 /// The module exports one C symbol, kModuleEntryName, a function returning a
 /// ModuleTable. The loader (module_loader.hpp) checks the table's ABI version
