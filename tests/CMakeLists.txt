@@ -40,6 +40,9 @@ set_target_properties(physim_render_wrong_abi PROPERTIES PREFIX "")
 target_include_directories(physim_render_wrong_abi PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_BINARY_DIR}/lib/generated)
 target_link_libraries(physim_render_wrong_abi PRIVATE Eigen3::Eigen)
 target_compile_options(physim_render_wrong_abi PRIVATE ${PHYSIM_CXX_FLAGS})
+# Built with the test binary, so that a build of only physim and physim_tests
+# (tools/sanitize.sh) still has it for the end-to-end tests.
+add_dependencies(physim_tests physim_render_wrong_abi)
 
 # End-to-end tests: the real binary driven from Python (pytest, h5py, jsonschema).
 set(PHYSIM_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH

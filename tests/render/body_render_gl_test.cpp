@@ -35,20 +35,27 @@ Eigen::Vector4d axis_angle(const Vec3& axis, double angle) {
   return {std::cos(0.5 * angle), s.x(), s.y(), s.z()};
 }
 
+/// w x h images, no supersampling, from (0, -10, 0) looking at the origin.
+FrameSettings front_settings(int w, int h) {
+  FrameSettings settings;
+  settings.dir = ".";
+  settings.image = {w, h, 1};
+  CameraDesc camera;
+  camera.eye = Vec3(0.0, -10.0, 0.0);
+  camera.target = Vec3::Zero();
+  camera.fov_deg = 40.0;
+  settings.camera = camera;
+  return settings;
+}
+
 /// Frames of one body (no planes, so no shadows), seen from (0, -10, 0)
 /// looking at the origin with z up and a 40 degree vertical field of view.
 struct BodyShot {
   FrameSettings settings;
   SceneGeometry geometry;
   FrameState state;
-  BodyShot(const ShapeSize& body, const Vec3& x, const Eigen::Vector4d& q, int w, int h) {
-    settings.dir = ".";
-    settings.image = {w, h, 1};
-    CameraDesc camera;
-    camera.eye = Vec3(0.0, -10.0, 0.0);
-    camera.target = Vec3::Zero();
-    camera.fov_deg = 40.0;
-    settings.camera = camera;
+  BodyShot(const ShapeSize& body, const Vec3& x, const Eigen::Vector4d& q, int w, int h)
+      : settings(front_settings(w, h)) {
     geometry.bodies = {body};
     state.x.resize(3, 0);
     state.body_x = x;
