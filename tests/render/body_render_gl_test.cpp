@@ -38,7 +38,7 @@ Eigen::Vector4d axis_angle(const Vec3& axis, double angle) {
 /// w x h images, no supersampling, from (0, -10, 0) looking at the origin.
 FrameSettings front_settings(int w, int h) {
   FrameSettings settings;
-  settings.dir = ".";
+  settings.dir = std::string(1, '.');  // not = ".": GCC 12 -Wrestrict false positive under ASan
   settings.image = {w, h, 1};
   CameraDesc camera;
   camera.eye = Vec3(0.0, -10.0, 0.0);
@@ -147,7 +147,7 @@ TEST_CASE("a box turned 45 degrees about the line of sight shows a diamond", "[r
   const int w = 128, h = 128;
   const BodyShot shot(shape(BodyShape::kBox, {2, 2, 2}), Vec3::Zero(), axis_angle(Vec3::UnitY(), kPi / 4), w, h);
   const Image image = shot.image(), empty = shot.empty();
-  const Camera& camera = shot.writer().camera();
+  const Camera camera = shot.writer().camera();  // a copy: the writer is a temporary
   const auto at = [&](double x, double z) { return pixel(camera.to_pixel(Vec3(x, -1.0, z), w, h)); };
   const auto is_covered = [&](std::pair<int, int> p) { return covered(image, empty, p.first, p.second); };
   // The top corner (0, sqrt 2): covered 2 px below it, not 2 px above it
@@ -218,7 +218,7 @@ TEST_CASE("cylinders and capsules lie along their turned axis with the right len
   for (const auto& [kind, extent] : {std::pair{BodyShape::kCylinder, 0.5 * l}, std::pair{BodyShape::kCapsule, 0.5 * l + r}}) {
     const BodyShot shot(shape(kind, {r, l, 0}), Vec3::Zero(), axis_angle(Vec3::UnitY(), kPi / 2), w, h);
     const Image image = shot.image(), empty = shot.empty();
-    const Camera& camera = shot.writer().camera();
+    const Camera camera = shot.writer().camera();  // a copy: the writer is a temporary
     // Along x at z = 0; the end nearest the eye is at y = -r, so probe the
     // silhouette there (3 px in, 3 px out: the ends are round or flat-on).
     const auto probe = [&](double x) {
