@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <iostream>
 
+#include "physim/core/errors.hpp"
+#include "physim/output/trajectory_reader.hpp"
+
 namespace physim::app {
 
 render::FrameSettings frame_settings(const scene::SceneDesc& scene, const std::string& dir) {
@@ -28,27 +31,47 @@ render::FrameSettings frame_settings(const scene::SceneDesc& scene, const std::s
   return settings;
 }
 
+render::FrameState first_sample_state(const std::string& path, const Model& model) {
+  const output::TrajectoryReader trajectory(path);
+  if (trajectory.times().empty() || trajectory.particle_count() != model.particle_count() ||
+      trajectory.body_count() != model.body_count()) {
+    throw IoError("cannot read the first sample of '" + path + "' for the frames' camera: it holds " +
+                  std::to_string(trajectory.times().size()) + " samples of " +
+                  std::to_string(trajectory.particle_count()) + " particles and " +
+                  std::to_string(trajectory.body_count()) + " rigid bodies");
+  }
+  render::FrameState state;
+  Matrix3Xd v;
+  trajectory.read_sample(0, state.x, v);
+  state.body_x.resize(3, 0);
+  state.body_q.resize(4, 0);
+  if (model.body_count() > 0) trajectory.read_body_sample(0, state.body_x, v, state.body_q);
+  return state;
+}
+
 bool show_progress(bool quiet) { return !quiet && isatty(STDERR_FILENO) == 1; }
 
 FramePipeline::FramePipeline(const Model& model, const render::FrameSettings& settings,
-                             const Matrix3Xd& x0, const std::string& scene_sha256,
+                             const render::FrameState& first, const std::string& scene_sha256,
                              render::FrameRange range, std::int64_t frame_count, bool progress)
-    : context_(render::make_osmesa_context()),
-      writer_(*context_, render::scene_geometry(model), settings, x0, scene_sha256),
-      sequencer_(settings.fps, range,
-                 [this](std::int64_t frame, double t, const Matrix3Xd& x) { emit(frame, t, x); }),
+    : sequencer_(settings.fps, range,
+                 [this](std::int64_t frame, double t, const render::FrameState& state) { emit(frame, t, state); }),
       frame_count_(frame_count),
-      progress_(progress) {}
+      progress_(progress) {
+  const render::SceneGeometry geometry = render::scene_geometry(model);
+  sink_ = render::make_frame_sink({&geometry, &settings, &first, &scene_sha256});
+}
 
 FramePipeline::~FramePipeline() = default;
 
-void FramePipeline::emit(std::int64_t frame, double t, const Matrix3Xd& x) {
+void FramePipeline::emit(std::int64_t frame, double t, const render::FrameState& state) {
   const auto start = std::chrono::steady_clock::now();
-  writer_.write(frame, t, x);
+  render::ModuleError error;
+  if (!sink_->write(frame, t, state, error)) render::raise(error);
   render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (progress_) {
     std::fprintf(stderr, "\rphysim: frame %lld (%lld of %lld)", static_cast<long long>(frame),
-                 static_cast<long long>(writer_.frames_written()), static_cast<long long>(frame_count_));
+                 static_cast<long long>(sink_->frames_written()), static_cast<long long>(frame_count_));
     std::fflush(stderr);
     progress_shown_ = true;
   }

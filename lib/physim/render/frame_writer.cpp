@@ -1,11 +1,13 @@
 #include "physim/render/frame_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "physim/core/errors.hpp"
 #include "physim/core/version.hpp"
+#include "physim/render/body_meshes.hpp"
 #include "physim/render/png_writer.hpp"
 
 namespace physim::render {
@@ -19,11 +21,16 @@ constexpr double kNearFraction = 0.01;
 /// of the horizon, where it has faded into the horizon colour.
 constexpr double kPlaneExtentFactor = 20.0;
 
-Bounds initial_bounds(const SceneGeometry& geometry, const Matrix3Xd& x0) {
+Bounds initial_bounds(const SceneGeometry& geometry, const FrameState& first) {
+  const Matrix3Xd& x0 = first.x;
   Bounds bounds;
   for (Index k = 0; k < x0.cols(); ++k) {
     const auto i = static_cast<std::size_t>(k);
     bounds.add(x0.col(k), i < geometry.radius.size() ? geometry.radius[i] : 0.0);
+  }
+  for (Index k = 0; k < first.body_x.cols(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    bounds.add(first.body_x.col(k), i < geometry.bodies.size() ? bounding_radius(geometry.bodies[i]) : 0.0);
   }
   for (const RenderPlane& plane : geometry.planes) {
     if (!plane.finite) continue;
@@ -50,43 +57,6 @@ std::string format_time(double t) {
 
 }  // namespace
 
-SceneGeometry scene_geometry(const Model& model) {
-  SceneGeometry geometry;
-  geometry.radius = model.particles.radius;
-  // Cloth is drawn as its surface: springs between two of its mesh vertices
-  // (stretch, shear, bend) are not drawn as lines on top of it.
-  geometry.triangles = model.triangles;
-  std::vector<bool> on_mesh(static_cast<std::size_t>(model.particle_count()), false);
-  for (const std::array<int, 3>& t : model.triangles) {
-    for (const int v : t) on_mesh[static_cast<std::size_t>(v)] = true;
-  }
-  geometry.markers_listed = true;
-  for (Index k = 0; k < model.particle_count(); ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    if (!on_mesh[i] || model.particles.radius[i] > 0.0) geometry.markers.push_back(static_cast<int>(k));
-  }
-  for (Index k = 0; k < model.springs.size(); ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    const int a = model.springs.i[i];
-    const int b = model.springs.j[i];
-    if (on_mesh[static_cast<std::size_t>(a)] && on_mesh[static_cast<std::size_t>(b)]) continue;
-    geometry.springs.push_back({a, b});
-  }
-  // Collision planes, as the collision pass sees them (axis_u x axis_v = normal).
-  for (const Plane& plane : model.planes) {
-    RenderPlane shape;
-    shape.point = plane.point;
-    shape.normal = plane.normal;
-    shape.finite = plane.finite;
-    shape.axis_u = plane.axis_u;
-    shape.axis_v = plane.axis_v;
-    shape.half_u = plane.half_u;
-    shape.half_v = plane.half_v;
-    geometry.planes.push_back(shape);
-  }
-  return geometry;
-}
-
 std::string frame_file_name(std::int64_t frame) {
   char name[40];
   std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(frame));
@@ -94,14 +64,14 @@ std::string frame_file_name(std::int64_t frame) {
 }
 
 FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const FrameSettings& settings,
-                         const Matrix3Xd& x0, std::string scene_sha256)
+                         const FrameState& first, std::string scene_sha256)
     : geometry_(std::move(geometry)),
       settings_(settings),
       scene_sha256_(std::move(scene_sha256)),
       renderer_(context, settings.image),
       camera_(CameraDesc{}, 1.0, 0.1, 1.0) {
   // Stage and camera from the first sample's extent.
-  const Bounds bounds = initial_bounds(geometry_, x0);
+  const Bounds bounds = initial_bounds(geometry_, first);
   const double radius = bounds.radius();
   const CameraDesc desc = choose_camera(settings_, bounds);
   const double distance = (desc.target - desc.eye).norm();
@@ -114,6 +84,7 @@ FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const Frame
   const double far = 3.0 * stage_.plane_extent + distance;
   camera_ = Camera(desc, aspect, near, far);
   point_radius_ = kPointRadiusFraction * radius;
+  for (const ShapeSize& shape : geometry_.bodies) body_meshes_.push_back(body_mesh(shape));
 
   std::error_code ec;
   std::filesystem::create_directories(settings_.dir, ec);
@@ -123,7 +94,8 @@ FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const Frame
   }
 }
 
-void FrameWriter::fill_draw_list(const Matrix3Xd& x) {
+void FrameWriter::fill_draw_list(const FrameState& state) {
+  const Matrix3Xd& x = state.x;
   list_.planes = geometry_.planes;
   // Every particle, or the listed ones (scene_geometry(): mesh vertices are drawn by their mesh).
   const bool all = !geometry_.markers_listed;
@@ -147,10 +119,41 @@ void FrameWriter::fill_draw_list(const Matrix3Xd& x) {
   }
   list_.meshes.clear();
   if (!geometry_.triangles.empty()) list_.meshes.push_back({x, geometry_.triangles});
+  fill_bodies(state);
 }
 
-Image FrameWriter::render(const Matrix3Xd& x) {
-  fill_draw_list(x);
+void FrameWriter::fill_bodies(const FrameState& state) {
+  // All bodies as one solid mesh (one draw call): each body's mesh rotated and
+  // moved into the world.
+  const Index bodies = std::min<Index>(state.body_x.cols(), static_cast<Index>(body_meshes_.size()));
+  list_.solids.clear();
+  list_.casters.centers.resize(3, bodies);
+  list_.casters.radius.resize(static_cast<std::size_t>(bodies));
+  if (bodies == 0) return;
+  Index vertices = 0;
+  for (Index k = 0; k < bodies; ++k) vertices += body_meshes_[static_cast<std::size_t>(k)].vertices.cols();
+  SolidMesh solid;
+  solid.vertices.resize(3, vertices);
+  Index offset = 0;
+  for (Index k = 0; k < bodies; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const BodyMesh& mesh = body_meshes_[i];
+    const Eigen::Matrix3d r = rotation(state.body_q.col(k));
+    const Vec3 c = state.body_x.col(k);
+    for (Index v = 0; v < mesh.vertices.cols(); ++v) solid.vertices.col(offset + v) = r * mesh.vertices.col(v) + c;
+    for (const std::array<int, 3>& t : mesh.triangles) {
+      const int o = static_cast<int>(offset);
+      solid.triangles.push_back({t[0] + o, t[1] + o, t[2] + o});
+    }
+    offset += mesh.vertices.cols();
+    list_.casters.centers.col(k) = c;
+    list_.casters.radius[i] = shadow_radius(geometry_.bodies[i]);
+  }
+  list_.solids.push_back(std::move(solid));
+}
+
+Image FrameWriter::render(const FrameState& state) {
+  fill_draw_list(state);
   return renderer_.render(list_, camera_, stage_);
 }
 
@@ -158,8 +161,8 @@ std::string FrameWriter::frame_path(std::int64_t frame) const {
   return (std::filesystem::path(settings_.dir) / frame_file_name(frame)).string();
 }
 
-void FrameWriter::write(std::int64_t frame, double t, const Matrix3Xd& x) {
-  const Image image = render(x);
+void FrameWriter::write(std::int64_t frame, double t, const FrameState& state) {
+  const Image image = render(state);
   const PngText text = {
       {"Software", std::string("physim ") + kVersion},
       {"physim:scene_sha256", scene_sha256_},
