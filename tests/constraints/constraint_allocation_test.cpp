@@ -3,21 +3,51 @@
 // the count is taken at malloc itself: this test binary interposes glibc's
 // malloc family (forwarding to __libc_malloc and friends) and counts calls while
 // `counting` is set, on the calling thread only.
+//
+// Under AddressSanitizer (tools/test.sh's sanitized pass) the interposition
+// must not exist: the executable's malloc would shadow ASan's interceptor while
+// free stays ASan's, so the first block glibc allocates (a dlerror string,
+// during ASan's own start-up) is freed by the wrong allocator and ASan aborts
+// with "CHECK failed: asan_posix.cpp:124 tsd_key_inited" before main. There the
+// count is taken with ASan's allocation hook instead, which sees every malloc,
+// calloc, realloc and operator new of its allocator: the same test, not a skip.
 #include <catch2/catch.hpp>
 #include <cstddef>
 
 #include "constraints/constraint_test_support.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-}
+#if defined(__SANITIZE_ADDRESS__)
+#define PHYSIM_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PHYSIM_TEST_ASAN 1
+#endif
+#endif
 
 namespace {
 thread_local bool counting = false;
 thread_local long allocations = 0;
 }  // namespace
+
+#if defined(PHYSIM_TEST_ASAN)
+// sanitizer/allocator_interface.h (not shipped with g++'s libasan, which has the symbol).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+
+namespace {
+void count_allocation(const volatile void*, std::size_t) {
+  if (counting) ++allocations;
+}
+void ignore_free(const volatile void*) {}
+// Installed before any test runs; ASan keeps at most 5 hooks, one is used here.
+const int hook_installed = __sanitizer_install_malloc_and_free_hooks(count_allocation, ignore_free);
+}  // namespace
+#else
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+}
 
 extern "C" {
 void* malloc(std::size_t size) {
@@ -33,11 +63,15 @@ void* realloc(void* pointer, std::size_t size) {
   return __libc_realloc(pointer, size);
 }
 }
+#endif
 
 using namespace physim;
 using namespace physim::constraint_test;
 
 TEST_CASE("constraint solver: derivative evaluations allocate nothing after the first", "[constraints]") {
+#if defined(PHYSIM_TEST_ASAN)
+  REQUIRE(hook_installed != 0);
+#endif
   // The chain (tridiagonal J W J^T), a pin with rods, and the circle's two rows;
   // evaluations, the violation observable and the post-step projection.
   for (const char* name : {"constrained_chain.yaml", "double_pendulum.yaml", "bead_on_wire.yaml"}) {
