@@ -20,9 +20,12 @@ set(PHYSIM_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
     "Python interpreter with pytest, numpy, h5py and jsonschema (tools/setup.sh makes it)")
 if(EXISTS ${PHYSIM_PYTHON})
   add_test(NAME e2e
-           COMMAND ${PHYSIM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
+           COMMAND ${PHYSIM_PYTHON} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
+  # COST: with -j2, ctest starts the costliest first, so this one serial pytest
+  # run (the longest test) overlaps the Catch2 cases instead of running last alone.
   set_tests_properties(e2e PROPERTIES
     LABELS e2e
+    COST 1000
     ENVIRONMENT "PHYSIM_BIN=$<TARGET_FILE:physim>;PHYSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 else()
   message(WARNING "No Python at ${PHYSIM_PYTHON}: end-to-end tests are not registered. Run tools/setup.sh.")

@@ -1,50 +1,103 @@
 #!/usr/bin/env bash
-# The sanitizer and fuzzing pass, kept out of tools/test.sh (and .ci/run)
-# because it builds physim twice more (README "Hostile input" has the timings):
-#  1. g++ with AddressSanitizer and UndefinedBehaviorSanitizer into
-#     build-sanitize/: the whole test suite (Catch2 and the end-to-end tests
-#     against the sanitized binary). The same compiler as the normal build, so
-#     the bit-for-bit tests compare what they compare there.
+# The sanitizer and fuzzing pass; tools/test.sh (and so CI) runs it after the
+# Release suite. README "Hostile input" has what it does and its timings.
+#  1. g++ with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, line tables
+#     only: the cheapest build that still names file:line in a report) into
+#     build-sanitize/: only what the tests need (physim, physim_tests), then the
+#     whole test suite against it with PHYSIM_SANITIZED=1 (Catch2 and the
+#     end-to-end tests; the few that scale their work down or skip under the
+#     sanitizers say why, listed in README "Tests"). The same compiler as the
+#     normal build, so the bit-for-bit tests compare what they compare there.
 #  2. clang (libFuzzer) with the same sanitizers into build-fuzz/, only the
 #     target tools/fuzz/scene_loader_fuzz.cpp and the library, then fuzzes the
-#     scene loader for PHYSIM_FUZZ_SECONDS (default 60) from the example and bad
-#     scenes.
-# Any sanitizer report, test failure, crash or fuzzing timeout fails it.
-#   PHYSIM_FUZZ_SECONDS=600 tools/sanitize.sh      # a longer fuzzing session
-#   tools/sanitize.sh --fuzz-only                  # skip step 1
+#     scene loader for PHYSIM_FUZZ_SECONDS (default 60) from the example and
+#     bad scenes, with the fixed seed PHYSIM_FUZZ_SEED (default 1, printed) and
+#     a dictionary of the schema's keys (tools/fuzz/make_dict.py).
+#     It builds and fuzzes while step 1's tests run (one job), since the test
+#     run leaves a core idle much of the time.
+# Any sanitizer report, test failure, crash or fuzzing timeout fails it; a
+# crashing input is copied to the repository root as crash-* (timeout-*, oom-*).
+#   tools/sanitize.sh                                  # both, as CI runs them
+#   PHYSIM_FUZZ_SECONDS=3600 tools/sanitize.sh --fuzz-only  # a longer fuzzing session
+#   tools/sanitize.sh --tests-only                     # skip step 2
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+mode="${1:-all}"
+case "$mode" in
+  all | --fuzz-only | --tests-only) ;;
+  *) echo "usage: tools/sanitize.sh [--fuzz-only | --tests-only]" >&2; exit 2 ;;
+esac
 fuzz_seconds="${PHYSIM_FUZZ_SECONDS:-60}"
+fuzz_seed="${PHYSIM_FUZZ_SEED:-1}"
+jobs="$(nproc)"
 "$repo/tools/setup.sh"
 
 sanitizers="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# -O1 -g1: compiles in about half the time of -O2 -g with Eigen; the bits are
+# the same (-ffp-contract=off, no -ffast-math), only the speed differs.
+flags="-O1 -g1 $sanitizers"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$repo/tools/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
-if [ "${1:-}" != "--fuzz-only" ]; then
-  build="$repo/build-sanitize"
-  CC=gcc CXX=g++ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS="$sanitizers" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
-    -DPHYSIM_PYTHON="$repo/.venv/bin/python" >/dev/null
-  cmake --build "$build" -- -j"$(nproc)"
-  PHYSIM_SANITIZED=1 ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -LE bench
+stamp() { date -u +%H:%M:%S; }
+since() { echo $(($(date +%s) - $1)); }
+
+# Step 2, as a function so that it can run in the background of step 1.
+fuzz() {
+  local build="$repo/build-fuzz" t0
+  t0=$(date +%s)
+  # fuzzer-no-link: coverage for libFuzzer in the library the target calls.
+  CC=clang CXX=clang++ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None \
+    -DCMAKE_CXX_FLAGS="$flags -fsanitize=fuzzer-no-link" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
+    -DPHYSIM_FUZZ=ON -DPHYSIM_BUILD_TESTS=OFF >/dev/null
+  cmake --build "$build" --target scene_loader_fuzz -- -j"$1" >"$build.log" 2>&1 ||
+    { cat "$build.log" >&2; return 1; }
+  echo "sanitize: fuzz target built in $(since "$t0") s ($(stamp)); fuzzing ${fuzz_seconds} s, -seed=$fuzz_seed" >&2
+  local corpus
+  corpus="$(mktemp -d)"
+  cp "$repo"/scenes/*.yaml "$repo"/tests/data/bad_scenes/*.yaml "$corpus"/
+  python3 "$repo/tools/fuzz/make_dict.py" >"$build/scene.dict"  # the schema's keys and YAML syntax
+  t0=$(date +%s)
+  # crash-* artifacts land in the corpus folder (the working directory), then are copied out.
+  if ! (cd "$corpus" && "$build/scene_loader_fuzz" -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" \
+          -dict="$build/scene.dict" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "$corpus" \
+          >"$build/fuzz.log" 2>&1); then
+    tail -n 60 "$build/fuzz.log" >&2
+    for artifact in "$corpus"/crash-* "$corpus"/timeout-* "$corpus"/oom-* "$corpus"/leak-*; do
+      [ -e "$artifact" ] && { cp "$artifact" "$repo/"; echo "sanitize: input saved as $repo/${artifact##*/}" >&2; }
+    done
+    rm -rf "$corpus"
+    return 1
+  fi
+  grep -E "^stat::number_of_executed_units|^stat::new_units_added|^stat::peak_rss_mb" "$build/fuzz.log" >&2 || true
+  echo "sanitize: fuzzing found nothing in $(since "$t0") s ($(stamp))" >&2
+  rm -rf "$corpus"
+}
+
+if [ "$mode" = --fuzz-only ]; then
+  fuzz "$jobs"
+  exit
 fi
 
-# fuzzer-no-link: coverage for libFuzzer in the library the target calls.
-build="$repo/build-fuzz"
-CC=clang CXX=clang++ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS="$sanitizers -fsanitize=fuzzer-no-link" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
-  -DPHYSIM_FUZZ=ON -DPHYSIM_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" --target scene_loader_fuzz -- -j"$(nproc)"
-corpus="$(mktemp -d)"
-trap 'rm -rf "$corpus"' EXIT
-cp "$repo"/scenes/*.yaml "$repo"/tests/data/bad_scenes/*.yaml "$corpus"/
-cd "$corpus"  # crash-* artifacts land beside the corpus, then are printed below
-if ! "$build/scene_loader_fuzz" -max_total_time="$fuzz_seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
-     -print_final_stats=1 "$corpus"; then
-  for artifact in crash-* timeout-* oom-* leak-*; do
-    [ -e "$artifact" ] && { cp "$artifact" "$repo/"; echo "sanitize: input saved as $repo/$artifact" >&2; }
-  done
-  exit 1
+t0=$(date +%s)
+build="$repo/build-sanitize"
+CC=gcc CXX=g++ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
+  -DPHYSIM_PYTHON="$repo/.venv/bin/python" >/dev/null
+cmake --build "$build" --target physim physim_tests -- -j"$jobs"
+echo "sanitize: sanitized build in $(since "$t0") s ($(stamp))" >&2
+
+fuzz_pid=""
+if [ "$mode" = all ]; then
+  fuzz 1 &
+  fuzz_pid=$!
 fi
+t0=$(date +%s)
+status=0
+PHYSIM_SANITIZED=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" -LE bench || status=$?
+echo "sanitize: sanitized test suite in $(since "$t0") s ($(stamp)), exit $status" >&2
+if [ -n "$fuzz_pid" ]; then
+  wait "$fuzz_pid" || status=1
+fi
+exit "$status"

@@ -1,8 +1,19 @@
 #!/usr/bin/env bash
-# Quick start 2: install what is missing, build, and run every test
-# (Catch2 unit tests and the Python end-to-end tests), two jobs at a time.
+# Quick start 2 (and CI, .ci/run): install what is missing, build, and run every
+# test (Catch2 unit tests and the Python end-to-end tests), two jobs at a time;
+# then the same suite built with AddressSanitizer and UndefinedBehaviorSanitizer,
+# and a bounded fuzzing run of the scene loader (tools/sanitize.sh).
+#   tools/test.sh                  # everything, as CI runs it
+#   PHYSIM_SANITIZE=0 tools/test.sh   # the Release suite only (a quick local check)
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+start=$(date +%s)
 "$repo/tools/setup.sh"
 "$repo/tools/build.sh"
+echo "test: Release build done at $(($(date +%s) - start)) s" >&2
 ctest --test-dir "$repo/build" --output-on-failure -j"$(nproc)" -LE bench
+echo "test: Release suite done at $(($(date +%s) - start)) s" >&2
+if [ "${PHYSIM_SANITIZE:-1}" != 0 ]; then
+  "$repo/tools/sanitize.sh"
+  echo "test: sanitizers and fuzzing done at $(($(date +%s) - start)) s" >&2
+fi

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "collision/collision_test_support.hpp"
+#include "support/sanitizers.hpp"
 
 using namespace physim;
 
@@ -89,8 +90,12 @@ void check_gas(const test::CollisionRun& run, std::size_t min_collisions) {
 
 TEST_CASE("gas of 1000 elastic spheres in a box, fixed steps: conservation and containment", "[collision]") {
   // dt = 10 ms: the fastest particles (5.2 m/s) move 5 radii per step.
-  const test::CollisionRun run = test::run_yaml(gas_scene("{integrator: rk4, dt: 1.0e-2}", 1.6));
-  check_gas(run, 10000);
+  // Under the sanitizers the run is 4 times shorter, with 4 times fewer
+  // collisions required (the rate is steady: the project case below needs 2000
+  // in 0.4 s): 1.6 s took 65 s there (2.5 s in Release).
+  const bool shorter = test::under_sanitizers();
+  const test::CollisionRun run = test::run_yaml(gas_scene("{integrator: rk4, dt: 1.0e-2}", shorter ? 0.4 : 1.6));
+  check_gas(run, shorter ? 2000 : 10000);
 }
 
 TEST_CASE("gas in a box, adaptive dopri5 with dense output: conservation and containment", "[collision]") {

@@ -72,7 +72,9 @@ def datasets(path):
 
 def wait_until_closed(path, timeout=10.0):
     """Waits until no process has `path` open: after a SIGKILL of the run, the
-    forked process finishing its last flush (output/crash_safe_flush.hpp)."""
+    forked process finishing its last flush (output/crash_safe_flush.hpp).
+    The timeout is scaled like the subprocess ones under the sanitizers (conftest.py)."""
+    timeout *= float(os.environ.get("PHYSIM_TIMEOUT_SCALE", "20" if os.environ.get("PHYSIM_SANITIZED") else "1"))
     target = os.path.realpath(path)
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -172,13 +174,19 @@ def test_resume_refuses_another_scene_other_overrides_and_no_checkpoint(tmp_path
 
 
 # SIGKILL: 20 moments drawn with a fixed seed over a run of about 0.6 s that
-# flushes every 10 ms and checkpoints every 20 simulated seconds.
+# flushes every 10 ms and checkpoints every 20 simulated seconds. Under the
+# sanitizers (PHYSIM_SANITIZED=1) the same run takes about 15 times longer (9.3 s
+# of CPU) and the test took 276 s, so the run is 10 times shorter there, with the
+# same 12 checkpoints: the kills still span a run of about a second.
 KILLS = 20
-KILL_DURATION = 250  # [s] simulated, rk4 at 1 ms: about 0.6 s of wall time here
+SANITIZED = bool(os.environ.get("PHYSIM_SANITIZED"))
+KILL_DURATION = 25 if SANITIZED else 250  # [s] simulated, rk4 at 1 ms: about 0.6 s of wall time here
+KILL_CHECKPOINT_EVERY = KILL_DURATION / 12.5  # [s] simulated
 
 
 def test_sigkill_at_random_moments_leaves_readable_prefixes_that_resume(tmp_path):
-    extra = settings("rk4", "none", KILL_DURATION) + ["--flush-interval", "0.01", "--checkpoint-every", "20"]
+    extra = settings("rk4", "none", KILL_DURATION) + ["--flush-interval", "0.01",
+                                                     "--checkpoint-every", str(KILL_CHECKPOINT_EVERY)]
     # The kill moments span the faster of two uninterrupted runs, so that a busy
     # machine during the first one does not push most kills past the end.
     walls = []

@@ -52,12 +52,16 @@ def test_bouncing_ball_energy_steps_down_by_the_restitution_loss(tmp_path):
 
 
 def test_gas_box_keeps_every_sphere_inside_and_its_energy(tmp_path):
-    with h5py.File(run(SRC / "scenes/gas_box.yaml", tmp_path), "r") as f:
+    # Under the sanitizers (PHYSIM_SANITIZED=1) a quarter of the run (1 s took
+    # 67 s there), and a quarter of the collisions: the rate is steady (6834 in
+    # 1 s, 1713 in 0.25 s in Release).
+    fraction = 0.25 if os.environ.get("PHYSIM_SANITIZED") else 1.0
+    with h5py.File(run(SRC / "scenes/gas_box.yaml", tmp_path, "--set", f"duration={fraction}"), "r") as f:
         x = f["particles/points/position/value"][:]
         assert x.min() >= 0.01 - 1e-9 and x.max() <= 0.99 + 1e-9
         energy = f["observables/total_energy/value"][:]
         collisions = int(f["physim/solver/impulses"][:].sum())
-        assert collisions > 5000
+        assert collisions > 5000 * fraction
         # 8 ulps per elastic impulse, relative to the total (as in the unit test).
         assert abs(energy[-1] - energy[0]) <= 8 * np.finfo(float).eps * collisions * energy[0]
 

@@ -39,9 +39,18 @@ def attr_str(value):
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
+# Under the sanitizers (PHYSIM_SANITIZED=1) the three slowest scenes run a quarter
+# of their duration: in full they took 67 s, 42 s and 39 s there (0.3 to 2 s in
+# Release), and every step runs the same code.
+SANITIZED_DURATIONS = {"gas_box": 0.25, "cloth_on_sphere": 0.75, "granular_pile": 0.75}
+
+
 @pytest.mark.parametrize("scene", SCENES, ids=[s.stem for s in SCENES])
 def test_every_scene_runs_to_a_complete_h5md_file(scene, tmp_path):
-    out, summary = run_scene(scene, tmp_path)
+    extra = []
+    if os.environ.get("PHYSIM_SANITIZED") and scene.stem in SANITIZED_DURATIONS:
+        extra = ["--set", f"duration={SANITIZED_DURATIONS[scene.stem]}"]
+    out, summary = run_scene(scene, tmp_path, *extra)
     assert out.exists() and not (tmp_path / "out.h5.partial").exists()
     assert summary["status"] == "complete" and summary["exit_code"] == 0
     with h5py.File(out, "r") as f:

@@ -88,7 +88,11 @@ def test_vtk_reads_every_time_step_with_the_right_positions(tmp_path):
 def test_no_sidecar_unless_the_run_is_complete(tmp_path):
     # Interrupted: a .partial and no .xmf.
     proc = subprocess.Popen([BIN, "run", str(CHAIN), "-o", "cut.h5", "--set", "duration=600", "-q"], cwd=tmp_path)
-    time.sleep(0.3)
+    # The signal goes once the output file exists (the handlers are installed
+    # before it is created), not after a fixed delay that a slow start-up (the
+    # sanitized build, a loaded machine) could outlast.
+    while proc.poll() is None and not list(tmp_path.glob("cut.h5.partial*")):
+        time.sleep(0.005)
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(timeout=120) == 75
     assert not list(tmp_path.glob("*.xmf*"))

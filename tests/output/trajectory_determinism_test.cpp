@@ -9,6 +9,7 @@
 #include "output/h5_test_reader.hpp"
 #include "output/trajectory_fixture.hpp"
 #include "physim/output/trajectory_writer.hpp"
+#include "support/sanitizers.hpp"
 
 using namespace physim;
 using namespace physim::output;
@@ -52,7 +53,12 @@ TEST_CASE("file bytes do not depend on when flushes happen", "[output][determini
   const std::string never =
       write_run(dir.file("never.h5"), calls, kParticles, kNever, [](TrajectoryWriter&, std::size_t) {});
 
-  SECTION("flush_if_due after every call with a zero interval") {
+  // Under the sanitizers the two sections that flush at (nearly) every one of
+  // the 13 500 calls are left out: each flush forks the test process, about
+  // 6 ms there, 12 min for the two. The irregular flushes (about 800, at the
+  // chunk edges too) run the same writer code under ASan and UBSan.
+  const bool flush_every_call = !physim::test::under_sanitizers();
+  if (flush_every_call) SECTION("flush_if_due after every call with a zero interval") {
     const std::string every = write_run(dir.file("every.h5"), calls, kParticles, 0.0,
                                         [](TrajectoryWriter& w, std::size_t) { w.flush_if_due(); });
     CHECK(first_difference(never, every) == -1);
@@ -73,7 +79,7 @@ TEST_CASE("file bytes do not depend on when flushes happen", "[output][determini
     CHECK(first_difference(never, irregular) == -1);
   }
 
-  SECTION("flush_if_due with a real interval, as a long run does") {
+  if (flush_every_call) SECTION("flush_if_due with a real interval, as a long run does") {
     const std::string timed = write_run(dir.file("timed.h5"), calls, kParticles, 0.002,
                                         [](TrajectoryWriter& w, std::size_t) { w.flush_if_due(); });
     CHECK(first_difference(never, timed) == -1);

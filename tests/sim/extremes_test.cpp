@@ -10,6 +10,7 @@
 #include "physim/integrators/registry.hpp"
 #include "physim/scene/build_model.hpp"
 #include "physim/sim/simulator.hpp"
+#include "support/sanitizers.hpp"
 
 using namespace physim;
 
@@ -19,9 +20,16 @@ constexpr double kLight = 1.0e-6;    ///< [kg]
 constexpr double kHeavy = 1.0e6;     ///< [kg]
 constexpr double kRest = 1.0;        ///< [m] rest length
 constexpr double kAmplitude = 1.0e-3;  ///< [m] initial stretch A
-constexpr double kMaxSteps = 1.0e6;
-/// Adaptive runs are cut to this many periods so the stiffest cases stay quick.
-constexpr double kMaxPeriods = 200.0;
+/// Runs of up to 10^6 steps, adaptive ones cut to 200 periods so the stiffest
+/// cases stay quick; both 100 times shorter under the sanitizers
+/// (support/sanitizers.hpp): there every step runs the
+/// same instrumented code, and the full runs took 27 min (61 s in Release),
+/// which CI cannot afford. Every bound below holds for any duration, so the
+/// cut runs are checked as strictly; only the long round-off accumulation is not
+/// reached there.
+double run_scale() { return test::under_sanitizers() ? 1.0e-2 : 1.0; }
+double max_steps() { return 1.0e6 * run_scale(); }
+double max_periods() { return 200.0 * run_scale(); }
 constexpr double kTolerance = 1.0e-8;  ///< rtol = atol of the adaptive runs
 
 class Recorder : public sim::Recorder {
@@ -57,7 +65,7 @@ TEST_CASE("every integrator is accurate or fails cleanly at the extremes", "[sim
   for (const integrators::IntegratorInfo& info : integrators::registry()) {
     if (info.position_based) continue;  // springs are constraints there: tests/pbd/
     const bool adaptive = info.embedded;
-    const double duration = std::min({1.0, kMaxSteps * dt, adaptive ? kMaxPeriods * period : 1.0});
+    const double duration = std::min({1.0, max_steps() * dt, adaptive ? max_periods() * period : 1.0});
     scene::SceneDesc s;
     s.duration = duration;
     s.output.rate = 4.0 / duration;  // five samples
