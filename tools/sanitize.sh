@@ -40,7 +40,7 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$repo/tools/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
-stamp() { date -u +%H:%M:%S; }
+stamp() { echo "$(date -u +%H:%M:%S), load average $(cut -d" " -f1-3 /proc/loadavg)"; }
 since() { echo $(($(date +%s) - $1)); }
 
 # Step 2, as a function so that it can run in the background of step 1.
@@ -51,8 +51,8 @@ fuzz() {
   CC=clang CXX=clang++ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None \
     -DCMAKE_CXX_FLAGS="$flags -fsanitize=fuzzer-no-link" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
     -DPHYSIM_FUZZ=ON -DPHYSIM_BUILD_TESTS=OFF >/dev/null
-  cmake --build "$build" --target scene_loader_fuzz -- -j"$1" >"$build.log" 2>&1 ||
-    { cat "$build.log" >&2; return 1; }
+  cmake --build "$build" --target scene_loader_fuzz -- -j"$1" >"$build/build.log" 2>&1 ||
+    { cat "$build/build.log" >&2; return 1; }
   echo "sanitize: fuzz target built in $(since "$t0") s ($(stamp)); fuzzing ${fuzz_seconds} s, -seed=$fuzz_seed" >&2
   local corpus
   corpus="$(mktemp -d)"

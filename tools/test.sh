@@ -8,12 +8,14 @@
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 start=$(date +%s)
+# Phase times with the load average beside them (CI machines are shared too).
+phase() { echo "test: $1 done at $(($(date +%s) - start)) s (load average $(cut -d' ' -f1-3 /proc/loadavg))" >&2; }
 "$repo/tools/setup.sh"
 "$repo/tools/build.sh"
-echo "test: Release build done at $(($(date +%s) - start)) s" >&2
+phase "Release build"
 ctest --test-dir "$repo/build" --output-on-failure -j"$(nproc)" -LE bench
-echo "test: Release suite done at $(($(date +%s) - start)) s" >&2
+phase "Release suite"
 if [ "${PHYSIM_SANITIZE:-1}" != 0 ]; then
   "$repo/tools/sanitize.sh"
-  echo "test: sanitizers and fuzzing done at $(($(date +%s) - start)) s" >&2
+  phase "sanitizers and fuzzing"
 fi

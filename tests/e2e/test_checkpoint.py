@@ -24,18 +24,23 @@ EXIT_USAGE, EXIT_INTERRUPTED = 2, 75
 # A signal is sent once the run's partial file shows SIGNAL_AT of its samples
 # (the run flushes every 20 ms for this), so it lands mid-run however loaded the
 # machine is; a run that finishes first fails the test with a message saying so,
-# rather than passing vacuously. SIGNAL_DELAY is the fixed delay of the SIGKILL
-# of a run without checkpoints.
+# rather than passing vacuously. SIGNAL_DELAY is the delay of the SIGKILL of a
+# run without checkpoints after its partial file appears.
 SIGNAL_AT = 0.2
 SIGNAL_DELAY = 0.2
 RATE = 30  # output.rate of hanging_chain.yaml
 
 # (integrator, adaptive, simulated duration [s], signal): each method is stopped
-# by a different one of the three signals physim handles.
+# by a different one of the three signals physim handles. Under the sanitizers
+# (PHYSIM_SANITIZED=1) the runs are 4 times shorter: the rk4 case took 170 s
+# there on a loaded machine; a run that is still 15 times slower than in
+# Release is still far from finishing before its signal.
+SANITIZED = bool(os.environ.get("PHYSIM_SANITIZED"))
+_SCALE = 4 if SANITIZED else 1
 CASES = [
-    ("rk4", "none", 600, signal.SIGTERM),
-    ("dopri5", "embedded", 800, signal.SIGUSR1),
-    ("implicit_euler", "none", 60, signal.SIGINT),
+    ("rk4", "none", 600 // _SCALE, signal.SIGTERM),
+    ("dopri5", "embedded", 800 // _SCALE, signal.SIGUSR1),
+    ("implicit_euler", "none", 60 // _SCALE, signal.SIGINT),
 ]
 
 
@@ -165,6 +170,11 @@ def test_resume_refuses_another_scene_other_overrides_and_no_checkpoint(tmp_path
     # A partial file without a checkpoint: a run killed before its first one.
     proc = subprocess.Popen([BIN, "run", str(CHAIN), "-o", "killed.h5", *extra], cwd=tmp_path,
                             stderr=subprocess.DEVNULL)
+    # Killed SIGNAL_DELAY after its partial file exists: a fixed delay from the
+    # start could fall before the file is created (a slow start-up: the
+    # sanitized build, a loaded machine), leaving nothing to resume.
+    while proc.poll() is None and not (tmp_path / "killed.h5.partial").exists():
+        time.sleep(0.005)
     time.sleep(SIGNAL_DELAY)
     proc.kill()
     proc.wait(timeout=60)
@@ -179,7 +189,6 @@ def test_resume_refuses_another_scene_other_overrides_and_no_checkpoint(tmp_path
 # of CPU) and the test took 276 s, so the run is 10 times shorter there, with the
 # same 12 checkpoints: the kills still span a run of about a second.
 KILLS = 20
-SANITIZED = bool(os.environ.get("PHYSIM_SANITIZED"))
 KILL_DURATION = 25 if SANITIZED else 250  # [s] simulated, rk4 at 1 ms: about 0.6 s of wall time here
 KILL_CHECKPOINT_EVERY = KILL_DURATION / 12.5  # [s] simulated
 
