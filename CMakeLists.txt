@@ -34,8 +34,12 @@ if(PHYSIM_BUILD_TESTS)
 endif()
 
 # Benchmarks: built with everything else, run only on demand (tools/bench/run),
-# never timed by CI.
-add_subdirectory(tools/bench)
+# never timed by CI. OFF in the sanitized build (tools/sanitize.sh), which
+# builds only what the tests run.
+option(PHYSIM_BUILD_BENCH "Build the benchmarks in tools/bench" ON)
+if(PHYSIM_BUILD_BENCH)
+  add_subdirectory(tools/bench)
+endif()
 
 # The libFuzzer target on the scene loader: clang only (tools/sanitize.sh).
 option(PHYSIM_FUZZ "Build the libFuzzer target tools/fuzz (needs clang)" OFF)

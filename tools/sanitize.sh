@@ -3,7 +3,7 @@
 # Release suite. README "Hostile input" has what it does and its timings.
 #  1. g++ with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, line tables
 #     only: the cheapest build that still names file:line in a report) into
-#     build-sanitize/: only what the tests need (physim, physim_tests), then the
+#     build-sanitize/: only what the tests need (no benchmarks), then the
 #     whole test suite against it with PHYSIM_SANITIZED=1 (Catch2 and the
 #     end-to-end tests; the few that scale their work down or skip under the
 #     sanitizers say why, listed in README "Tests"). The same compiler as the
@@ -50,7 +50,7 @@ fuzz() {
   # fuzzer-no-link: coverage for libFuzzer in the library the target calls.
   CC=clang CXX=clang++ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None \
     -DCMAKE_CXX_FLAGS="$flags -fsanitize=fuzzer-no-link" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
-    -DPHYSIM_FUZZ=ON -DPHYSIM_BUILD_TESTS=OFF >/dev/null
+    -DPHYSIM_FUZZ=ON -DPHYSIM_BUILD_TESTS=OFF -DPHYSIM_BUILD_BENCH=OFF >/dev/null
   cmake --build "$build" --target scene_loader_fuzz -- -j"$1" >"$build/build.log" 2>&1 ||
     { cat "$build/build.log" >&2; return 1; }
   echo "sanitize: fuzz target built in $(since "$t0") s ($(stamp)); fuzzing ${fuzz_seconds} s, -seed=$fuzz_seed" >&2
@@ -84,8 +84,8 @@ t0=$(date +%s)
 build="$repo/build-sanitize"
 CC=gcc CXX=g++ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
-  -DPHYSIM_PYTHON="$repo/.venv/bin/python" >/dev/null
-cmake --build "$build" --target physim physim_tests -- -j"$jobs"
+  -DPHYSIM_PYTHON="$repo/.venv/bin/python" -DPHYSIM_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build" -- -j"$jobs"
 echo "sanitize: sanitized build in $(since "$t0") s ($(stamp))" >&2
 
 fuzz_pid=""
