@@ -33,8 +33,10 @@ jobs="$(nproc)"
 "$repo/tools/setup.sh"
 
 sanitizers="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-# -O1 -g1: compiles in about half the time of -O2 -g with Eigen; the bits are
-# the same (-ffp-contract=off, no -ffast-math), only the speed differs.
+# -O1 -g1: cheaper to compile than -O2 -g, and the compile is most of this
+# pass's time (README "Hostile input"); line tables are enough for file:line in
+# a report. The arithmetic is the same IEEE arithmetic (-ffp-contract=off, no
+# -ffast-math); only the speed differs.
 flags="-O1 -g1 $sanitizers"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$repo/tools/lsan.supp"
