@@ -62,8 +62,11 @@ fuzz() {
   python3 "$repo/tools/fuzz/make_dict.py" >"$build/scene.dict"  # the schema's keys and YAML syntax
   t0=$(date +%s)
   # crash-* artifacts land in the corpus folder (the working directory), then are copied out.
+  # -timeout=30 [s per input]: the slowest seed (scenes/cloth_128.yaml, 16 384
+  # particles) takes 0.2 s of CPU; a niced session at load average 10 once took
+  # 12 s over it, so 10 s would flake on a busy machine while 30 s still ends a hang.
   if ! (cd "$corpus" && "$build/scene_loader_fuzz" -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" \
-          -dict="$build/scene.dict" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "$corpus" \
+          -dict="$build/scene.dict" -max_len=8192 -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 "$corpus" \
           >"$build/fuzz.log" 2>&1); then
     tail -n 60 "$build/fuzz.log" >&2
     for artifact in "$corpus"/crash-* "$corpus"/timeout-* "$corpus"/oom-* "$corpus"/leak-*; do
