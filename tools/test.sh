@@ -1,8 +1,21 @@
 #!/usr/bin/env bash
-# Quick start 2: install what is missing, build, and run every test
-# (Catch2 unit tests and the Python end-to-end tests), two jobs at a time.
+# Quick start 2 (and CI, .ci/run): install what is missing, build, and run every
+# test (Catch2 unit tests and the Python end-to-end tests), two jobs at a time;
+# then the same suite built with AddressSanitizer and UndefinedBehaviorSanitizer,
+# and a bounded fuzzing run of the scene loader (tools/sanitize.sh).
+#   tools/test.sh                  # everything, as CI runs it
+#   PHYSIM_SANITIZE=0 tools/test.sh   # the Release suite only (a quick local check)
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+start=$(date +%s)
+# Phase times with the load average beside them (CI machines are shared too).
+phase() { echo "test: $1 done at $(($(date +%s) - start)) s (load average $(cut -d' ' -f1-3 /proc/loadavg))" >&2; }
 "$repo/tools/setup.sh"
 "$repo/tools/build.sh"
+phase "Release build"
 ctest --test-dir "$repo/build" --output-on-failure -j"$(nproc)" -LE bench
+phase "Release suite"
+if [ "${PHYSIM_SANITIZE:-1}" != 0 ]; then
+  "$repo/tools/sanitize.sh"
+  phase "sanitizers and fuzzing"
+fi
