@@ -37,16 +37,29 @@ double material(const std::vector<double>& values, int body, double fallback) {
 }  // namespace
 
 BodyContactSolver::BodyContactSolver(const Model& model)
-    : model_(model), plane_count_(static_cast<int>(model.planes.size())) {
+    : model_(model),
+      plane_count_(static_cast<int>(model.planes.size())),
+      body_count_(static_cast<int>(model.body_count())) {
   const auto n = static_cast<std::size_t>(model.body_count());
-  rotation_.resize(n);
-  inv_inertia_.resize(n);
-  velocity_.resize(3, model.body_count());
-  omega_.resize(3, model.body_count());
+  // Particles with a radius are solver bodies B + i: inverse mass 1/m, zero
+  // inverse inertia, identity rotation (see the header).
+  for (Index i = 0; i < model.particle_count(); ++i) {
+    if (model.particles.radius[static_cast<std::size_t>(i)] > 0.0) spheres_.push_back(static_cast<int>(i));
+  }
+  const std::size_t total = n + static_cast<std::size_t>(model.particle_count());
+  rotation_.assign(total, Eigen::Matrix3d::Identity());
+  inv_inertia_.assign(total, Eigen::Matrix3d::Zero());
+  inv_mass_.assign(total, 0.0);
+  for (std::size_t k = 0; k < n; ++k) inv_mass_[k] = model.bodies.inv_mass[k];
+  for (Index i = 0; i < model.particle_count(); ++i) {
+    inv_mass_[n + static_cast<std::size_t>(i)] = model.particles.inv_mass[static_cast<std::size_t>(i)];
+  }
+  velocity_.setZero(3, static_cast<Index>(total));
+  omega_.setZero(3, static_cast<Index>(total));
   lo_.resize(3, model.body_count());
   hi_.resize(3, model.body_count());
   poses_.resize(n);
-  pushed_.resize(n);
+  pushed_.resize(total);
   for (std::size_t k = 0; k < n; ++k) poses_[k].shape = model.bodies.shape[k];
   contacts_.reserve(8 * n);
   rows_.reserve(8 * n);
@@ -58,16 +71,21 @@ Vec3 BodyContactSolver::velocity_at(int body, const Vec3& r) const {
   return velocity_.col(body) + omega_.col(body).cross(r);
 }
 
+Vec3 BodyContactSolver::position(const VectorXd& y, int body) const {
+  if (body < 0) return Vec3::Zero();
+  if (body < body_count_) return ConstBodyView(model_.layout, y).x.col(body);
+  return ConstParticleView(model_.layout, y).x.col(body - body_count_);
+}
+
 void BodyContactSolver::apply(int body, const Vec3& r, const Vec3& impulse, double sign) {
   if (body < 0) return;
   const auto i = static_cast<std::size_t>(body);
-  velocity_.col(body) += sign * model_.bodies.inv_mass[i] * impulse;
+  velocity_.col(body) += sign * inv_mass_[i] * impulse;
   omega_.col(body) += sign * (inv_inertia_[i] * r.cross(impulse));
 }
 
 void BodyContactSolver::add_contact(int a, int b, std::uint64_t pair, const ContactPoint& cp,
                                     const Vec3& lever_point, double h, double bounce_speed, const VectorXd& y) {
-  const ConstBodyView view(model_.layout, y);
   SolverContact c;
   c.pair = pair;
   c.feature = cp.feature;
@@ -78,14 +96,14 @@ void BodyContactSolver::add_contact(int a, int b, std::uint64_t pair, const Cont
   c.depth = cp.depth;
   const Vec3 on_a = cp.position + 0.5 * cp.depth * cp.normal;
   const Vec3 on_b = cp.position - 0.5 * cp.depth * cp.normal;
-  const Vec3 xa = a >= 0 ? Vec3(view.x.col(a)) : Vec3::Zero();
-  const Vec3 xb = view.x.col(b);
+  const Vec3 xa = position(y, a);
+  const Vec3 xb = position(y, b);
   c.anchor_a = a >= 0 ? Vec3(rotation_[static_cast<std::size_t>(a)].transpose() * (on_a - xa)) : on_a;
   c.anchor_b = rotation_[static_cast<std::size_t>(b)].transpose() * (on_b - xb);
   const Vec3 ra = lever_point - xa, rb = lever_point - xb;
 
-  Matrix3d k = mass_matrix(model_.bodies.inv_mass[static_cast<std::size_t>(b)], inv_inertia_[static_cast<std::size_t>(b)], rb);
-  if (a >= 0) k += mass_matrix(model_.bodies.inv_mass[static_cast<std::size_t>(a)], inv_inertia_[static_cast<std::size_t>(a)], ra);
+  Matrix3d k = mass_matrix(inv_mass_[static_cast<std::size_t>(b)], inv_inertia_[static_cast<std::size_t>(b)], rb);
+  if (a >= 0) k += mass_matrix(inv_mass_[static_cast<std::size_t>(a)], inv_inertia_[static_cast<std::size_t>(a)], ra);
   const Vec3& n = c.normal;
   c.normal_mass = 1.0 / n.dot(k * n);
   c.t1 = n.unitOrthogonal();
@@ -99,12 +117,13 @@ void BodyContactSolver::add_contact(int a, int b, std::uint64_t pair, const Cont
     c.friction = plane.friction;
     c.restitution = plane.restitution;
   } else {
-    const double ea = material(model_.bodies.restitution, a, 0.0), eb = material(model_.bodies.restitution, b, 0.0);
-    const double ma = material(model_.bodies.friction, a, 0.0), mb = material(model_.bodies.friction, b, 0.0);
+    const double ea = material(model_.bodies.restitution, a, 0.0), eb = material_of(b, true);
+    const double ma = material(model_.bodies.friction, a, 0.0), mb = material_of(b, false);
     c.restitution = std::max(ea, eb);
     c.friction = std::sqrt(ma * mb);
   }
   const double vn = n.dot(velocity_at(b, rb) - velocity_at(a, ra));
+  if (!std::isfinite(c.normal_mass)) return;  // a fixed particle against a fixed body: nothing moves
   // Bounce when approaching faster than the bounce speed and the gap (if any)
   // would close within the next step; a contact still further away than that
   // may close its gap but not more (a bounce there would start from above the
@@ -155,6 +174,7 @@ void BodyContactSolver::find_contacts(const VectorXd& y, double h, double bounce
       }
     }
   }
+  find_particle_contacts(y, h, bounce_speed);
   if (bodies < 2) return;
   broad_phase_.find_pairs(lo_, hi_, pairs_);
   std::sort(pairs_.begin(), pairs_.end());
@@ -170,18 +190,63 @@ void BodyContactSolver::find_contacts(const VectorXd& y, double h, double bounce
   }
 }
 
+double BodyContactSolver::material_of(int body, bool restitution) const {
+  if (body < body_count_) {
+    return material(restitution ? model_.bodies.restitution : model_.bodies.friction, body, 0.0);
+  }
+  if (!model_.collisions) return 0.0;
+  return material(restitution ? model_.collisions->restitution : model_.collisions->friction, body - body_count_, 0.0);
+}
+
+void BodyContactSolver::find_particle_contacts(const VectorXd& y, double h, double bounce_speed) {
+  if (spheres_.empty()) return;
+  const ConstParticleView particles(model_.layout, y);
+  for (const int i : spheres_) {
+    const int id = body_count_ + i;
+    velocity_.col(id) = particles.v.col(i);
+  }
+  // Every body against every particle sphere whose box overlaps the body's
+  // (O(B N): a few bodies under a cloth; the hashed grid of body pairs would
+  // pay off only for many bodies). Body-major order, particles ascending: the
+  // pair keys come out sorted per body, as the warm start needs after the sort in solve().
+  ShapePose sphere;
+  sphere.shape.shape = BodyShape::kSphere;
+  std::array<ContactPoint, kMaxManifoldPoints> manifold;
+  for (int k = 0; k < body_count_; ++k) {
+    for (const int i : spheres_) {
+      const double r = model_.particles.radius[static_cast<std::size_t>(i)];
+      const Vec3 x = particles.x.col(i);
+      if (((x.array() + r) < lo_.col(k).array()).any() || ((x.array() - r) > hi_.col(k).array()).any()) continue;
+      sphere.shape.size = Vec3(r, 0.0, 0.0);
+      sphere.x = x;
+      const int count = collide_shapes(poses_[static_cast<std::size_t>(k)], sphere, kContactMargin, manifold.data());
+      const int id = body_count_ + i;
+      const std::uint64_t pair = (static_cast<std::uint64_t>(plane_count_ + k) << 32) | static_cast<std::uint64_t>(plane_count_ + id);
+      for (int c = 0; c < count; ++c) {
+        const ContactPoint& cp = manifold[static_cast<std::size_t>(c)];
+        add_contact(k, id, pair, cp, cp.position, h, bounce_speed, y);
+      }
+    }
+  }
+}
+
 bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, double bounce_speed, int iterations,
                               BodyContactStats& stats) {
   std::swap(previous_, contacts_);
   contacts_.clear();
   find_contacts(y, h, bounce_speed);
   if (contacts_.empty()) return false;
+  // Particle contacts were appended after the body pairs; the warm start below
+  // walks both lists in pair order. Stable: the order within a pair is kept, and
+  // a list without particle contacts is already sorted (planes, then pairs).
+  if (!spheres_.empty()) {
+    std::stable_sort(contacts_.begin(), contacts_.end(),
+                     [](const SolverContact& l, const SolverContact& r) { return l.pair < r.pair; });
+  }
 
   // Warm start from the previous solve's contact with the same key. Both lists
   // are sorted by pair (they are built in that order).
-  auto lever = [&](const SolverContact& c, int body) {
-    return Vec3(c.point - (body >= 0 ? Vec3(ConstBodyView(model_.layout, y).x.col(body)) : Vec3::Zero()));
-  };
+  auto lever = [&](const SolverContact& c, int body) { return Vec3(c.point - position(y, body)); };
   std::vector<SolverContact>::iterator from = previous_.begin();
   for (SolverContact& c : contacts_) {
     from = std::lower_bound(from, previous_.end(), c.pair,
@@ -220,16 +285,15 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
   // t1, t2, so that a sweep is dot products and scaled additions only
   // (measured: the sweeps were 75 % of a pile's step with the 3 x 3 products
   // recomputed at every application).
-  const ConstBodyView view(model_.layout, y);
   rows_.resize(contacts_.size());
   for (std::size_t m = 0; m < contacts_.size(); ++m) {
     const SolverContact& c = contacts_[m];
     Row& row = rows_[m];
     row.a = c.a;
     row.b = c.b;
-    const Vec3 rb = c.point - view.x.col(c.b);
+    const Vec3 rb = c.point - position(y, c.b);
     const auto ib = static_cast<std::size_t>(c.b);
-    row.mb = model_.bodies.inv_mass[ib];
+    row.mb = inv_mass_[ib];
     row.rnb = rb.cross(c.normal);
     row.rt1b = rb.cross(c.t1);
     row.rt2b = rb.cross(c.t2);
@@ -237,9 +301,9 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
     row.it1b = inv_inertia_[ib] * row.rt1b;
     row.it2b = inv_inertia_[ib] * row.rt2b;
     if (c.a >= 0) {
-      const Vec3 ra = c.point - view.x.col(c.a);
+      const Vec3 ra = c.point - position(y, c.a);
       const auto ia = static_cast<std::size_t>(c.a);
-      row.ma = model_.bodies.inv_mass[ia];
+      row.ma = inv_mass_[ia];
       row.rna = ra.cross(c.normal);
       row.rt1a = ra.cross(c.t1);
       row.rt2a = ra.cross(c.t2);
@@ -297,6 +361,7 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
   // Momenta from the impulses: P += J, L += r x J per contact (exact in the
   // accumulated impulses, rather than through M v and I omega).
   BodyView out(model_.layout, y);
+  ParticleView out_particles(model_.layout, y);
   std::fill(pushed_.begin(), pushed_.end(), 0);
   for (const SolverContact& c : contacts_) {
     const Vec3 impulse = c.normal_impulse * c.normal + c.friction_impulse;
@@ -311,6 +376,12 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
       out.P.col(c.a) -= impulse;
       out.L.col(c.a) -= (c.point - out.x.col(c.a)).cross(impulse);
     }
+    if (c.b >= body_count_) {
+      // A particle: v += J / m (state holds velocities), no rotation.
+      const int i = c.b - body_count_;
+      out_particles.v.col(i) += inv_mass_[static_cast<std::size_t>(c.b)] * impulse;
+      continue;
+    }
     out.P.col(c.b) += impulse;
     out.L.col(c.b) += (c.point - out.x.col(c.b)).cross(impulse);
   }
@@ -322,6 +393,11 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
   // above the bounce threshold, forever.
   if (y_start != nullptr) {
     const ConstBodyView start(model_.layout, *y_start);
+    const ConstParticleView start_particles(model_.layout, *y_start);
+    for (const int p : spheres_) {
+      if (pushed_[static_cast<std::size_t>(body_count_ + p)] != 1) continue;
+      out_particles.x.col(p) = start_particles.x.col(p) + h * out_particles.v.col(p);
+    }
     for (int k = 0; k < static_cast<int>(model_.body_count()); ++k) {
       const auto i = static_cast<std::size_t>(k);
       if (pushed_[i] != 1) continue;
@@ -338,7 +414,9 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
 
 void BodyContactSolver::solve_positions(VectorXd& y) {
   BodyView view(model_.layout, y);
+  ParticleView particles(model_.layout, y);
   auto turn = [&](int body, const Vec3& angle) {
+    if (body >= body_count_) return;  // a particle does not turn
     const auto i = static_cast<std::size_t>(body);
     const Eigen::Quaterniond q = rigid::unit_quaternion(view.q.col(body));
     const Eigen::Quaterniond dq(0.0, 0.5 * angle.x(), 0.5 * angle.y(), 0.5 * angle.z());
@@ -351,7 +429,8 @@ void BodyContactSolver::solve_positions(VectorXd& y) {
   for (int sweep = 0; sweep < kPositionIterations; ++sweep) {
     for (const SolverContact& c : contacts_) {
       const auto ib = static_cast<std::size_t>(c.b);
-      const Vec3 xb = view.x.col(c.b);
+      const bool particle = c.b >= body_count_;
+      const Vec3 xb = particle ? Vec3(particles.x.col(c.b - body_count_)) : Vec3(view.x.col(c.b));
       const Vec3 pb = xb + rotation_[ib] * c.anchor_b;
       Vec3 pa = c.anchor_a;
       Vec3 xa = Vec3::Zero();
@@ -366,18 +445,22 @@ void BodyContactSolver::solve_positions(VectorXd& y) {
       // Plane contacts push at the body's own point, pairs at the midpoint.
       const Vec3 p = c.a >= 0 ? Vec3(0.5 * (pa + pb)) : pb;
       const Vec3 ra = p - xa, rb = p - xb;
-      Matrix3d k = mass_matrix(model_.bodies.inv_mass[ib], inv_inertia_[ib], rb);
+      Matrix3d k = mass_matrix(inv_mass_[ib], inv_inertia_[ib], rb);
       if (c.a >= 0) {
         const auto ia = static_cast<std::size_t>(c.a);
-        k += mass_matrix(model_.bodies.inv_mass[ia], inv_inertia_[ia], ra);
+        k += mass_matrix(inv_mass_[ia], inv_inertia_[ia], ra);
       }
       const Vec3 impulse = (-correction / n.dot(k * n)) * n;
       if (c.a >= 0) {
         const auto ia = static_cast<std::size_t>(c.a);
-        view.x.col(c.a) -= model_.bodies.inv_mass[ia] * impulse;
+        view.x.col(c.a) -= inv_mass_[ia] * impulse;
         turn(c.a, -(inv_inertia_[ia] * ra.cross(impulse)));
       }
-      view.x.col(c.b) += model_.bodies.inv_mass[ib] * impulse;
+      if (particle) {
+        particles.x.col(c.b - body_count_) += inv_mass_[ib] * impulse;
+      } else {
+        view.x.col(c.b) += inv_mass_[ib] * impulse;
+      }
       turn(c.b, inv_inertia_[ib] * rb.cross(impulse));
     }
   }

@@ -48,6 +48,18 @@
 /// Restitution and friction: body-plane contacts use the plane's; body-body
 /// contacts mix the bodies' `restitution` and `friction` as the particles do,
 /// e = max(e_a, e_b), mu = sqrt(mu_a mu_b).
+///
+/// Particles with a radius (issue #7, coupling) take part as solver bodies
+/// B + i: a sphere of the particle's radius at its position, inverse mass 1/m
+/// (0 for a fixed particle), zero inverse inertia, identity rotation, so the
+/// same rows, sweeps and position iterations push both the body and the
+/// particle (two-way). Only body-particle pairs are found here (a = the body,
+/// b = the particle, every body against every sphere whose boxes overlap);
+/// particle-particle and particle-plane contacts stay with the event pass
+/// (sim/collision_events). The particle's material is its collision
+/// `restitution` / `friction` (collisions.*), mixed with the body's as above.
+/// The impulse changes the particle's velocity v += J/m; a particle that took
+/// a resting impulse moves from the step's start as a body does (step 4).
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -137,13 +149,19 @@ class BodyContactSolver {
   void find_contacts(const VectorXd& y, double h, double bounce_speed);
   void add_contact(int a, int b, std::uint64_t pair, const ContactPoint& cp, const Vec3& lever_point, double h,
                    double bounce_speed, const VectorXd& y);
+  void find_particle_contacts(const VectorXd& y, double h, double bounce_speed);
+  double material_of(int body, bool restitution) const;
+  Vec3 position(const VectorXd& y, int body) const;
   Vec3 velocity_at(int body, const Vec3& r) const;
   void apply(int body, const Vec3& r, const Vec3& impulse, double sign);
   void solve_positions(VectorXd& y);
 
   const Model& model_;
   int plane_count_ = 0;
-  // Per body, for one solve.
+  int body_count_ = 0;
+  std::vector<int> spheres_;  ///< particles with radius > 0 (solver bodies body_count_ + index)
+  std::vector<double> inv_mass_;  ///< per solver body: bodies, then every particle
+  // Per solver body (bodies, then particles: identity rotation, zero inverse inertia), for one solve.
   std::vector<Eigen::Matrix3d> rotation_, inv_inertia_;
   Matrix3Xd velocity_, omega_;
   Matrix3Xd lo_, hi_;

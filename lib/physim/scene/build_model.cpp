@@ -144,7 +144,10 @@ Model build_model(const SceneDesc& scene) {
   // (cloth over a ball: pbd/contact_projector), which the event pass does not model.
   const bool position_based = scene.solver.integrator == "pbd" || scene.solver.integrator == "xpbd";
   const bool point_on_sphere = position_based && spheres >= 1 && scene.particles.size() >= 2;
-  if (!model.planes.empty() || spheres >= 2 || point_on_sphere) {
+  // A sphere against a rigid body needs the particles' restitution and friction
+  // (collision/body_contact_solver.hpp mixes them with the body's).
+  const bool sphere_on_body = spheres >= 1 && model.body_count() > 0;
+  if (!model.planes.empty() || spheres >= 2 || point_on_sphere || sphere_on_body) {
     const CollisionsDesc& c = scene.collisions;
     CollisionModel& collisions = model.collisions.emplace();
     collisions.overshoot = c.project ? Overshoot::kProject : Overshoot::kBacktrack;

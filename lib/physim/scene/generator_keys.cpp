@@ -40,6 +40,10 @@ constexpr KeySpec kClothSpecs[] = {
      "stiffness: {stretch: 1.0e4, shear: 1.0e3, bend: 10.0}"},
     {"damping", KeyShape::kValue, nullptr, false, true,
      "the damping kd of every generated spring [N s/m], >= 0, default 0", "damping: 0.1"},
+    {"particle_radius", KeyShape::kValue, nullptr, false, true,
+     "every particle's collision radius [m], >= 0 and below half the grid spacing, default 0 (points); "
+     "spheres collide with planes, each other and rigid bodies",
+     "particle_radius: 0.01"},
     {"pin", KeyShape::kValue, nullptr, false, true,
      "particles to hold fixed: grid indices [i, j] or corners, top_edge, bottom_edge, left_edge, "
      "right_edge, top_corners, bottom_corners, left_corners, right_corners",
@@ -63,6 +67,10 @@ constexpr KeySpec kRopeSpecs[] = {
      "the stiffness of the second-neighbour springs [N/m], >= 0, default 0 (none)", "bend: 10.0"},
     {"damping", KeyShape::kValue, nullptr, false, true,
      "the damping kd of every generated spring [N s/m], >= 0, default 0", "damping: 0.1"},
+    {"particle_radius", KeyShape::kValue, nullptr, false, true,
+     "every particle's collision radius [m], >= 0 and below half the segment length, default 0 (points); "
+     "spheres collide with planes, each other and rigid bodies",
+     "particle_radius: 0.01"},
     {"pin", KeyShape::kValue, nullptr, false, true,
      "particles to hold fixed: start, end, or particle numbers k from 0 to segments",
      "pin: [start, end]"},

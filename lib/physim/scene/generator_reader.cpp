@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "physim/core/format.hpp"
 #include "physim/scene/did_you_mean.hpp"
 #include "physim/scene/scene_keys.hpp"
 
@@ -21,6 +22,19 @@ bool within_particle_limit(DiagnosticSink& sink, const MapReader& r, long count)
   sink.error(r.find("resolution")->mark(), r.path_of("resolution"),
              "makes " + std::to_string(count) + " particles, more than " + std::to_string(kMaxGeneratedParticles),
              "lower the resolution: one generator makes at most 2048 x 2048 particles");
+  return false;
+}
+
+/// Reports a particle radius of at least half the spacing of neighbouring
+/// particles (they would overlap at rest, and the collision pass would push the
+/// generated springs apart from the first step). Checked by the loader, not the schema.
+bool radius_below_half_spacing(DiagnosticSink& sink, const MapReader& r, double radius, double spacing,
+                               const char* what) {
+  if (radius == 0.0 || 2.0 * radius < spacing) return true;
+  sink.error(r.find("particle_radius")->mark(), r.path_of("particle_radius"),
+             format_number(radius) + " m is at least half the " + what + " (" + format_number(spacing) +
+                 " m): neighbouring particles would overlap",
+             "use a particle_radius below " + format_number(0.5 * spacing) + " m");
   return false;
 }
 
@@ -250,6 +264,8 @@ void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path
   ok = read_axes(sink_, r, spec.axis_u, spec.axis_v) && ok;
   ok = r.number("mass", Bound::kPositive, spec.mass) && ok;
   ok = r.number("damping", Bound::kNonNegative, spec.damping) && ok;
+  const bool radius_ok = r.number("particle_radius", Bound::kNonNegative, spec.particle_radius);
+  ok = radius_ok && ok;
   if (const Field* f = stiffness_field(sink_, r, kClothKeys)) {
     MapReader s(sink_, f->value, r.path_of("stiffness"), kClothStiffnessKeys);
     ok = s.find("stretch") != nullptr && s.number("stretch", Bound::kPositive, spec.stretch) && ok;
@@ -263,6 +279,10 @@ void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path
     return;
   }
   const int nu = spec.resolution[0], nv = spec.resolution[1];
+  if (radius_ok) {
+    const double spacing = std::min(spec.size[0] / (nu - 1), spec.size[1] / (nv - 1));
+    ok = radius_below_half_spacing(sink_, r, spec.particle_radius, spacing, "grid spacing") && ok;
+  }
   if (!within_particle_limit(sink_, r, static_cast<long>(nu) * nv)) {
     failed_.push_back(spec.name);
     return;
@@ -300,6 +320,12 @@ void GeneratorReader::read_rope(const YAML::Node& item, const std::string& path)
   ok = r.find("stiffness") != nullptr && r.number("stiffness", Bound::kPositive, spec.stiffness) && ok;
   ok = r.number("bend", Bound::kNonNegative, spec.bend) && ok;
   ok = r.number("damping", Bound::kNonNegative, spec.damping) && ok;
+  const bool radius_ok = r.number("particle_radius", Bound::kNonNegative, spec.particle_radius);
+  ok = radius_ok && ok;
+  if (radius_ok && ends_ok && segments_ok && spec.start != spec.end) {
+    const double spacing = (spec.end - spec.start).norm() / spec.segments;
+    ok = radius_below_half_spacing(sink_, r, spec.particle_radius, spacing, "segment length") && ok;
+  }
   if (ends_ok && spec.start == spec.end) {
     sink_.error(r.find("end")->mark(), r.path_of("end"), "the rope's end is its start",
                 "give the two ends different positions");

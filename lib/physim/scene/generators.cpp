@@ -58,6 +58,7 @@ void generate_cloth(const ClothSpec& spec, int first_particle, Generated& out) {
       p.name = element_name(spec.name, {i, j});
       p.position = spec.corner + static_cast<double>(i) * du + static_cast<double>(j) * dv;
       p.mass = particle_mass;
+      p.radius = spec.particle_radius;
       out.particles.push_back(std::move(p));
     }
   }
@@ -108,6 +109,7 @@ void generate_rope(const RopeSpec& spec, int first_particle, Generated& out) {
     p.position = k == spec.segments ? spec.end
                                     : Vec3(spec.start + (spec.end - spec.start) * (static_cast<double>(k) / spec.segments));
     p.mass = spec.mass / n;
+    p.radius = spec.particle_radius;
     out.particles.push_back(std::move(p));
   }
   for (const int k : spec.pins) out.particles[first_local + static_cast<std::size_t>(k)].fixed = true;

@@ -42,6 +42,7 @@ struct ClothSpec {
   double shear = 0.0;                   ///< [N/m] diagonal springs, 0: none
   double bend = 0.0;                    ///< [N/m] second-neighbour springs, 0: none
   double damping = 0.0;                 ///< [N s/m] every generated spring's kd
+  double particle_radius = 0.0;         ///< [m] every particle's collision radius (0: a point)
   std::vector<std::array<int, 2>> pins; ///< grid indices (i, j) made fixed
 };
 
@@ -57,6 +58,7 @@ struct RopeSpec {
   double stiffness = 0.0;     ///< [N/m] > 0
   double bend = 0.0;          ///< [N/m] second-neighbour springs, 0: none
   double damping = 0.0;       ///< [N s/m]
+  double particle_radius = 0.0;  ///< [m] every particle's collision radius (0: a point)
   std::vector<int> pins;      ///< particle numbers k made fixed
 };
 

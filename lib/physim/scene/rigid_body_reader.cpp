@@ -281,17 +281,7 @@ void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDe
                "to be positions and velocities [x | v], and a body's state is [x | q | P | L]",
                "use a first-order method: euler, midpoint, rk4, heun_euler, bs32, dopri5 or dop853");
   }
-  // Bodies meet planes only (collision/body_plane_contact.hpp); particle spheres would
-  // pass through them.
-  const bool spheres = std::count_if(desc.particles.begin(), desc.particles.end(),
-                                     [](const ParticleDesc& p) { return p.radius > 0.0; }) >= 2;
-  if (spheres) {
-    sink.error(bodies->key.Mark(), "rigid_bodies",
-               "rigid bodies do not collide with particles in this version, so a scene with rigid_bodies cannot "
-               "have colliding particles (two or more with a radius)",
-               "remove the particle radii, or the rigid bodies (body-particle contact is planned: README "
-               "\"Rigid bodies\")");
-  }
+  // Particle spheres meet bodies in the body contact solver (collision/body_contact_solver.hpp).
   // No body starts inside a plane.
   if (!bodies->value.IsSequence()) return;
   for (std::size_t k = 0; k < desc.rigid_bodies.size(); ++k) {

@@ -117,7 +117,11 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   // an adaptive step over free flight could otherwise carry a body far into a
   // plane or another body, so with body contact the adaptive step is capped at solver.dt.
   // Bodies touching planes or each other: one contact solver (collision/body_contact_solver.hpp).
-  const bool body_contact = model.body_count() > 1 || (model.body_count() > 0 && !model.planes.empty());
+  // Particles with a radius join it as point masses when there are bodies (issue #7, coupling).
+  const bool particle_spheres = std::any_of(model.particles.radius.begin(), model.particles.radius.end(),
+                                            [](double r) { return r > 0.0; });
+  const bool body_contact =
+      model.body_count() > 1 || (model.body_count() > 0 && (!model.planes.empty() || particle_spheres));
   if (body_contact) body_contacts_ = std::make_unique<collision::BodyContactSolver>(model);
   if (body_contact && settings_.control != StepControl::kFixed) {
     settings_.dt_max = std::min(settings_.dt_max, settings_.dt);
