@@ -173,10 +173,11 @@ springs:
   - {between: [anchor, "sheet[0,0]"], stiffness: 10.0}
 cloth:
   - {name: sheet, corner: [0, 0, 2], size: [1, 1], resolution: [3, 3], axes: [[1, 0, 0], [0, 0, 1]],
-     mass: 1.0, stiffness: {stretch: 1.0e3, shear: 1.0e2, bend: 1.0}, damping: 0.1, pin: [top_corners, [1, 2]]}
+     mass: 1.0, stiffness: {stretch: 1.0e3, shear: 1.0e2, bend: 1.0}, damping: 0.1, particle_radius: 0.05,
+     pin: [top_corners, [1, 2]]}
 rope:
   - {name: rope, start: [0, 1, 2], end: [1, 1, 2], segments: 4, mass: 0.5, stiffness: 1.0e3, bend: 1.0,
-     damping: 0.1, pin: [start, 4]}
+     damping: 0.1, particle_radius: 0.05, pin: [start, 4]}
 soft_body:
   - {name: jelly, corner: [0, 2, 1], size: [0.2, 0.2, 0.2], resolution: [2, 2, 3], mass: 1.0,
      stiffness: {structural: 1.0e3, shear: 1.0e2}, damping: 0.1, pin: [[0, 0, 0]]}

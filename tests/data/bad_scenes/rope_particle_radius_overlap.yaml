@@ -1,4 +1,4 @@
-# expect: 6:81 rope[0].particle_radius: 0.2 m is at least half the segment length (0.25 m): neighbouring particles would overlap
+# expect: 6:97 rope[0].particle_radius: 0.2 m is at least half the segment length (0.25 m): neighbouring particles would overlap
 # schema: accept
 # spheres larger than half the spacing overlap their neighbours at rest
 duration: 1.0
