@@ -35,8 +35,8 @@ int read_body_end(DiagnosticSink& sink, const YAML::Node& end, const std::string
 Vec3 initial_world_point(const RigidBodyDesc& body, const Vec3& anchor);
 
 /// With rigid bodies: refuses the integrators that assume y = [x | v]
-/// (symplectic, implicit and position-based ones), colliding particles (bodies
-/// meet planes only), and bodies that start inside a plane.
+/// (symplectic, implicit and position-based ones) and bodies that start inside
+/// a plane (particle spheres collide with bodies: collision/body_contact_solver.hpp).
 void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDesc& desc, const BodyIndex& index);
 
 }  // namespace physim::scene
