@@ -80,8 +80,9 @@ def test_every_scene_runs_to_a_complete_h5md_file(scene, tmp_path):
         # Only what the scene has.
         # /connectivity/springs holds particle pairs; the rigid-body scenes' springs all
         # have a body end, which it does not list.
-        has_springs = any(key in text.decode() for key in ("springs:", "cloth:", "rope:", "soft_body:")) and \
-            "rigid_bodies:" not in text.decode()
+        # Generators always make particle springs (cloth_on_ball: a sheet beside a body).
+        has_springs = any(key in text.decode() for key in ("cloth:", "rope:", "soft_body:")) or (
+            "springs:" in text.decode() and "rigid_bodies:" not in text.decode())
         assert ("connectivity" in f) == has_springs
 
 
