@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "constraints/constraint_test_support.hpp"
 #include "physim/collision/body_contact_solver.hpp"
@@ -20,6 +21,20 @@ using constraint_test::run;
 using constraint_test::Sample;
 
 constexpr double kG = 9.81;
+
+TEST_CASE("cloth and rope particle_radius reaches every generated particle", "[generators][coupling]") {
+  const auto s = load(
+      "duration: 0.1\n"
+      "cloth:\n  - {name: c, corner: [0, 0, 1], size: [1, 1], resolution: [3, 4], stiffness: {stretch: 10},"
+      " particle_radius: 0.1}\n"
+      "rope:\n  - {name: r, start: [0, 2, 1], end: [1, 2, 1], segments: 4, stiffness: 10, particle_radius: 0.05}\n"
+      "  - {name: q, start: [0, 3, 1], end: [1, 3, 1], segments: 2, stiffness: 10}\n");
+  const std::vector<double>& r = s.model->particles.radius;
+  REQUIRE(r.size() == 12 + 5 + 3);
+  CHECK(std::all_of(r.begin(), r.begin() + 12, [](double x) { return x == 0.1; }));
+  CHECK(std::all_of(r.begin() + 12, r.begin() + 17, [](double x) { return x == 0.05; }));
+  CHECK(std::all_of(r.begin() + 17, r.end(), [](double x) { return x == 0.0; }));  // default: points
+}
 
 TEST_CASE("a particle dropped on a resting box comes to rest on its top", "[rigid][contact][coupling]") {
   // A crate (0.4 m cube, top at z = 0.4) rests on the floor; a 0.05 kg sphere
