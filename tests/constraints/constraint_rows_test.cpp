@@ -58,8 +58,8 @@ TEST_CASE("constraint rows: the layout is 3 per pin, 1 per distance, 2 per circl
   std::mt19937 rng(5);
   const ConstraintSet set = random_set(rng);
   RowTopology topology;
-  append_pin_rows(set.pins, topology);
-  append_distance_rows(set.distances, topology);
+  append_pin_rows(set.pins, 3, topology);
+  append_distance_rows(set.distances, 3, topology);
   append_circle_rows(set.circles, topology);
   append_plane_rows(set.planes, topology);
   REQUIRE(topology.size() == set.row_count());
@@ -81,8 +81,8 @@ TEST_CASE("constraint rows: J, C' and J'q' match finite differences of C", "[con
     RowValues rows, plus, minus;
     for (RowValues* r : {&rows, &plus, &minus}) r->resize(8);
     RowTopology topology;
-    append_pin_rows(set.pins, topology);
-    append_distance_rows(set.distances, topology);
+    append_pin_rows(set.pins, 3, topology);
+    append_distance_rows(set.distances, 3, topology);
     append_circle_rows(set.circles, topology);
     append_plane_rows(set.planes, topology);
     evaluate_all(set, x, v, rows);

@@ -25,6 +25,10 @@ struct PinSet {
   std::vector<int> particle;
   std::vector<Vec3> point;   ///< p [m]
   std::vector<int> source;   ///< index in the scene's constraints list (cold, for messages)
+  /// Body attachments (empty, or one per pin): body >= 0 pins the body-frame
+  /// point `anchor` of that body instead of the particle: C = x + R anchor - p.
+  std::vector<int> body;
+  std::vector<Vec3> anchor;  ///< [m] body frame
   Index size() const { return static_cast<Index>(particle.size()); }
 };
 
@@ -36,6 +40,11 @@ struct DistanceSet {
   std::vector<Vec3> anchor;      ///< [m] fixed end when b = -1
   std::vector<double> length;    ///< L [m] > 0
   std::vector<int> source;
+  /// Body attachments (empty, or one per rod): body_a >= 0 replaces particle a
+  /// by the body-frame point anchor_a of that body (same for b; b = -1 with
+  /// body_b < 0 is still the fixed `anchor`).
+  std::vector<int> body_a, body_b;
+  std::vector<Vec3> anchor_a, anchor_b;  ///< [m] body frame
   Index size() const { return static_cast<Index>(a.size()); }
 };
 
@@ -76,6 +85,16 @@ struct ConstraintSet {
   bool projection = false;  ///< project onto C = 0, C' = 0 after every accepted step
   std::vector<std::string> labels;  ///< per scene constraint, e.g. "constraints[2] (distance a-b)"
 
+  /// True when some constraint end is a rigid-body point.
+  bool has_body_ends() const {
+    auto any = [](const std::vector<int>& v) {
+      for (int b : v) {
+        if (b >= 0) return true;
+      }
+      return false;
+    };
+    return any(pins.body) || any(distances.body_a) || any(distances.body_b);
+  }
   bool empty() const {
     return pins.size() + distances.size() + circles.size() + planes.size() == 0;
   }

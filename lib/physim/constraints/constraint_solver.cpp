@@ -21,11 +21,17 @@ constexpr double kAnalysisShift = 1.0e-14;
 
 }  // namespace
 
-ConstraintSolver::ConstraintSolver(const ConstraintSet& set, const std::vector<double>& inv_mass)
-    : set_(set), inv_mass_(inv_mass) {
+ConstraintSolver::ConstraintSolver(const ConstraintSet& set, const std::vector<double>& inv_mass,
+                                   BodyMasses bodies)
+    : set_(set),
+      inv_mass_(inv_mass),
+      particle_count_(static_cast<int>(inv_mass.size())),
+      bodies_(std::move(bodies)),
+      inv_inertia_world_(bodies_.inv_inertia.size(), Eigen::Matrix3d::Zero()) {
+  inv_mass_.insert(inv_mass_.end(), bodies_.inv_mass.begin(), bodies_.inv_mass.end());
   // Rows, kind by kind: pins, distances, circles, planes.
-  append_pin_rows(set.pins, topology_);
-  append_distance_rows(set.distances, topology_);
+  append_pin_rows(set.pins, particle_count_, topology_);
+  append_distance_rows(set.distances, particle_count_, topology_);
   append_circle_rows(set.circles, topology_);
   append_plane_rows(set.planes, topology_);
   const Index m = topology_.size();
@@ -36,13 +42,13 @@ ConstraintSolver::ConstraintSolver(const ConstraintSet& set, const std::vector<d
   delta_.setZero(3, static_cast<Index>(inv_mass.size()));
 
   // The rows touching each moving particle: A_ij != 0 only when rows i and j share one.
-  std::vector<std::vector<std::pair<int, bool>>> touching(inv_mass.size());
+  std::vector<std::vector<std::pair<int, bool>>> touching(inv_mass_.size());
   for (Index r = 0; r < m; ++r) {
     const auto u = static_cast<size_t>(r);
     const int a = topology_.a[u];
     const int b = topology_.b[u];
-    if (inv_mass[static_cast<size_t>(a)] > 0.0) touching[static_cast<size_t>(a)].push_back({static_cast<int>(r), false});
-    if (b >= 0 && inv_mass[static_cast<size_t>(b)] > 0.0) {
+    if (inv_mass_[static_cast<size_t>(a)] > 0.0) touching[static_cast<size_t>(a)].push_back({static_cast<int>(r), false});
+    if (b >= 0 && inv_mass_[static_cast<size_t>(b)] > 0.0) {
       touching[static_cast<size_t>(b)].push_back({static_cast<int>(r), true});
     }
   }
@@ -100,6 +106,12 @@ ConstraintSolver::ConstraintSolver(const ConstraintSet& set, const std::vector<d
 }
 
 void ConstraintSolver::evaluate_rows(const KinematicView& s) {
+  if (s.bodies != nullptr) {
+    for (std::size_t k = 0; k < inv_inertia_world_.size(); ++k) {
+      const Eigen::Matrix3d& r = (*s.bodies->rotation)[k];
+      inv_inertia_world_[k] = r * bodies_.inv_inertia[k] * r.transpose();
+    }
+  }
   Index first = 0;
   evaluate_pins(set_.pins, first, s, rows_);
   first += 3 * set_.pins.size();
@@ -110,13 +122,23 @@ void ConstraintSolver::evaluate_rows(const KinematicView& s) {
   evaluate_planes(set_.planes, first, s, rows_);
 }
 
+double ConstraintSolver::weighted_product(int end, int row_i, bool b_i, int row_j, bool b_j) const {
+  const auto ji = b_i ? rows_.jb.col(row_i) : rows_.ja.col(row_i);
+  const auto jj = b_j ? rows_.jb.col(row_j) : rows_.ja.col(row_j);
+  double value = inv_mass_[static_cast<size_t>(end)] * ji.dot(jj);
+  if (is_body(end)) {
+    const auto ri = b_i ? rows_.rb.col(row_i) : rows_.ra.col(row_i);
+    const auto rj = b_j ? rows_.rb.col(row_j) : rows_.ra.col(row_j);
+    value += ri.dot(inv_inertia_world_[static_cast<size_t>(end - particle_count_)] * rj);
+  }
+  return value;
+}
+
 bool ConstraintSolver::assemble_and_factorise() {
   double* values = upper_.valuePtr();
   std::fill(values, values + upper_.nonZeros(), 0.0);
   for (const Contribution& c : contributions_) {
-    const auto ji = c.b_i ? rows_.jb.col(c.row_i) : rows_.ja.col(c.row_i);
-    const auto jj = c.b_j ? rows_.jb.col(c.row_j) : rows_.ja.col(c.row_j);
-    values[c.slot] += inv_mass_[static_cast<size_t>(c.particle)] * ji.dot(jj);
+    values[c.slot] += weighted_product(c.particle, c.row_i, c.b_i, c.row_j, c.b_j);
   }
   for (std::size_t r = 0; r < regularisation_.size(); ++r) values[diagonal_slot_[r]] += regularisation_[r];
   ldlt_.factorise(upper_);
@@ -136,8 +158,8 @@ void ConstraintSolver::accumulate_transpose(const VectorXd& z, Matrix3Xd& out, b
     const int a = topology_.a[u];
     const int b = topology_.b[u];
     const double wa = weighted ? inv_mass_[static_cast<size_t>(a)] : 1.0;
-    out.col(a) += (wa * z[r]) * rows_.ja.col(r);
-    if (b >= 0) {
+    if (!is_body(a)) out.col(a) += (wa * z[r]) * rows_.ja.col(r);
+    if (b >= 0 && !is_body(b)) {
       const double wb = weighted ? inv_mass_[static_cast<size_t>(b)] : 1.0;
       out.col(b) += (wb * z[r]) * rows_.jb.col(r);
     }
@@ -200,7 +222,9 @@ void ConstraintSolver::analyse(const KinematicView& s) {
   analysed_ = true;
 }
 
-Status ConstraintSolver::add_constraint_forces(const KinematicView& s, Matrix3Xd& force) {
+Status ConstraintSolver::add_constraint_forces(const KinematicView& s, Matrix3Xd& force, Matrix3Xd* body_force,
+                                               Matrix3Xd* body_torque) {
+  PHYSIM_DEMAND(bodies_.inv_mass.empty() || (s.bodies != nullptr && body_force != nullptr && body_torque != nullptr));
   if (!analysed_) analyse(s);
   evaluate_rows(s);
   if (!assemble_and_factorise()) {
@@ -215,13 +239,38 @@ Status ConstraintSolver::add_constraint_forces(const KinematicView& s, Matrix3Xd
     const auto u = static_cast<size_t>(r);
     const int a = topology_.a[u];
     const int b = topology_.b[u];
-    double jwq = inv_mass_[static_cast<size_t>(a)] * rows_.ja.col(r).dot(force.col(a));
-    if (b >= 0) jwq += inv_mass_[static_cast<size_t>(b)] * rows_.jb.col(r).dot(force.col(b));
+    // J W Q: for a body end, (n / M) . F + (r x n) . I_world^-1 (tau - omega x L), its
+    // unconstrained acceleration (omega' = I_world^-1 (tau - omega x L) since L' = tau).
+    auto jwq_of = [&](int end, bool side_b) {
+      const auto j = side_b ? rows_.jb.col(r) : rows_.ja.col(r);
+      if (!is_body(end)) return inv_mass_[static_cast<size_t>(end)] * j.dot(force.col(end));
+      const int k = end - particle_count_;
+      const auto rn = side_b ? rows_.rb.col(r) : rows_.ra.col(r);
+      const Vec3 omega = s.bodies->omega.col(k);
+      const Vec3 free_torque = body_torque->col(k) - omega.cross(Vec3(s.bodies->L.col(k)));
+      return inv_mass_[static_cast<size_t>(end)] * j.dot(body_force->col(k)) +
+             rn.dot(inv_inertia_world_[static_cast<size_t>(k)] * free_torque);
+    };
+    double jwq = jwq_of(a, false);
+    if (b >= 0) jwq += jwq_of(b, true);
     rhs_[r] = -rows_.jdot_qdot[r] - jwq - ks * rows_.c[r] - kd * rows_.c_dot[r];
   }
   solve(rhs_, lambda_);
   if (!lambda_.allFinite()) return Status::fatal("the constraint multipliers are not finite");
   accumulate_transpose(lambda_, force, false);
+  // Body ends: force J_v^T lambda on P' and torque (r x n) lambda on L'.
+  if (!bodies_.inv_mass.empty()) {
+    for (Index r = 0; r < lambda_.size(); ++r) {
+      const auto u = static_cast<size_t>(r);
+      for (const bool side_b : {false, true}) {
+        const int end = side_b ? topology_.b[u] : topology_.a[u];
+        if (end < 0 || !is_body(end)) continue;
+        const int k = end - particle_count_;
+        body_force->col(k) += lambda_[r] * (side_b ? rows_.jb.col(r) : rows_.ja.col(r));
+        body_torque->col(k) += lambda_[r] * (side_b ? rows_.rb.col(r) : rows_.ra.col(r));
+      }
+    }
+  }
   return Status::ok();
 }
 
@@ -236,6 +285,7 @@ Violation ConstraintSolver::violation(const KinematicView& s) {
 }
 
 Status ConstraintSolver::project(Points x, Points v, double tolerance, int max_iterations) {
+  if (set_.has_body_ends()) return Status::fatal("constraint projection does not handle rigid-body attachments");
   const KinematicView s{ConstPoints(x.data(), 3, x.cols()), ConstPoints(v.data(), 3, v.cols())};
   if (!analysed_) analyse(s);
 
@@ -273,7 +323,8 @@ std::string describe_redundancy(const ConstraintSet& set, const std::vector<Redu
 
 std::string redundancy_warning(const ConstraintSet& set, const std::vector<double>& inv_mass,
                                const KinematicView& s) {
-  if (set.empty()) return "";
+  // Body ends need the bodies' masses and kinematics, which the caller does not pass here.
+  if (set.empty() || set.has_body_ends()) return "";
   ConstraintSolver solver(set, inv_mass);
   solver.analyse(s);
   if (solver.redundant().empty()) return "";

@@ -73,11 +73,20 @@ class PreorderedLdlt
   void factorise(const SparseMatrix& upper) { factorize_preordered<true>(upper); }
 };
 
+/// Mass properties of the rigid bodies that constraint ends attach to. A body
+/// end's generalised inverse mass is W = diag(1/M, I_world^-1) on (v, omega),
+/// so A_ij gains (n_i . n_j) / M + (r x n_i)^T I_world^-1 (r x n_j).
+struct BodyMasses {
+  std::vector<double> inv_mass;                 ///< 1/M [1/kg] per body
+  std::vector<Eigen::Matrix3d> inv_inertia;     ///< I_body^-1 [1/(kg m^2)] per body
+};
+
 class ConstraintSolver {
  public:
   /// Builds the rows, the pattern of A (upper triangle, AMD order) and its
-  /// symbolic factorisation. `inv_mass` [1/kg] per particle.
-  ConstraintSolver(const ConstraintSet& set, const std::vector<double>& inv_mass);
+  /// symbolic factorisation. `inv_mass` [1/kg] per particle; `bodies` for
+  /// constraints with body ends (then every view passed in has `bodies`).
+  ConstraintSolver(const ConstraintSet& set, const std::vector<double>& inv_mass, BodyMasses bodies = {});
 
   /// Rank analysis at state s: finds the redundant rows and switches their
   /// regularisation on. Done by the first solve if not called before.
@@ -87,7 +96,10 @@ class ConstraintSolver {
   /// forces Q on entry. Returns fatal when the factorisation fails (a
   /// singular configuration the initial analysis did not see) or the
   /// multipliers are not finite.
-  Status add_constraint_forces(const KinematicView& s, Matrix3Xd& force);
+  /// With body ends, `body_force` and `body_torque` (3 x B) hold the bodies'
+  /// applied F and tau on entry and receive J^T lambda's force and torque.
+  Status add_constraint_forces(const KinematicView& s, Matrix3Xd& force, Matrix3Xd* body_force = nullptr,
+                               Matrix3Xd* body_torque = nullptr);
 
   /// Largest |C| and |C'| at s.
   Violation violation(const KinematicView& s);
@@ -95,7 +107,8 @@ class ConstraintSolver {
   /// Projects positions onto C = 0 (Gauss-Newton on the mass-weighted
   /// least-change problem, dx = -W J^T (J W J^T)^-1 C, until max |C| <=
   /// `tolerance` [m] or `max_iterations`) and then velocities onto C' = 0
-  /// (dv = -W J^T (J W J^T)^-1 J v). Fixed particles do not move.
+  /// (dv = -W J^T (J W J^T)^-1 J v). Fixed particles do not move. Not for
+  /// constraints with body ends (the loader refuses that combination).
   Status project(Points x, Points v, double tolerance, int max_iterations);
 
   const RowTopology& topology() const { return topology_; }
@@ -126,8 +139,15 @@ class ConstraintSolver {
   /// J^T z per particle, scaled by W when `weighted`, into out (3 x N).
   void accumulate_transpose(const VectorXd& z, Matrix3Xd& out, bool weighted) const;
 
+  /// W_e J_i . J_j for end e (particle or body) of rows i and j.
+  double weighted_product(int end, int row_i, bool b_i, int row_j, bool b_j) const;
+  bool is_body(int end) const { return end >= particle_count_; }
+
   const ConstraintSet& set_;
-  std::vector<double> inv_mass_;
+  std::vector<double> inv_mass_;  ///< per end: particles, then bodies (1/M)
+  int particle_count_ = 0;
+  BodyMasses bodies_;
+  std::vector<Eigen::Matrix3d> inv_inertia_world_;  ///< R I_body^-1 R^T per body, per evaluation
   RowTopology topology_;
   RowValues rows_;
   std::vector<Index> order_;     ///< position of each row in the factorisation

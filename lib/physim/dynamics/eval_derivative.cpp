@@ -25,17 +25,30 @@ Workspace::Workspace(const Model& model, int threads)
       pool(threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr) {
   force.setZero();
   if (!model.constraints.empty()) {
-    constraints = std::make_unique<constraints::ConstraintSolver>(model.constraints, model.particles.inv_mass);
+    constraints::BodyMasses masses;
+    if (model.constraints.has_body_ends()) masses = {model.bodies.inv_mass, model.bodies.inv_inertia};
+    constraints = std::make_unique<constraints::ConstraintSolver>(model.constraints, model.particles.inv_mass,
+                                                                  std::move(masses));
   }
   if (pool && model.springs.size() >= kParallelSprings) {
     springs = forces::SpringScratch(model.springs, model.particle_count());
   }
 }
 
+constraints::BodyKinematics constraint_body_view(const Model& model, const VectorXd& y, const Workspace& ws) {
+  const ConstBodyView b(model.layout, y);
+  const rigid::BodyScratch& s = ws.bodies;
+  return {b.x, ConstPoints(s.velocity.data(), 3, s.velocity.cols()), ConstPoints(s.omega.data(), 3, s.omega.cols()),
+          b.L, &s.rotation};
+}
+
 Status add_constraint_forces(const Model& model, const VectorXd& y, Workspace& ws) {
   if (!ws.constraints) return Status::ok();
   const ConstParticleView p(model.layout, y);
-  return ws.constraints->add_constraint_forces({p.x, p.v}, ws.force);
+  if (!model.constraints.has_body_ends()) return ws.constraints->add_constraint_forces({p.x, p.v}, ws.force);
+  // Body kinematics, forces and torques are in ws.bodies (accumulate_forces ran first).
+  const constraints::BodyKinematics bodies = constraint_body_view(model, y, ws);
+  return ws.constraints->add_constraint_forces({p.x, p.v, &bodies}, ws.force, &ws.bodies.force, &ws.bodies.torque);
 }
 
 void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Workspace& ws) {

@@ -14,6 +14,10 @@ void accumulate_forces(const Model& model, double t, const VectorXd& y, Workspac
 /// (constraints/constraint_solver.hpp); ok and nothing when the model has none.
 Status add_constraint_forces(const Model& model, const VectorXd& y, Workspace& ws);
 
+/// The bodies as the constraint rows see them at y; ws.bodies must hold
+/// rigid::compute_kinematics at y.
+constraints::BodyKinematics constraint_body_view(const Model& model, const VectorXd& y, const Workspace& ws);
+
 /// Post-step projection onto the constraint manifold (solver.constraint_projection):
 /// positions onto C = 0 to kProjectionTolerance, then velocities onto C' = 0
 /// (ConstraintSolver::project). ok and nothing without constraints.

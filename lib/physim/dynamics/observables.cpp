@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "physim/dynamics/eval_derivative.hpp"
 #include "physim/forces/pairwise_force.hpp"
 #include "physim/forces/spring_force.hpp"
 #include "physim/forces/uniform_forces.hpp"
@@ -83,7 +84,14 @@ output::Observables compute_observables(const Model& model, const VectorXd& y, W
   o.potential_energy = potentials(model, y, ws, potential_content);
   o.total_energy = o.kinetic_energy + o.potential_energy;
   if (ws.constraints) {
-    const constraints::Violation violation = ws.constraints->violation({p.x, p.v});
+    constraints::Violation violation;
+    if (model.constraints.has_body_ends()) {
+      rigid::compute_kinematics(model, y, ws.bodies);
+      const constraints::BodyKinematics bodies = constraint_body_view(model, y, ws);
+      violation = ws.constraints->violation({p.x, p.v, &bodies});
+    } else {
+      violation = ws.constraints->violation({p.x, p.v});
+    }
     o.constraint_violation = {violation.position, violation.velocity};
   }
   energy_content = o.kinetic_energy + potential_content;

@@ -16,24 +16,34 @@ void build_constraints(const SceneDesc& scene, Model& model) {
   set.feedback.damping = scene.solver.constraint_damping;
   set.projection = scene.solver.constraint_projection && !scene.constraints.empty();
   auto name = [&](int i) { return "'" + model.particle_names[static_cast<size_t>(i)] + "'"; };
+  auto end_name = [&](int particle, int body) {
+    return body >= 0 ? "body '" + scene.rigid_bodies[static_cast<size_t>(body)].name + "'" : name(particle);
+  };
   for (std::size_t k = 0; k < scene.constraints.size(); ++k) {
     const ConstraintDesc& c = scene.constraints[k];
     const int source = static_cast<int>(k);
     std::string what;
     switch (c.type) {
       case ConstraintType::kPin:
-        set.pins.particle.push_back(c.particle);
+        set.pins.particle.push_back(c.body >= 0 ? 0 : c.particle);
         set.pins.point.push_back(c.point);
         set.pins.source.push_back(source);
-        what = "pin " + name(c.particle);
+        set.pins.body.push_back(c.body);
+        set.pins.anchor.push_back(c.anchor);
+        what = "pin " + end_name(c.particle, c.body);
         break;
       case ConstraintType::kDistance:
-        set.distances.a.push_back(c.particle);
-        set.distances.b.push_back(c.other);
-        set.distances.anchor.push_back(c.other >= 0 ? Vec3::Zero() : c.point);
+        set.distances.a.push_back(c.body >= 0 ? 0 : c.particle);
+        set.distances.b.push_back(c.other_body >= 0 ? -1 : c.other);
+        set.distances.anchor.push_back(c.other >= 0 || c.other_body >= 0 ? Vec3::Zero() : c.point);
         set.distances.length.push_back(c.length);
         set.distances.source.push_back(source);
-        what = "distance " + name(c.particle) + "-" + (c.other >= 0 ? name(c.other) : std::string("point"));
+        set.distances.body_a.push_back(c.body);
+        set.distances.body_b.push_back(c.other_body);
+        set.distances.anchor_a.push_back(c.anchor);
+        set.distances.anchor_b.push_back(c.other_anchor);
+        what = "distance " + end_name(c.particle, c.body) + "-" +
+               (c.other >= 0 || c.other_body >= 0 ? end_name(c.other, c.other_body) : std::string("point"));
         break;
       case ConstraintType::kCircle:
         set.circles.particle.push_back(c.particle);

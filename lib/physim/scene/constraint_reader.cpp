@@ -6,6 +6,7 @@
 
 #include "physim/core/format.hpp"
 #include "physim/scene/did_you_mean.hpp"
+#include "physim/scene/rigid_body_reader.hpp"
 
 namespace physim::scene {
 
@@ -26,8 +27,8 @@ std::string format_vec3(const Vec3& v) {
 class ConstraintItemReader {
  public:
   ConstraintItemReader(DiagnosticSink& sink, MapReader& r, const ParticleResolver& resolve,
-                       const std::vector<bool>& position_ok, const SceneDesc& desc)
-      : sink_(sink), r_(r), resolve_(resolve), position_ok_(position_ok), desc_(desc) {}
+                       const std::vector<bool>& position_ok, const SceneDesc& desc, const BodyIndex& bodies)
+      : sink_(sink), r_(r), resolve_(resolve), position_ok_(position_ok), desc_(desc), bodies_(bodies) {}
 
   bool pin(ConstraintDesc& c);
   bool distance(ConstraintDesc& c);
@@ -35,6 +36,52 @@ class ConstraintItemReader {
   bool plane(ConstraintDesc& c);
 
  private:
+  /// A constraint end: a particle, or the body-frame point `anchor` of a rigid
+  /// body given as {body: NAME, anchor: [x, y, z]} (the springs' reader).
+  struct End {
+    int particle = -1;
+    int body = -1;
+    Vec3 anchor = Vec3::Zero();
+  };
+  bool end_of(const YAML::Node& node, const YAML::Mark& mark, const std::string& path, End& e) const {
+    if (node.IsMap()) {
+      e.body = read_body_end(sink_, node, path, desc_, bodies_, e.anchor);
+      return e.body >= 0;
+    }
+    e.particle = resolve_(node, mark, path);
+    return e.particle >= 0;
+  }
+  /// The end given by `key`; false when absent or reported.
+  bool end_at(std::string_view key, End& e) const {
+    const Field* f = r_.find(key);
+    return f != nullptr && end_of(f->value, f->mark(), r_.path_of(key), e);
+  }
+  const RigidBodyDesc& body(int k) const { return desc_.rigid_bodies[static_cast<size_t>(k)]; }
+  bool placed(const End& e) const {
+    return e.body >= 0 ? bodies_.position_ok[static_cast<size_t>(e.body)] : placed(e.particle);
+  }
+  Vec3 position(const End& e) const {
+    return e.body >= 0 ? initial_world_point(body(e.body), e.anchor) : p(e.particle).position;
+  }
+  /// A body point moves with v + omega x (R anchor) (omega in the world frame).
+  Vec3 velocity(const End& e) const {
+    if (e.body < 0) return p(e.particle).velocity;
+    const RigidBodyDesc& b = body(e.body);
+    return b.velocity + b.angular_velocity.cross(initial_world_point(b, e.anchor) - b.position);
+  }
+  std::string label(const End& e) const {
+    return e.body >= 0 ? "the point " + format_vec3(e.anchor) + " of rigid body '" + body(e.body).name + "'"
+                       : "particle '" + p(e.particle).name + "'";
+  }
+  /// Reports a pinned body point that starts moving.
+  bool velocity_consistent_vector(const Vec3& v, const std::string& what) {
+    if (v.norm() <= kStartTolerance * std::max(1.0, v.norm())) return true;
+    sink_.error(r_.mark(), r_.path(),
+                "the initial velocity breaks the pin: " + what + " starts moving at " + format_vec3(v) + " m/s",
+                "give the body a `velocity` and `angular_velocity` that leave the pinned point at rest, "
+                "v = -omega x (R anchor)");
+    return false;
+  }
   /// The particle named by `key`, or -1 (reported or absent).
   int particle(std::string_view key) const {
     const Field* f = r_.find(key);
@@ -80,15 +127,20 @@ class ConstraintItemReader {
   const ParticleResolver& resolve_;
   const std::vector<bool>& position_ok_;
   const SceneDesc& desc_;
+  const BodyIndex& bodies_;
 };
 
 bool ConstraintItemReader::pin(ConstraintDesc& c) {
-  c.particle = particle("particle");
+  End e;
+  const bool end_ok = end_at("particle", e);
+  c.particle = e.particle;
+  c.body = e.body;
+  c.anchor = e.anchor;
   const bool point_given = r_.find("point") != nullptr;
-  if (!r_.vec3("point", c.point) || c.particle < 0) return false;
-  if (!movable(c.particle, -1)) return false;
-  if (!placed(c.particle)) return false;
-  const Vec3& x = p(c.particle).position;
+  if (!r_.vec3("point", c.point) || !end_ok) return false;
+  if (e.body < 0 && !movable(c.particle, -1)) return false;
+  if (!placed(e)) return false;
+  const Vec3 x = position(e);
   if (!point_given) {
     c.point = x;
     return true;
@@ -96,10 +148,12 @@ bool ConstraintItemReader::pin(ConstraintDesc& c) {
   const double gap = (x - c.point).norm();
   if (gap > kStartTolerance * std::max(1.0, c.point.norm())) {
     sink_.error(r_.find("point")->mark(), r_.path_of("point"),
-                "particle '" + p(c.particle).name + "' starts " + format_number(gap) + " m away from the pin's point",
-                "omit `point` to pin the particle where it starts, or move the particle to " + format_vec3(c.point));
+                label(e) + " starts " + format_number(gap) + " m away from the pin's point",
+                "omit `point` to pin the " + std::string(e.body >= 0 ? "body point" : "particle") +
+                    " where it starts, or move it to " + format_vec3(c.point));
     return false;
   }
+  if (e.body >= 0) return velocity_consistent_vector(velocity(e), label(e));
   return true;
 }
 
@@ -111,13 +165,15 @@ bool ConstraintItemReader::distance(ConstraintDesc& c) {
   bool ok = r_.number("length", Bound::kPositive, c.length);
   ok = r_.vec3("point", c.point) && ok;
 
-  // The two ends: two particles, or a particle and a point.
+  // The two ends: two particles or body points, or one and a fixed point.
   if (between != nullptr && (has_particle || has_point)) {
     sink_.error(between->mark(), r_.path_of("between"),
                 "give either `between` (two particles) or `particle` and `point`, not both",
                 "e.g. `{type: distance, between: [a, b]}` or `{type: distance, particle: a, point: [0, 0, 1]}`");
     return false;
   }
+  End ends[2];
+  bool fixed_end = false;
   if (between != nullptr) {
     const std::string between_path = r_.path_of("between");
     if (!between->value.IsSequence() || between->value.size() != 2) {
@@ -127,25 +183,29 @@ bool ConstraintItemReader::distance(ConstraintDesc& c) {
                   "e.g. `between: [a, b]` with names, or `between: [0, 1]` with indices");
       return false;
     }
-    int ends[2];
+    bool ends_ok = true;
     for (int j = 0; j < 2; ++j) {
-      const YAML::Node end = between->value[j];
-      const YAML::Mark mark = classify(end) == ValueKind::kNull ? between->mark() : end.Mark();
-      ends[j] = resolve_(end, mark, indexed(between_path, static_cast<std::size_t>(j)));
+      const YAML::Node node = between->value[j];
+      const YAML::Mark mark = classify(node) == ValueKind::kNull ? between->mark() : node.Mark();
+      ends_ok = end_of(node, mark, indexed(between_path, static_cast<std::size_t>(j)), ends[j]) && ends_ok;
     }
-    if (ends[0] < 0 || ends[1] < 0) return false;
-    if (ends[0] == ends[1]) {
+    if (!ends_ok) return false;
+    if (ends[0].body < 0 && ends[1].body < 0 && ends[0].particle == ends[1].particle) {
       sink_.error(between->mark(), between_path,
-                  "distance constraint joins particle '" + p(ends[0]).name + "' to itself",
+                  "distance constraint joins particle '" + p(ends[0].particle).name + "' to itself",
                   "a distance constraint joins two different particles, or a particle and a `point`");
       return false;
     }
-    c.particle = ends[0];
-    c.other = ends[1];
+    if (ends[0].body >= 0 && ends[0].body == ends[1].body) {
+      sink_.error(between->mark(), between_path,
+                  "distance constraint joins rigid body '" + body(ends[0].body).name + "' to itself",
+                  "two points of one rigid body are always the same distance apart: join it to a particle, a "
+                  "`point` or another body");
+      return false;
+    }
   } else if (has_particle && has_point) {
-    c.particle = particle("particle");
-    c.other = -1;
-    if (c.particle < 0) return false;
+    if (!end_at("particle", ends[0])) return false;
+    fixed_end = true;
   } else {
     sink_.error(r_.mark(), r_.path(),
                 has_particle ? "a distance constraint with `particle` needs the fixed end `point`"
@@ -154,30 +214,36 @@ bool ConstraintItemReader::distance(ConstraintDesc& c) {
                 "e.g. `{type: distance, between: [a, b]}` or `{type: distance, particle: a, point: [0, 0, 1]}`");
     return false;
   }
-  if (!ok || !movable(c.particle, c.other)) return false;
-  if (!placed(c.particle) || (c.other >= 0 && !placed(c.other))) return false;
+  c.particle = ends[0].particle;
+  c.body = ends[0].body;
+  c.anchor = ends[0].anchor;
+  c.other = fixed_end ? -1 : ends[1].particle;
+  c.other_body = fixed_end ? -1 : ends[1].body;
+  c.other_anchor = ends[1].anchor;
+  if (!ok) return false;
+  if (c.body < 0 && (fixed_end || c.other_body < 0) && !movable(c.particle, c.other)) return false;
+  if (!placed(ends[0]) || (!fixed_end && !placed(ends[1]))) return false;
 
   // Length: the initial distance by default; a given one must be the initial distance.
-  const Vec3 far = c.other >= 0 ? p(c.other).position : c.point;
-  const Vec3 d = p(c.particle).position - far;
+  const Vec3 far = fixed_end ? c.point : position(ends[1]);
+  const Vec3 d = position(ends[0]) - far;
   const double initial = d.norm();
-  const std::string ends = c.other >= 0 ? "'" + p(c.particle).name + "' and '" + p(c.other).name + "'"
-                                        : "'" + p(c.particle).name + "' and the point";
+  const std::string names = "the ends " + label(ends[0]) + " and " + (fixed_end ? "the point" : label(ends[1]));
   if (!length_given) {
     if (!(initial > 0.0)) {
-      sink_.error(r_.mark(), r_.path(), "the ends " + ends + " start at the same position and no length is given",
-                  "give `length` in m, or move the particle");
+      sink_.error(r_.mark(), r_.path(), names + " start at the same position and no length is given",
+                  "give `length` in m, or move an end");
       return false;
     }
     c.length = initial;
   } else if (std::abs(initial - c.length) > kStartTolerance * c.length) {
     sink_.error(r_.find("length")->mark(), r_.path_of("length"),
-                "the ends " + ends + " start " + format_number(initial, 9) + " m apart, not length = " +
+                names + " start " + format_number(initial, 9) + " m apart, not length = " +
                     format_number(c.length, 9) + " m",
-                "omit `length` to use the initial distance, or move the particles");
+                "omit `length` to use the initial distance, or move an end");
     return false;
   }
-  const Vec3 v = p(c.particle).velocity - (c.other >= 0 ? p(c.other).velocity : Vec3::Zero());
+  const Vec3 v = velocity(ends[0]) - (fixed_end ? Vec3::Zero() : velocity(ends[1]));
   return velocity_consistent(d / c.length, v, "along the rod (relative velocity of its ends)");
 }
 
@@ -244,7 +310,7 @@ void read_constraint_solver_keys(DiagnosticSink& sink, MapReader& solver, Solver
 
 void read_constraints(DiagnosticSink& sink, const Field& field, const std::string& path,
                       const ParticleResolver& resolve, const std::vector<bool>& position_ok,
-                      SceneDesc& desc) {
+                      SceneDesc& desc, const BodyIndex& bodies) {
   if (!field.value.IsSequence()) {
     report_shape(sink, field, path, "a list of constraints", *kSceneKeys.find("constraints"));
     return;
@@ -280,7 +346,7 @@ void read_constraints(DiagnosticSink& sink, const Field& field, const std::strin
       continue;
     }
 
-    ConstraintItemReader reader(sink, r, resolve, position_ok, desc);
+    ConstraintItemReader reader(sink, r, resolve, position_ok, desc, bodies);
     ConstraintDesc c;
     bool ok = false;
     if (type == "pin") {
@@ -306,6 +372,14 @@ void read_constraints(DiagnosticSink& sink, const Field& field, const std::strin
     } else {
       c.type = ConstraintType::kPlane;
       ok = reader.plane(c);
+    }
+    // The post-step projection moves particles only.
+    if (ok && (c.body >= 0 || c.other_body >= 0) && desc.solver.constraint_projection) {
+      sink.error(r.mark(), item_path,
+                 "solver.constraint_projection does not handle constraints on rigid-body points (it projects "
+                 "particle positions only)",
+                 "remove `solver.constraint_projection` and rely on the feedback (solver.constraint_feedback)");
+      ok = false;
     }
     if (ok) desc.constraints.push_back(c);
   }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "physim/scene/rigid_body_reader.hpp"
 #include "physim/scene/scene_desc.hpp"
 #include "physim/scene/yaml_reader.hpp"
 
@@ -27,9 +28,11 @@ void read_constraint_solver_keys(DiagnosticSink& sink, MapReader& solver, Solver
 
 /// Reads the `constraints` list at `path` into desc.constraints; particles
 /// (desc.particles) must be read already. `position_ok[i]`: particle i has a
-/// valid position, so geometry can be checked against it.
+/// valid position, so geometry can be checked against it. A pin's `particle`
+/// and a distance's ends may be rigid-body points {body, anchor} (`bodies`,
+/// read before).
 void read_constraints(DiagnosticSink& sink, const Field& field, const std::string& path,
                       const ParticleResolver& resolve, const std::vector<bool>& position_ok,
-                      SceneDesc& desc);
+                      SceneDesc& desc, const BodyIndex& bodies);
 
 }  // namespace physim::scene

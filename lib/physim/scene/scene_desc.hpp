@@ -150,6 +150,12 @@ struct ConstraintDesc {
   Vec3 direction = Vec3::UnitZ();  ///< unit circle axis or plane normal
   double length = 0.0;          ///< [m] distance, > 0 (default: initial distance)
   double radius = 0.0;          ///< [m] circle, > 0
+  /// Body attachments (pin, distance): an end given as {body, anchor} is the
+  /// body-frame point `anchor` of rigid body `body` (>= 0) instead of a particle.
+  int body = -1;                ///< replaces `particle`
+  int other_body = -1;          ///< distance: replaces `other`
+  Vec3 anchor = Vec3::Zero();   ///< [m] body frame
+  Vec3 other_anchor = Vec3::Zero();
 };
 
 /// The shapes of `rigid_bodies[k].shape`.

@@ -64,14 +64,21 @@ constexpr KeySpec kPinPointSpec = {"point", KeyShape::kValue, nullptr, false, tr
                                    "where the particle is held [m], 3 numbers, default its initial "
                                    "position (which must be there)",
                                    "point: [0.0, 0.0, 1.0]"};
-constexpr KeySpec kPinSpecs[] = {kConstraintTypeSpec, kConstrainedParticleSpec, kPinPointSpec};
+constexpr KeySpec kPinSpecs[] = {
+    kConstraintTypeSpec,
+    {"particle", KeyShape::kValue, nullptr, true, true,
+     "the pinned particle (a name or a 0-based index) or rigid-body point {body: NAME, anchor: [x, y, z]}",
+     "particle: a"},
+    kPinPointSpec};
 constexpr KeySpec kDistanceSpecs[] = {
     kConstraintTypeSpec,
     {"between", KeyShape::kValue, nullptr, false, true,
-     "the two particles held at a fixed distance, each a name or a 0-based index",
+     "the two ends held at a fixed distance, each a particle (a name or a 0-based index) or a rigid-body "
+     "point {body: NAME, anchor: [x, y, z]}",
      "between: [a, b]"},
     {"particle", KeyShape::kValue, nullptr, false, true,
-     "with point: the particle held at a fixed distance from point, a name or a 0-based index",
+     "with point: the particle (a name or a 0-based index) or rigid-body point {body, anchor} held at a "
+     "fixed distance from point",
      "particle: a"},
     {"point", KeyShape::kValue, nullptr, false, true,
      "with particle: the fixed end of the rod [m], 3 numbers", "point: [0.0, 0.0, 1.0]"},

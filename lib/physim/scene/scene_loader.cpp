@@ -125,7 +125,7 @@ void SceneValidator::validate(const YAML::Node& root) {
         [this](const YAML::Node& ref, const YAML::Mark& mark, const std::string& path) {
           return resolve_end(ref, mark, path);
         },
-        position_ok, desc_);
+        position_ok, desc_, bodies_);
   }
   if (const Field* f = top.find("planes")) read_planes(*f, top.path_of("planes"));
   if (const Field* f = top.find("collisions")) read_collisions(*f, top.path_of("collisions"));
