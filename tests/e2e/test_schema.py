@@ -197,6 +197,9 @@ solver: {contact_iterations: 30}
 springs:
   - {between: [hook, {body: crate, anchor: [0, 0, 0.125]}], stiffness: 100.0}
   - {between: [{body: 0}, {body: ball, anchor: [0, 0, 0.1]}], stiffness: 10.0}
+constraints:
+  - {type: pin, particle: {body: ball, anchor: [0, 0, -0.1]}}
+  - {type: distance, between: [hook, {body: ball, anchor: [0, 0, 0.1]}]}
 """
 
 

@@ -71,7 +71,7 @@ class ConstraintItemReader {
   }
   std::string label(const End& e) const {
     return e.body >= 0 ? "the point " + format_vec3(e.anchor) + " of rigid body '" + body(e.body).name + "'"
-                       : "particle '" + p(e.particle).name + "'";
+                       : "'" + p(e.particle).name + "'";
   }
   /// Reports a pinned body point that starts moving.
   bool velocity_consistent_vector(const Vec3& v, const std::string& what) {
@@ -140,6 +140,8 @@ bool ConstraintItemReader::pin(ConstraintDesc& c) {
   if (!r_.vec3("point", c.point) || !end_ok) return false;
   if (e.body < 0 && !movable(c.particle, -1)) return false;
   if (!placed(e)) return false;
+  // A pinned body point must start at rest (a particle's velocity is left to the feedback, as before).
+  if (e.body >= 0 && !velocity_consistent_vector(velocity(e), label(e))) return false;
   const Vec3 x = position(e);
   if (!point_given) {
     c.point = x;
@@ -148,12 +150,12 @@ bool ConstraintItemReader::pin(ConstraintDesc& c) {
   const double gap = (x - c.point).norm();
   if (gap > kStartTolerance * std::max(1.0, c.point.norm())) {
     sink_.error(r_.find("point")->mark(), r_.path_of("point"),
-                label(e) + " starts " + format_number(gap) + " m away from the pin's point",
+                (e.body >= 0 ? label(e) : "particle " + label(e)) + " starts " + format_number(gap) +
+                    " m away from the pin's point",
                 "omit `point` to pin the " + std::string(e.body >= 0 ? "body point" : "particle") +
                     " where it starts, or move it to " + format_vec3(c.point));
     return false;
   }
-  if (e.body >= 0) return velocity_consistent_vector(velocity(e), label(e));
   return true;
 }
 
