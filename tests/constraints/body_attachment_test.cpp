@@ -82,8 +82,15 @@ TEST_CASE("body attachments: C', J and J'q' of body rows match finite difference
     pins.particle = {0};
     pins.point = {vec()};
     pins.source = {0};
-    pins.body = {0};
-    pins.anchor = {vec()};
+    pins.body = {0, 1};
+    pins.anchor = {vec(), vec()};
+    pins.particle = {0, 0};
+    pins.point = {pins.point[0], Vec3::Zero()};
+    pins.source = {0, 4};
+    // The second is a ball joint from body 1 to body 0's point.
+    pins.other = {-1, -1};
+    pins.other_body = {-1, 0};
+    pins.other_anchor = {Vec3::Zero(), vec()};
     DistanceSet d;
     d.a = {0, 0, 0};
     d.b = {1, -1, -1};
@@ -97,8 +104,8 @@ TEST_CASE("body attachments: C', J and J'q' of body rows match finite difference
     RowTopology topology;
     append_pin_rows(pins, 2, topology);
     append_distance_rows(d, 2, topology);
-    REQUIRE(topology.a == std::vector<int>{2, 2, 2, 3, 2, 3});
-    REQUIRE(topology.b == std::vector<int>{-1, -1, -1, 1, 3, -1});
+    REQUIRE(topology.a == std::vector<int>{2, 2, 2, 3, 3, 3, 3, 2, 3});
+    REQUIRE(topology.b == std::vector<int>{-1, -1, -1, 2, 2, 2, 1, 3, -1});
 
     Motion m;
     m.px.resize(3, 2);
@@ -116,11 +123,11 @@ TEST_CASE("body attachments: C', J and J'q' of body rows match finite difference
       m.rotation.push_back(Eigen::Quaterniond(Eigen::Vector4d(vec().homogeneous()).normalized()).toRotationMatrix());
     }
     RowValues rows, plus, minus;
-    for (RowValues* r : {&rows, &plus, &minus}) r->resize(6);
+    for (RowValues* r : {&rows, &plus, &minus}) r->resize(9);
     evaluate(pins, d, m, rows);
     evaluate(pins, d, m.at(kStep), plus);
     evaluate(pins, d, m.at(-kStep), minus);
-    for (Index r = 0; r < 6; ++r) {
+    for (Index r = 0; r < 9; ++r) {
       INFO("trial " << trial << " row " << r);
       const double numeric_rate = (plus.c[r] - minus.c[r]) / (2.0 * kStep);
       CHECK(std::abs(rows.c_dot[r] - numeric_rate) < kFiniteDifferenceTolerance);
@@ -243,6 +250,44 @@ constraints:
   const double l_scale = std::max(1.0, first.angular_momentum.norm());
   INFO("dP " << dp << " dL " << dl << " dE " << de << " over " << steps << " steps");
   CHECK(dl < 10.0 * std::sqrt(steps) * 1e-10 * l_scale);
+  CHECK(de < 10.0 * std::sqrt(steps) * 1e-10 * ke_max);
+  CHECK(max_violation(out.samples, 0.0, 5.0) < 1e-9);
+}
+
+TEST_CASE("ball joint: two spinning bodies held at a common point keep P, L, E and the joint",
+          "[constraints][rigid]") {
+  // A pin with `to`: body a's point (0.3, 0, 0) held at body b's point (-0.3, 0, 0),
+  // both at the world point (0.3, 0, 0) at t = 0, with the same initial velocity:
+  // omega_a x (0.3, 0, 0) = (0, 0.9, -0.3) = v_b + omega_b x (-0.3, 0, 0). No gravity:
+  // the joint force is internal. Small boxes (half-diagonals 0.14 and 0.16 m) on
+  // 0.3 m levers; a contact between them would show as lost energy.
+  const std::string yaml = R"(
+duration: 5.0
+solver: {integrator: dopri5, rtol: 1.0e-10, atol: 1.0e-12}
+output: {rate: 50}
+rigid_bodies:
+  - {name: a, shape: box, size: [0.2, 0.15, 0.1], mass: 1.5, position: [0, 0, 0], angular_velocity: [0.3, 1.0, 3.0]}
+  - {name: b, shape: box, size: [0.25, 0.1, 0.15], mass: 0.8, position: [0.6, 0, 0], velocity: [0, 0.3, -0.3],
+     angular_velocity: [0.5, 0, -2.0]}
+constraints:
+  - {type: pin, particle: {body: a, anchor: [0.3, 0, 0]}, to: {body: b, anchor: [-0.3, 0, 0]}}
+)";
+  const LoadedScene s = load(yaml);
+  const RunOutput out = run(s);
+  REQUIRE(out.result.exit_code == ExitCode::kSuccess);
+  const output::Observables& first = out.samples.front().observables;
+  double dp = 0.0, dl = 0.0, de = 0.0, ke_max = 0.0;
+  for (const Sample& sample : out.samples) {
+    dp = std::max(dp, (sample.observables.linear_momentum - first.linear_momentum).norm());
+    dl = std::max(dl, (sample.observables.angular_momentum - first.angular_momentum).norm());
+    de = std::max(de, std::abs(sample.observables.total_energy - first.total_energy));
+    ke_max = std::max(ke_max, sample.observables.kinetic_energy);
+  }
+  const double steps = static_cast<double>(out.result.stats.accepted_steps);
+  INFO("dP " << dp << " dL " << dl << " dE " << de << " over " << steps << " steps");
+  // Bounds derived as in the rod test above.
+  CHECK(dp < 100.0 * std::sqrt(steps) * 2.2e-16);
+  CHECK(dl < 10.0 * std::sqrt(steps) * 1e-10 * std::max(1.0, first.angular_momentum.norm()));
   CHECK(de < 10.0 * std::sqrt(steps) * 1e-10 * ke_max);
   CHECK(max_violation(out.samples, 0.0, 5.0) < 1e-9);
 }

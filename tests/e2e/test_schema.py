@@ -188,6 +188,7 @@ EVERY_RIGID_KEY = """\
 duration: 0.1
 particles:
   - {name: hook, position: [0, 0, 2], fixed: true}
+  - {name: knot, position: [0.5, 0, 1], velocity: [0, 0.5, 0], mass: 0.1}
 rigid_bodies:
   - {name: crate, shape: box, size: [1, 0.5, 0.25], density: 500, inertia: [[2, 0, 0], [0, 3, 0], [0, 0, 4]],
      position: [0, 0, 1], orientation: [1, 0, 0, 0], velocity: [0, 0, 0], angular_velocity: [0, 0, 1],
@@ -200,6 +201,7 @@ springs:
 constraints:
   - {type: pin, particle: {body: ball, anchor: [0, 0, -0.1]}}
   - {type: distance, between: [hook, {body: ball, anchor: [0, 0, 0.1]}]}
+  - {type: pin, particle: knot, to: {body: crate, anchor: [0.5, 0, 0]}}
 """
 
 

@@ -29,6 +29,11 @@ struct PinSet {
   /// point `anchor` of that body instead of the particle: C = x + R anchor - p.
   std::vector<int> body;
   std::vector<Vec3> anchor;  ///< [m] body frame
+  /// Joints (empty, or one per pin): instead of the world point p, the end is
+  /// held at a second end, particle `other` (>= 0) or the point `other_anchor`
+  /// of body `other_body` (>= 0): C = p_a - p_b, a ball joint between bodies.
+  std::vector<int> other, other_body;
+  std::vector<Vec3> other_anchor;  ///< [m] body frame
   Index size() const { return static_cast<Index>(particle.size()); }
 };
 
@@ -93,7 +98,7 @@ struct ConstraintSet {
       }
       return false;
     };
-    return any(pins.body) || any(distances.body_a) || any(distances.body_b);
+    return any(pins.body) || any(pins.other_body) || any(distances.body_a) || any(distances.body_b);
   }
   bool empty() const {
     return pins.size() + distances.size() + circles.size() + planes.size() == 0;

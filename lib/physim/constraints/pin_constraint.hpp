@@ -3,6 +3,9 @@
 /// C = p - p0 (3 rows). Row e (a unit axis) acts on (v, omega) as
 /// [e^T, (r x e)^T] with r = R anchor (r = 0 for a particle):
 ///   C' = e . (v + omega x r),   J' q' = e . (omega x (omega x r)).
+/// A joint (a second end b instead of p0: PinSet::other, other_body) has
+/// C = p_a - p_b, rows [e^T, (r_a x e)^T | -e^T, -(r_b x e)^T], and the
+/// difference of the two ends' C' and J' q'.
 #include "physim/constraints/constraint_rows.hpp"
 #include "physim/constraints/constraint_set.hpp"
 

@@ -30,7 +30,15 @@ void build_constraints(const SceneDesc& scene, Model& model) {
         set.pins.source.push_back(source);
         set.pins.body.push_back(c.body);
         set.pins.anchor.push_back(c.anchor);
-        what = "pin " + end_name(c.particle, c.body);
+        set.pins.other.push_back(c.other_body >= 0 ? -1 : c.other);
+        set.pins.other_body.push_back(c.other_body);
+        set.pins.other_anchor.push_back(c.other_anchor);
+        what = c.other >= 0 || c.other_body >= 0 ? "joint " : "pin ";
+        what += end_name(c.particle, c.body);
+        if (c.other >= 0 || c.other_body >= 0) {
+          what += '-';
+          what += end_name(c.other, c.other_body);
+        }
         break;
       case ConstraintType::kDistance:
         set.distances.a.push_back(c.body >= 0 ? 0 : c.particle);

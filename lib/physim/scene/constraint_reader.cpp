@@ -36,6 +36,9 @@ class ConstraintItemReader {
   bool plane(ConstraintDesc& c);
 
  private:
+  struct End;
+  /// A pin with `to`: a ball joint C = p_a - p_b.
+  bool joint(ConstraintDesc& c, const End& a, bool a_ok);
   /// A constraint end: a particle, or the body-frame point `anchor` of a rigid
   /// body given as {body: NAME, anchor: [x, y, z]} (the springs' reader).
   struct End {
@@ -137,6 +140,7 @@ bool ConstraintItemReader::pin(ConstraintDesc& c) {
   c.body = e.body;
   c.anchor = e.anchor;
   const bool point_given = r_.find("point") != nullptr;
+  if (r_.find("to") != nullptr) return joint(c, e, end_ok);
   if (!r_.vec3("point", c.point) || !end_ok) return false;
   if (e.body < 0 && !movable(c.particle, -1)) return false;
   if (!placed(e)) return false;
@@ -157,6 +161,41 @@ bool ConstraintItemReader::pin(ConstraintDesc& c) {
     return false;
   }
   return true;
+}
+
+bool ConstraintItemReader::joint(ConstraintDesc& c, const End& a, bool a_ok) {
+  const Field* to = r_.find("to");
+  if (r_.find("point") != nullptr) {
+    sink_.error(to->mark(), r_.path_of("to"), "give either `point` (a world point) or `to` (a second end), not both",
+                "e.g. `{type: pin, particle: {body: a, anchor: [0, 0, 0.5]}, to: {body: b, anchor: [0, 0, -0.5]}}`");
+    return false;
+  }
+  End b;
+  if (!end_of(to->value, to->mark(), r_.path_of("to"), b) || !a_ok) return false;
+  if (a.body < 0 && b.body < 0 && a.particle == b.particle) {
+    sink_.error(to->mark(), r_.path_of("to"), "the pin joins particle '" + p(a.particle).name + "' to itself",
+                "`to` names a different particle or a rigid-body point");
+    return false;
+  }
+  if (a.body >= 0 && a.body == b.body) {
+    sink_.error(to->mark(), r_.path_of("to"), "the pin joins rigid body '" + body(a.body).name + "' to itself",
+                "a joint holds points of two different bodies (or a body and a particle) together");
+    return false;
+  }
+  c.other = b.particle;
+  c.other_body = b.body;
+  c.other_anchor = b.anchor;
+  if (a.body < 0 && b.body < 0 && !movable(a.particle, b.particle)) return false;
+  if (!placed(a) || !placed(b)) return false;
+  const Vec3 gap = position(a) - position(b);
+  if (gap.norm() > kStartTolerance * std::max(1.0, position(b).norm())) {
+    sink_.error(to->mark(), r_.path_of("to"),
+                "the two ends of the joint start " + format_number(gap.norm()) + " m apart: " + label(a) + " is at " +
+                    format_vec3(position(a)) + ", " + label(b) + " at " + format_vec3(position(b)),
+                "place the bodies so that the two points coincide, or use a `distance` constraint");
+    return false;
+  }
+  return velocity_consistent_vector(velocity(a) - velocity(b), "the relative velocity of its ends");
 }
 
 bool ConstraintItemReader::distance(ConstraintDesc& c) {
@@ -355,7 +394,7 @@ void read_constraints(DiagnosticSink& sink, const Field& field, const std::strin
       c.type = ConstraintType::kPin;
       ok = reader.pin(c);
       // One pin per particle: a second adds only redundant rows.
-      if (c.particle >= 0 && r.find("particle") != nullptr) {
+      if (c.particle >= 0 && r.find("particle") != nullptr && r.find("to") == nullptr) {
         const auto [it, inserted] = pin_of_particle.emplace(c.particle, k);
         if (!inserted) {
           sink.error(r.find("particle")->mark(), r.path_of("particle"),

@@ -69,7 +69,11 @@ constexpr KeySpec kPinSpecs[] = {
     {"particle", KeyShape::kValue, nullptr, true, true,
      "the pinned particle (a name or a 0-based index) or rigid-body point {body: NAME, anchor: [x, y, z]}",
      "particle: a"},
-    kPinPointSpec};
+    kPinPointSpec,
+    {"to", KeyShape::kValue, nullptr, false, true,
+     "instead of point: a second end the first is held at, a particle or a rigid-body point "
+     "{body: NAME, anchor: [x, y, z]} (a ball joint); both must start at the same place",
+     "to: {body: b, anchor: [0.0, 0.0, 0.5]}"}};
 constexpr KeySpec kDistanceSpecs[] = {
     kConstraintTypeSpec,
     {"between", KeyShape::kValue, nullptr, false, true,
@@ -113,6 +117,7 @@ constexpr KeySpec kConstraintSpecs[] = {
     kConstraintTypeSpec,       kDistanceSpecs[2],          kDistanceSpecs[1],
     kPinPointSpec,             kDistanceSpecs[4],          optional(kCircleSpecs[2]),
     optional(kCircleSpecs[3]), optional(kCircleSpecs[4]),  optional(kPlaneConstraintSpecs[3]),
+    kPinSpecs[3],
 };
 
 constexpr KeySpec kOutputSpecs[] = {
