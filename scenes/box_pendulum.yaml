@@ -6,8 +6,8 @@
 # A cube's central inertia is isotropic, M s^2/6, so about any horizontal axis
 # through the corner I_p = M s^2/6 + M d^2 = (11/12) M s^2 (parallel axis), and
 # it swings as a simple pendulum of length I_p/(M d) = 0.5293 m: period
-# 4 sqrt(I_p/(M g d)) K(sin(theta0/2)) = 1.46166 s, which is the small-angle
-# 2 pi sqrt(I_p/(M g d)) = 1.45939 s times 1.00156.
+# 4 sqrt(I_p/(M g d)) K(sin(theta0/2)) = 1.46030 s, which is the small-angle
+# 2 pi sqrt(I_p/(M g d)) = 1.45939 s times 1 + theta0^2/16 = 1.000625.
 # The orientation maps the body diagonal (1, 1, 1)/sqrt(3) to the world's up
 # axis, then tilts it by theta0 about x; the position puts the corner
 # (s/2, s/2, s/2) at the pivot.
