@@ -70,6 +70,31 @@ std::vector<double> zero_crossings(const std::vector<Sample>& samples, F value) 
   return times;
 }
 
+/// Runs a scene (dopri5 at rtol 1e-10, 5 s, no gravity, bodies apart) whose
+/// forces are all internal and checks the invariants both free-body tests share.
+void check_internal_forces_conserve(const std::string& yaml) {
+  const LoadedScene s = load(yaml);
+  const RunOutput out = run(s);
+  REQUIRE(out.result.exit_code == ExitCode::kSuccess);
+  const output::Observables& first = out.samples.front().observables;
+  double dp = 0.0, dl = 0.0, de = 0.0, ke_max = 0.0;
+  for (const Sample& sample : out.samples) {
+    dp = std::max(dp, (sample.observables.linear_momentum - first.linear_momentum).norm());
+    dl = std::max(dl, (sample.observables.angular_momentum - first.angular_momentum).norm());
+    de = std::max(de, std::abs(sample.observables.total_energy - first.total_energy));
+    ke_max = std::max(ke_max, sample.observables.kinetic_energy);
+  }
+  const double steps = static_cast<double>(out.result.stats.accepted_steps);
+  INFO("dP " << dp << " dL " << dl << " dE " << de << " over " << steps << " steps");
+  // Momentum: round-off only, ~eps per step on momenta of order 1 kg m/s (the rod
+  // and joint forces reach ~1 N, the steps ~1e-2 s), random walk, margin 100.
+  CHECK(dp < 100.0 * std::sqrt(steps) * 2.2e-16);
+  // L (|L| ~ 1 kg m^2/s) and E: sqrt(N) rtol times their scale, margin 10.
+  CHECK(dl < 10.0 * std::sqrt(steps) * 1e-10 * std::max(1.0, first.angular_momentum.norm()));
+  CHECK(de < 10.0 * std::sqrt(steps) * 1e-10 * ke_max);
+  CHECK(max_violation(out.samples, 0.0, 5.0) < 1e-9);
+}
+
 }  // namespace
 
 TEST_CASE("body attachments: C', J and J'q' of body rows match finite differences of C", "[constraints][rigid]") {
@@ -231,27 +256,7 @@ constraints:
   - {type: distance, between: [{body: a, anchor: [0.3, 0, 0]}, {body: b, anchor: [-0.3, 0, 0]}]}
   - {type: distance, between: [bob, {body: a, anchor: [0, -0.3, 0]}]}
 )";
-  const LoadedScene s = load(yaml);
-  const RunOutput out = run(s);
-  REQUIRE(out.result.exit_code == ExitCode::kSuccess);
-  const output::Observables& first = out.samples.front().observables;
-  double dp = 0.0, dl = 0.0, de = 0.0, ke_max = 0.0;
-  for (const Sample& sample : out.samples) {
-    dp = std::max(dp, (sample.observables.linear_momentum - first.linear_momentum).norm());
-    dl = std::max(dl, (sample.observables.angular_momentum - first.angular_momentum).norm());
-    de = std::max(de, std::abs(sample.observables.total_energy - first.total_energy));
-    ke_max = std::max(ke_max, sample.observables.kinetic_energy);
-  }
-  const double steps = static_cast<double>(out.result.stats.accepted_steps);
-  // Momentum: round-off only, ~eps per step on momenta of order 1 kg m/s (the rod
-  // forces reach ~1 N, the steps ~1e-2 s), random walk, margin 100.
-  CHECK(dp < 100.0 * std::sqrt(steps) * 2.2e-16);
-  // L (|L| ~ 1 kg m^2/s) and E: sqrt(N) rtol times their scale, margin 10.
-  const double l_scale = std::max(1.0, first.angular_momentum.norm());
-  INFO("dP " << dp << " dL " << dl << " dE " << de << " over " << steps << " steps");
-  CHECK(dl < 10.0 * std::sqrt(steps) * 1e-10 * l_scale);
-  CHECK(de < 10.0 * std::sqrt(steps) * 1e-10 * ke_max);
-  CHECK(max_violation(out.samples, 0.0, 5.0) < 1e-9);
+  check_internal_forces_conserve(yaml);
 }
 
 TEST_CASE("ball joint: two spinning bodies held at a common point keep P, L, E and the joint",
@@ -272,22 +277,5 @@ rigid_bodies:
 constraints:
   - {type: pin, particle: {body: a, anchor: [0.3, 0, 0]}, to: {body: b, anchor: [-0.3, 0, 0]}}
 )";
-  const LoadedScene s = load(yaml);
-  const RunOutput out = run(s);
-  REQUIRE(out.result.exit_code == ExitCode::kSuccess);
-  const output::Observables& first = out.samples.front().observables;
-  double dp = 0.0, dl = 0.0, de = 0.0, ke_max = 0.0;
-  for (const Sample& sample : out.samples) {
-    dp = std::max(dp, (sample.observables.linear_momentum - first.linear_momentum).norm());
-    dl = std::max(dl, (sample.observables.angular_momentum - first.angular_momentum).norm());
-    de = std::max(de, std::abs(sample.observables.total_energy - first.total_energy));
-    ke_max = std::max(ke_max, sample.observables.kinetic_energy);
-  }
-  const double steps = static_cast<double>(out.result.stats.accepted_steps);
-  INFO("dP " << dp << " dL " << dl << " dE " << de << " over " << steps << " steps");
-  // Bounds derived as in the rod test above.
-  CHECK(dp < 100.0 * std::sqrt(steps) * 2.2e-16);
-  CHECK(dl < 10.0 * std::sqrt(steps) * 1e-10 * std::max(1.0, first.angular_momentum.norm()));
-  CHECK(de < 10.0 * std::sqrt(steps) * 1e-10 * ke_max);
-  CHECK(max_violation(out.samples, 0.0, 5.0) < 1e-9);
+  check_internal_forces_conserve(yaml);
 }
