@@ -16,6 +16,7 @@
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
 #include "physim/sim/simulator.hpp"
+#include "pbd/xpbd_stepping.hpp"
 
 namespace physim {
 namespace {
@@ -296,23 +297,7 @@ TEST_CASE("xpbd: contacts give the same bits on 1 and 2 threads", "[pbd]") {
   for (const std::string& yaml : {kJellyOnFloor, kClothOnSphere}) {
     const scene::SceneDesc s = scene::load_scene_text(yaml, "test.yaml");
     const Model model = scene::build_model(s);
-    const auto run = [&](int threads) {
-      pbd::PositionBasedSystem system(model, pbd::Method::kXpbd, 6, threads, 1);
-      integrators::PositionBasedIntegrator stepper("xpbd");
-      stepper.set_substeps(2);
-      stepper.set_projector(&system.projector());
-      integrators::OdeSystem ode;
-      ode.position_size = model.layout.position_size();
-      ode.derivative = [&system](double t, const VectorXd& y, VectorXd& dydt) {
-        return system.external_derivative(t, y, dydt);
-      };
-      State state = scene::initial_state(s, model);
-      for (int step = 0; step < 300; ++step) {
-        const integrators::StepResult r = stepper.step(ode, state.t, 2.0e-3, state.y);
-        REQUIRE(r.status.is_ok());
-      }
-      return state.y;
-    };
+    const auto run = [&](int threads) { return pbd_test::step_xpbd(s, model, 6, threads, 300); };
     const VectorXd serial = run(1);
     const VectorXd parallel = run(2);
     REQUIRE(serial.allFinite());

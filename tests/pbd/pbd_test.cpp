@@ -16,6 +16,7 @@
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
 #include "physim/sim/simulator.hpp"
+#include "pbd/xpbd_stepping.hpp"
 
 namespace physim {
 namespace {
@@ -242,24 +243,7 @@ cloth: [{name: c, corner: [0, 0, 0], size: [1, 1], resolution: [24, 24], axes: [
 )",
                                                     "test.yaml");
   const Model model = scene::build_model(s);
-  const auto run = [&](int threads) {
-    // parallel_minimum 1: every colour goes through the pool, however small.
-    pbd::PositionBasedSystem system(model, pbd::Method::kXpbd, 4, threads, 1);
-    integrators::PositionBasedIntegrator stepper("xpbd");
-    stepper.set_substeps(2);
-    stepper.set_projector(&system.projector());
-    integrators::OdeSystem ode;
-    ode.position_size = model.layout.position_size();
-    ode.derivative = [&system](double t, const VectorXd& y, VectorXd& dydt) {
-      return system.external_derivative(t, y, dydt);
-    };
-    State state = scene::initial_state(s, model);
-    for (int step = 0; step < 200; ++step) {
-      const integrators::StepResult r = stepper.step(ode, state.t, 2.0e-3, state.y);
-      REQUIRE(r.status.is_ok());
-    }
-    return state.y;
-  };
+  const auto run = [&](int threads) { return pbd_test::step_xpbd(s, model, 4, threads, 200); };
   const VectorXd serial = run(1);
   REQUIRE(serial.allFinite());
   for (const int threads : {2, 3, 4}) {
