@@ -22,6 +22,7 @@
 #include <ctime>
 
 #include "physim/forces/spring_force.hpp"
+#include "physim/forces/spring_runs.hpp"
 #include "physim/pbd/distance_projector.hpp"
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
@@ -125,6 +126,16 @@ void kernel_rows(int n, int repeats, const physim::Model& model, const physim::S
       physim::forces::accumulate_springs(model.springs, x0, v, f);
     }
   });
+  physim::forces::SpringRunKernel runs(model.springs, particles);
+  const double runs_s = median_cpu_seconds(repeats, [&] {
+    for (int r = 0; r < kPasses; ++r) {
+      f.setZero();
+      if (!runs.accumulate(x0.data(), v.data(), f.data(), nullptr)) std::abort();
+    }
+  });
+  std::printf("{\"cloth\": %d, \"kernel\": \"spring_force\", \"path\": \"physim_runs\", \"runs\": %zu, "
+              "\"ns_per_spring\": %.4g}\n",
+              n, runs.run_count(), 1e9 * runs_s / (static_cast<double>(model.springs.size()) * kPasses));
   physim::pbd::DistanceProjector projector(model, physim::pbd::Method::kXpbd, kPasses, nullptr);
   std::vector<double> p(x0.data(), x0.data() + x0.size());
   const std::vector<double> start = p;

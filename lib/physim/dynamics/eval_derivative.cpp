@@ -30,7 +30,8 @@ Workspace::Workspace(const Model& model, int threads)
     constraints = std::make_unique<constraints::ConstraintSolver>(model.constraints, model.particles.inv_mass,
                                                                   std::move(masses));
   }
-  if (pool && model.springs.size() >= kParallelSprings) {
+  spring_runs = forces::SpringRunKernel(model.springs, model.particle_count());
+  if (pool && !spring_runs.usable() && model.springs.size() >= kParallelSprings) {
     springs = forces::SpringScratch(model.springs, model.particle_count());
   }
 }
@@ -57,8 +58,12 @@ void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Work
   f.setZero();
   if (model.has_gravity) forces::accumulate_gravity(model.particles, model.gravity, f);
   if (model.drag > 0.0) forces::accumulate_drag(model.drag, p.v, f);
-  // The scratch belongs to the model the workspace was made for.
-  if (ws.pool && model.springs.size() >= kParallelSprings &&
+  // The scratch belongs to the model the workspace was made for. Every spring
+  // path gives the serial loop's bits (spring_runs.hpp, spring_force.hpp).
+  if (ws.spring_runs.usable() && ws.spring_runs.built_for(model.springs) &&
+      ws.spring_runs.accumulate(p.x.data(), p.v.data(), f.data(), ws.pool.get())) {
+    // done
+  } else if (ws.pool && model.springs.size() >= kParallelSprings &&
       ws.springs.active.size() == static_cast<std::size_t>(model.springs.size())) {
     forces::accumulate_springs_parallel(model.springs, p.x, p.v, f, ws.springs, *ws.pool);
   } else if (model.springs.size() > 0) {
@@ -105,6 +110,21 @@ Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd
   }
   if (model.body_count() > 0) rigid::write_body_derivative(model, y, ws.bodies, dydt);
   return Status::ok();
+}
+
+bool can_fuse_symplectic_euler(const Model& model, const Workspace& ws) {
+  return ws.spring_runs.usable() && ws.spring_runs.built_for(model.springs) && model.body_count() == 0 &&
+         model.constraints.empty() && !model.gravitation && !model.coulomb && !model.collisions &&
+         model.layout.size() == 6 * model.particle_count();
+}
+
+bool fused_symplectic_euler_step(const Model& model, double h, VectorXd& y, Workspace& ws) {
+  forces::SpringRunKernel::ParticleTerms terms;
+  terms.mass = model.particles.mass.data();
+  terms.inv_mass = model.particles.inv_mass.data();
+  terms.gravity = model.has_gravity ? model.gravity.data() : nullptr;
+  terms.drag = model.drag;
+  return ws.spring_runs.symplectic_euler_step(h, y.data(), terms, ws.pool.get());
 }
 
 }  // namespace physim::dynamics

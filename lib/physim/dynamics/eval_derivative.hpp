@@ -37,4 +37,17 @@ inline constexpr int kProjectionIterations = 5;
 Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd& dydt,
                        Workspace& ws);
 
+/// Whether `model` can take fused_symplectic_euler_step(): particles whose
+/// only forces are gravity, drag and springs that form runs
+/// (forces/spring_runs.hpp); no pair forces, constraints, bodies or collisions.
+bool can_fuse_symplectic_euler(const Model& model, const Workspace& ws);
+
+/// One symplectic Euler step, v += h f(x, v)/m then x += h v, with the force
+/// evaluation fused into the kick and drift (one pass over the particles after
+/// the spring pass, instead of seven): the same bits as eval_derivative()
+/// followed by SymplecticEulerIntegrator's update. ws.force is not written.
+/// false, with y unchanged, when the fused pass cannot take this step (a
+/// spring of length 0): the caller then runs the generic step.
+bool fused_symplectic_euler_step(const Model& model, double h, VectorXd& y, Workspace& ws);
+
 }  // namespace physim::dynamics

@@ -8,6 +8,7 @@
 #include "physim/dynamics/linearisation.hpp"
 #include "physim/forces/pairwise_force.hpp"
 #include "physim/forces/spring_force.hpp"
+#include "physim/forces/spring_runs.hpp"
 #include "physim/model/model.hpp"
 #include "physim/rigid/body_dynamics.hpp"
 
@@ -21,6 +22,7 @@ struct Workspace {
   forces::PairwiseScratch gravitation;
   forces::PairwiseScratch coulomb;
   forces::SpringScratch springs;      ///< parallel spring pass; sized only with a pool and many springs
+  forces::SpringRunKernel spring_runs;  ///< the run-organised spring pass (usable() when the springs form runs)
   rigid::BodyScratch bodies;          ///< rigid-body kinematics and accumulators; empty without bodies
   LinearisationScratch linearisation;  ///< Jacobian triplets for implicit methods
   std::unique_ptr<ThreadPool> pool;   ///< null when serial

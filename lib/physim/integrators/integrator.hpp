@@ -37,6 +37,11 @@ struct OdeSystem {
   /// [position_size, 2 position_size), and the derivative's first half is v.
   /// 0 means "no such split"; symplectic methods then refuse the system.
   Index position_size = 0;
+  /// Optional (symplectic_euler): the whole step v += h a(x, v), x += h v in
+  /// one fused pass, bit for bit what `derivative` and the update would give
+  /// (dynamics::fused_symplectic_euler_step). Returns false, with y unchanged,
+  /// when it cannot take this step; the generic step then runs.
+  std::function<bool(double h, VectorXd& y)> fused_symplectic_euler;
 };
 
 /// Outcome of one call to Integrator::step (odeint's success/fail, Drake's DoStep).

@@ -17,6 +17,14 @@ StepResult SymplecticEulerIntegrator::step(const OdeSystem& system, double& t, d
   }
   const Index p = system.position_size;
 
+  // The fused pass, when the system has one and it can take this step.
+  if (system.fused_symplectic_euler && system.fused_symplectic_euler(h, y)) {
+    t += h;
+    result.h_taken = h;
+    result.rhs_evaluations = 1;
+    return result;
+  }
+
   // Size the derivative buffer once per state size.
   if (dydt_.size() != y.size()) dydt_.resize(y.size());
 

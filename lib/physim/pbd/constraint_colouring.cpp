@@ -1,5 +1,6 @@
 #include "physim/pbd/constraint_colouring.hpp"
 
+#include <algorithm>
 #include <cstdint>
 
 namespace physim::pbd {
@@ -39,6 +40,19 @@ Colouring colour_pairs(const std::vector<int>& a, const std::vector<int>& b, int
   result.order.resize(count);
   std::vector<int> next(result.offsets.begin(), result.offsets.end() - 1);
   for (std::size_t k = 0; k < count; ++k) result.order[static_cast<std::size_t>(next[colour[k]]++)] = static_cast<int>(k);
+
+  // Within a colour, by the lower particle index (stable): a colour split into
+  // contiguous parts then gives each thread a compact region of the particles,
+  // the same region colour after colour, so particle rows stay in that core's
+  // cache instead of moving between cores at every colour.
+  const auto lower = [&](int k) {
+    return std::min(a[static_cast<std::size_t>(k)], b[static_cast<std::size_t>(k)]);
+  };
+  for (int c = 0; c < colour_count; ++c) {
+    std::stable_sort(result.order.begin() + result.offsets[static_cast<std::size_t>(c)],
+                     result.order.begin() + result.offsets[static_cast<std::size_t>(c) + 1],
+                     [&](int k1, int k2) { return lower(k1) < lower(k2); });
+  }
   return result;
 }
 

@@ -8,7 +8,8 @@ namespace physim::pbd {
 
 struct Colouring {
   /// Constraint indices grouped by colour: colour c is order[offsets[c] .. offsets[c+1]).
-  /// Within a colour the constraints keep their input order.
+  /// Within a colour the constraints are ordered by their lower particle index,
+  /// ties in input order (the order within a colour changes no result).
   std::vector<int> order;
   std::vector<int> offsets;  ///< colour_count + 1 entries
   int colour_count() const { return static_cast<int>(offsets.size()) - 1; }

@@ -69,13 +69,13 @@ void generate_cloth(const ClothSpec& spec, int first_particle, Generated& out) {
     for (int i = 0; i + 1 < nu; ++i) add_spring(out, first_particle, id(i, j), id(i + 1, j), spec.stretch, spec.damping);
   for (int j = 0; j + 1 < nv; ++j)
     for (int i = 0; i < nu; ++i) add_spring(out, first_particle, id(i, j), id(i, j + 1), spec.stretch, spec.damping);
-  // Shear: both diagonals of every cell.
+  // Shear: both diagonals of every cell, a row's (i, j)-(i+1, j+1) diagonals
+  // then its (i+1, j)-(i, j+1) ones, so that each is a run of consecutive
+  // particles for the spring pass (forces/spring_runs.hpp).
   if (spec.shear > 0.0) {
     for (int j = 0; j + 1 < nv; ++j) {
-      for (int i = 0; i + 1 < nu; ++i) {
-        add_spring(out, first_particle, id(i, j), id(i + 1, j + 1), spec.shear, spec.damping);
-        add_spring(out, first_particle, id(i + 1, j), id(i, j + 1), spec.shear, spec.damping);
-      }
+      for (int i = 0; i + 1 < nu; ++i) add_spring(out, first_particle, id(i, j), id(i + 1, j + 1), spec.shear, spec.damping);
+      for (int i = 0; i + 1 < nu; ++i) add_spring(out, first_particle, id(i + 1, j), id(i, j + 1), spec.shear, spec.damping);
     }
   }
   // Bend: second neighbours along rows, then columns.

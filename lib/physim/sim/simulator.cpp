@@ -167,6 +167,12 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
     return dynamics::eval_linearisation(model_, t, y, force, dfdq, dfdv, workspace_);
   };
   system_.inverse_mass = dynamics::coordinate_inverse_mass(model);
+  // Symplectic Euler on springs, gravity and drag only: the fused step (same bits, fewer passes).
+  if (settings.integrator == "symplectic_euler" && !events_ && dynamics::can_fuse_symplectic_euler(model_, workspace_)) {
+    system_.fused_symplectic_euler = [this](double h, VectorXd& y) {
+      return dynamics::fused_symplectic_euler_step(model_, h, y, workspace_);
+    };
+  }
 
   // Position-based methods: springs become constraints, the rest drives the prediction.
   if (info != nullptr && info->position_based) {
