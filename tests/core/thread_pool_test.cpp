@@ -53,4 +53,31 @@ TEST_CASE("thread pool: back-to-back and sleeping runs each run every task once"
   }  // destroyed while its worker sleeps
 }
 
+TEST_CASE("spin barrier: no task passes a phase before every task has finished the one before", "[core]") {
+  // Each task writes its slot of phase k, waits, then reads every slot of
+  // phase k: a task released early would read a slot not yet written. Phase
+  // after phase, so a barrier that does not reset would show too; with the
+  // workers asleep first (the blocking path of run()) and spinning.
+  constexpr int kPhases = 1000;
+  for (const int threads : {2, 3}) {
+    CAPTURE(threads);
+    ThreadPool pool(threads);
+    for (int nap = 0; nap < 2; ++nap) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(nap * 20));
+      SpinBarrier barrier(threads);
+      std::vector<long> slot(static_cast<std::size_t>(threads), -1);
+      std::vector<int> wrong(static_cast<std::size_t>(threads), 0);
+      pool.run(threads, [&](int task) {
+        for (int phase = 0; phase < kPhases; ++phase) {
+          slot[static_cast<std::size_t>(task)] = phase;
+          barrier.arrive_and_wait();
+          for (const long seen : slot) wrong[static_cast<std::size_t>(task)] += seen != phase ? 1 : 0;
+          barrier.arrive_and_wait();  // nobody writes phase + 1 before all have read phase
+        }
+      });
+      for (const int w : wrong) CHECK(w == 0);
+    }
+  }
+}
+
 }  // namespace physim

@@ -99,4 +99,21 @@ int resolve_thread_count(int requested) {
   return hardware == 0 ? 1 : static_cast<int>(hardware);
 }
 
+void SpinBarrier::arrive_and_wait() {
+  const unsigned phase = phase_.load(std::memory_order_acquire);
+  if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == parties_) {
+    // The last to arrive resets the count, then opens the next phase.
+    arrived_.store(0, std::memory_order_relaxed);
+    phase_.store(phase + 1, std::memory_order_release);
+    return;
+  }
+  for (int spin = 0; phase_.load(std::memory_order_acquire) == phase; ++spin) {
+    if (spin < ThreadPool::kSpinIterations) {
+      cpu_relax();
+    } else {
+      std::this_thread::yield();
+    }
+  }
+}
+
 }  // namespace physim

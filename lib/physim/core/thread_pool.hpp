@@ -60,6 +60,24 @@ class ThreadPool {
   std::atomic<bool> stopping_flag_{false};
 };
 
+/// A barrier for the tasks of one ThreadPool::run(thread_count(), fn) call:
+/// every task runs on its own thread there (a thread inside a task cannot take
+/// another), so tasks may wait for each other. Waiters spin (PAUSE), then
+/// yield the core after kSpinIterations, so an oversubscribed machine does
+/// not starve the task they wait for. Reusable: phase after phase.
+class SpinBarrier {
+ public:
+  explicit SpinBarrier(int parties) : parties_(parties) {}
+  /// Returns once all `parties` tasks have arrived; what each wrote before
+  /// arriving is visible to all after.
+  void arrive_and_wait();
+
+ private:
+  const int parties_;
+  std::atomic<int> arrived_{0};
+  std::atomic<unsigned> phase_{0};
+};
+
 /// Threads to use for `requested` (0 means one per hardware thread).
 int resolve_thread_count(int requested);
 

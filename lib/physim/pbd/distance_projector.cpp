@@ -142,6 +142,26 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
 
   const int colours = colour_count();
   const int tasks = pool_ != nullptr ? pool_->thread_count() : 1;
+  bool parallel = false;
+  for (int c = 0; c < colours; ++c) {
+    parallel = parallel || colouring_offsets_[static_cast<std::size_t>(c) + 1] -
+                                   colouring_offsets_[static_cast<std::size_t>(c)] >= parallel_minimum_;
+  }
+  if (tasks > 1 && parallel && !contacts) {
+    // One parallel region for all sweeps: a barrier per colour instead of a
+    // hand-off through the pool per colour. The lambda captures one
+    // reference, so std::function stores it without allocating.
+    SpinBarrier barrier(tasks);
+    struct Job {
+      DistanceProjector* self;
+      int tasks;
+      SpinBarrier& barrier;
+      const double* x_start;
+      double* p;
+    } job{this, tasks, barrier, x_start, p};
+    pool_->run(tasks, [&job](int task) { job.self->sweep_region(task, job.tasks, job.barrier, job.x_start, job.p); });
+    return;
+  }
   for (int iteration = 0; iteration < iterations_; ++iteration) {
     for (int c = 0; c < colours; ++c) {
       const int begin = colouring_offsets_[static_cast<std::size_t>(c)];
@@ -175,6 +195,30 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
       });
     }
     if (contacts) contacts_.project(x_start, p);
+  }
+}
+
+void DistanceProjector::sweep_region(int task, int tasks, SpinBarrier& barrier, const double* x_start, double* p) {
+  const int colours = colour_count();
+  for (int iteration = 0; iteration < iterations_; ++iteration) {
+    for (int c = 0; c < colours; ++c) {
+      const int begin = colouring_offsets_[static_cast<std::size_t>(c)];
+      const int end = colouring_offsets_[static_cast<std::size_t>(c) + 1];
+      int lo = begin, hi = end;
+      if (end - begin >= parallel_minimum_) {
+        const long size = end - begin;
+        lo = begin + static_cast<int>(size * task / tasks);
+        hi = begin + static_cast<int>(size * (task + 1) / tasks);
+      } else if (task != 0) {
+        hi = lo;  // a small colour: task 0 alone
+      }
+      if (iteration == 0) {
+        sweep<true>(lo, hi, x_start, p);
+      } else {
+        sweep<false>(lo, hi, x_start, p);
+      }
+      barrier.arrive_and_wait();  // the next colour may move these particles
+    }
   }
 }
 

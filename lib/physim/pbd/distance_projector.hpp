@@ -66,6 +66,10 @@ class DistanceProjector final : public integrators::PositionProjector {
   /// sweep of a substep also stores each constraint's start vector x_a - x_b.
   template <bool kFirstSweep>
   void sweep(int begin, int end, const double* x_start, double* p);
+  /// Task `task` of `tasks` of a projection run as one parallel region: every
+  /// sweep and colour, its share of each colour from parallel_minimum_ up
+  /// (task 0 takes smaller colours whole), a barrier after each colour.
+  void sweep_region(int task, int tasks, SpinBarrier& barrier, const double* x_start, double* p);
 
   Method method_;
   int iterations_;
