@@ -180,7 +180,8 @@ rope:
      damping: 0.1, particle_radius: 0.05, pin: [start, 4]}
 soft_body:
   - {name: jelly, corner: [0, 2, 1], size: [0.2, 0.2, 0.2], resolution: [2, 2, 3], mass: 1.0,
-     stiffness: {structural: 1.0e3, shear: 1.0e2}, damping: 0.1, pin: [[0, 0, 0]]}
+     stiffness: {structural: 1.0e3, shear: 1.0e2}, damping: 0.1, particle_radius: 0.04,
+     pin: [[0, 0, 0]]}
 """
 
 

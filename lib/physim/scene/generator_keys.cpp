@@ -106,6 +106,10 @@ constexpr KeySpec kSoftBodySpecs[] = {
      "a mapping with structural and shear [N/m]", "stiffness: {structural: 1.0e3, shear: 1.0e3}"},
     {"damping", KeyShape::kValue, nullptr, false, true,
      "the damping kd of every generated spring [N s/m], >= 0, default 0", "damping: 0.1"},
+    {"particle_radius", KeyShape::kValue, nullptr, false, true,
+     "every particle's collision radius [m], >= 0 and below half the lattice spacing, default 0 (points); "
+     "spheres collide with planes, each other and rigid bodies",
+     "particle_radius: 0.01"},
     {"pin", KeyShape::kValue, nullptr, false, true,
      "particles to hold fixed: lattice indices [i, j, k]", "pin: [[0, 0, 0]]"},
 };

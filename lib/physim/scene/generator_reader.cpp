@@ -379,11 +379,14 @@ void GeneratorReader::read_soft_body(const YAML::Node& item, const std::string& 
   SoftBodySpec spec;
   bool ok = r.string("name", spec.name) && r.find("name") != nullptr;
   ok = r.find("corner") != nullptr && r.vec3("corner", spec.corner) && ok;
-  ok = r.find("size") != nullptr && r.numbers("size", 3, Bound::kPositive, spec.size.data()) && ok;
+  const bool size_ok = r.find("size") != nullptr && r.numbers("size", 3, Bound::kPositive, spec.size.data());
+  ok = size_ok && ok;
   const bool resolution_ok =
       r.find("resolution") != nullptr && r.integers("resolution", 3, 2, 256, spec.resolution.data());
   ok = r.number("mass", Bound::kPositive, spec.mass) && ok;
   ok = r.number("damping", Bound::kNonNegative, spec.damping) && ok;
+  const bool radius_ok = r.number("particle_radius", Bound::kNonNegative, spec.particle_radius);
+  ok = radius_ok && ok;
   if (const Field* f = stiffness_field(sink_, r, kSoftBodyKeys)) {
     MapReader s(sink_, f->value, r.path_of("stiffness"), kSoftBodyStiffnessKeys);
     ok = s.find("structural") != nullptr && s.number("structural", Bound::kPositive, spec.structural) && ok;
@@ -394,6 +397,12 @@ void GeneratorReader::read_soft_body(const YAML::Node& item, const std::string& 
   if (!resolution_ok) {
     if (!spec.name.empty()) failed_.push_back(spec.name);
     return;
+  }
+  if (radius_ok && size_ok) {
+    // The nearest neighbours are along the lattice edges (the diagonals are longer).
+    double spacing = spec.size.x() / (spec.resolution[0] - 1);
+    for (int a = 1; a < 3; ++a) spacing = std::min(spacing, spec.size[a] / (spec.resolution[a] - 1));
+    ok = radius_below_half_spacing(sink_, r, spec.particle_radius, spacing, "lattice spacing") && ok;
   }
   if (!within_particle_limit(sink_, r, static_cast<long>(spec.resolution[0]) * spec.resolution[1] * spec.resolution[2])) {
     failed_.push_back(spec.name);

@@ -136,6 +136,7 @@ void generate_soft_body(const SoftBodySpec& spec, int first_particle, Generated&
         p.name = element_name(spec.name, {i, j, k});
         p.position = spec.corner + Vec3(i * step.x(), j * step.y(), k * step.z());
         p.mass = particle_mass;
+        p.radius = spec.particle_radius;
         out.particles.push_back(std::move(p));
       }
     }

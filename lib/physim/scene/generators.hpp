@@ -77,6 +77,7 @@ struct SoftBodySpec {
   double structural = 0.0;                ///< [N/m] > 0
   double shear = 0.0;                     ///< [N/m] face and body diagonals, 0: none
   double damping = 0.0;                   ///< [N s/m]
+  double particle_radius = 0.0;           ///< [m] every particle's collision radius (0: a point)
   std::vector<std::array<int, 3>> pins;   ///< lattice indices made fixed
 };
 
