@@ -8,6 +8,11 @@ namespace physim::output {
 namespace {
 
 constexpr const char* kGroup = "checkpoint";
+/// The previous checkpoint, kept so that the next one can be written where no
+/// flushed metadata points (write_checkpoint_group).
+constexpr const char* kSpareGroup = "checkpoint_spare";
+/// The name /physim/checkpoint has for the moment of the swap.
+constexpr const char* kSwapName = "checkpoint_swap";
 constexpr const char* kClockCandidates[] = {"/particles/points/position/time",
                                             "/observables/kinetic_energy/time"};
 
@@ -35,12 +40,8 @@ std::int64_t rows_of(hid_t file, const char* path) {
   return dims.empty() ? 0 : static_cast<std::int64_t>(dims[0]);
 }
 
-}  // namespace
-
-void write_checkpoint_group(hid_t physim, const CheckpointRecord& record) {
-  const bool exists = h5::has_link(physim, kGroup);
-  h5::Group group = exists ? h5::Group(h5::check_id(H5Gopen2(physim, kGroup, H5P_DEFAULT), "H5Gopen2", kGroup))
-                           : h5::create_group(physim, kGroup);
+/// Writes the record's attributes and datasets into `group` (in place).
+void fill_checkpoint_group(hid_t group, const CheckpointRecord& record) {
   h5::set_attribute(group, "time", record.time);
   h5::set_attribute(group, "h_next", record.h_next);
   h5::set_attribute(group, "initial_energy", record.initial_energy);
@@ -55,7 +56,77 @@ void write_checkpoint_group(hid_t physim, const CheckpointRecord& record) {
   h5::set_attribute(group, "integrator", std::string_view(record.integrator));
   write_vector(group, "state", record.state);
   write_vector(group, "integrator_internals", record.integrator_internals);
-  if (!record.contact_cache.empty()) write_vector(group, "contact_cache", record.contact_cache);
+  if (!record.contact_cache.empty()) {
+    write_vector(group, "contact_cache", record.contact_cache);
+  } else if (h5::has_link(group, "contact_cache")) {
+    // A reused group must not keep an older record's warm start.
+    h5::check(H5Ldelete(group, "contact_cache", H5P_DEFAULT), "H5Ldelete", "contact_cache");
+  }
+}
+
+/// Renames link `from` of `parent` to `to`.
+void move_link(hid_t parent, const char* from, const char* to) {
+  h5::check(H5Lmove(parent, from, parent, to, H5P_DEFAULT, H5P_DEFAULT), "H5Lmove", from);
+}
+
+}  // namespace
+
+// Why two groups. The attributes are metadata: they reach the file only in the
+// (crash-safe, all-or-nothing) flush. The datasets' contiguous raw data does
+// not: H5Dwrite puts it on disk at once. Overwriting the checkpoint's `state`
+// in place therefore left a window, from that write to the end of the next
+// flush, in which a SIGKILL left the new state under the old attributes (the
+// previous checkpoint's time and counters): a resumed run then repeated the
+// samples after the old time from the newer state. Late in the hanging-chain
+// run of test_sigkill_at_random_moments the two states differ only in their
+// decaying last bits, so the resumed file differed from the uninterrupted one
+// by round-off (angular momenta of ~1e-60 in their last bits), once in many runs.
+//
+// So a new checkpoint is written into the spare group, which no flushed
+// metadata calls `checkpoint`, and then the two links swap names. The renames
+// are metadata, flushed with the attributes, so the file on disk names either
+// the old checkpoint whole or the new one whole. The spare group keeps the
+// previous checkpoint (its datasets are reused in place, so the file does not
+// grow per checkpoint). Rejected: compact datasets (raw data in the object
+// header, hence metadata) hold at most 64 KiB, a 128 x 128 cloth's state is 786 KiB.
+void write_checkpoint_group(hid_t physim, const CheckpointRecord& record) {
+  // The first checkpoint: no flushed metadata points at it yet.
+  if (!h5::has_link(physim, kGroup)) {
+    const h5::Group group = h5::create_group(physim, kGroup);
+    fill_checkpoint_group(group, record);
+    return;
+  }
+  {
+    const h5::Group spare =
+        h5::has_link(physim, kSpareGroup)
+            ? h5::Group(h5::check_id(H5Gopen2(physim, kSpareGroup, H5P_DEFAULT), "H5Gopen2", kSpareGroup))
+            : h5::create_group(physim, kSpareGroup);
+    fill_checkpoint_group(spare, record);
+  }
+  move_link(physim, kGroup, kSwapName);
+  move_link(physim, kSpareGroup, kGroup);
+  move_link(physim, kSwapName, kSpareGroup);
+}
+
+CheckpointRecord read_checkpoint_group(hid_t physim) {
+  h5::Group group(h5::check_id(H5Gopen2(physim, kGroup, H5P_DEFAULT), "H5Gopen2", "/physim/checkpoint"));
+  CheckpointRecord c;
+  c.time = h5::read_double_attribute(group, "time");
+  c.h_next = h5::read_double_attribute(group, "h_next");
+  c.initial_energy = h5::read_double_attribute(group, "initial_energy");
+  c.final_energy = h5::read_double_attribute(group, "final_energy");
+  c.initial_energy_content = h5::read_double_attribute(group, "initial_energy_content");
+  c.next_checkpoint_time = h5::read_double_attribute(group, "next_checkpoint_time");
+  c.sample_rows = h5::read_int_attribute(group, "sample_rows");
+  c.solver_rows = h5::read_int_attribute(group, "solver_rows");
+  c.step = h5::read_int_attribute(group, "step");
+  c.rejected_steps = h5::read_int_attribute(group, "rejected_steps");
+  c.rhs_evaluations = h5::read_int_attribute(group, "rhs_evaluations");
+  c.integrator = h5::read_string_attribute(group, "integrator");
+  c.state = h5::read_doubles(group, "state");
+  c.integrator_internals = h5::read_doubles(group, "integrator_internals");
+  if (h5::has_link(group, "contact_cache")) c.contact_cache = h5::read_doubles(group, "contact_cache");
+  return c;
 }
 
 ResumePoint read_resume_point(const std::string& path) {
@@ -87,23 +158,7 @@ ResumePoint read_resume_point(const std::string& path) {
     point.file_solver_rows = rows_of(file, "/physim/solver/time");
 
     if (!h5::has_link(physim, kGroup)) return point;
-    h5::Group group(h5::check_id(H5Gopen2(physim, kGroup, H5P_DEFAULT), "H5Gopen2", "/physim/checkpoint"));
-    CheckpointRecord& c = point.checkpoint;
-    c.time = h5::read_double_attribute(group, "time");
-    c.h_next = h5::read_double_attribute(group, "h_next");
-    c.initial_energy = h5::read_double_attribute(group, "initial_energy");
-    c.final_energy = h5::read_double_attribute(group, "final_energy");
-    c.initial_energy_content = h5::read_double_attribute(group, "initial_energy_content");
-    c.next_checkpoint_time = h5::read_double_attribute(group, "next_checkpoint_time");
-    c.sample_rows = h5::read_int_attribute(group, "sample_rows");
-    c.solver_rows = h5::read_int_attribute(group, "solver_rows");
-    c.step = h5::read_int_attribute(group, "step");
-    c.rejected_steps = h5::read_int_attribute(group, "rejected_steps");
-    c.rhs_evaluations = h5::read_int_attribute(group, "rhs_evaluations");
-    c.integrator = h5::read_string_attribute(group, "integrator");
-    c.state = h5::read_doubles(group, "state");
-    c.integrator_internals = h5::read_doubles(group, "integrator_internals");
-    if (h5::has_link(group, "contact_cache")) c.contact_cache = h5::read_doubles(group, "contact_cache");
+    point.checkpoint = read_checkpoint_group(physim);
     point.has_checkpoint = true;
   } catch (const h5::H5CallError& error) {
     throw IoError("cannot read '" + path + "': " + error.what());
