@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "physim/core/format.hpp"
-#include "physim/scene/did_you_mean.hpp"
 #include "physim/scene/rigid_body_reader.hpp"
+#include "physim/scene/typed_item.hpp"
 
 namespace physim::scene {
 
@@ -357,35 +358,15 @@ void read_constraints(DiagnosticSink& sink, const Field& field, const std::strin
     return;
   }
   const YAML::Node& list = field.value;
-  const std::vector<std::string_view> types(std::begin(kConstraintTypes), std::end(kConstraintTypes));
+  const TypedList constraint_list{"constraint", "a constraint", "e.g. `- {type: pin, particle: a}`",
+                                  {std::begin(kConstraintTypes), std::end(kConstraintTypes)}, constraint_keys};
   std::map<int, std::size_t> pin_of_particle;
 
   for (std::size_t k = 0; k < list.size(); ++k) {
-    const YAML::Node item = list[k];
-    const std::string item_path = indexed(path, k);
-    if (!item.IsMap()) {
-      sink.error(item.Mark(), item_path, "expected a constraint mapping, got " + describe(item),
-                 "e.g. `- {type: pin, particle: a}`");
-      continue;
-    }
-
-    // The type chooses the keys; peek at it before reading the mapping.
     std::string type;
-    for (auto it = item.begin(); it != item.end(); ++it) {
-      if (it->first.IsScalar() && it->first.Scalar() == "type" && it->second.IsScalar()) {
-        type = it->second.Scalar();
-        break;
-      }
-    }
-    MapReader r(sink, item, item_path, constraint_keys(type));
-    type.clear();
-    if (!r.string("type", type) || type.empty()) continue;
-    if (std::find(types.begin(), types.end(), type) == types.end()) {
-      sink.error(r.find("type")->mark(), r.path_of("type"),
-                 "unknown constraint type '" + type + "'" + did_you_mean(type, types),
-                 "constraint types: " + join_names(types));
-      continue;
-    }
+    std::optional<MapReader> item_reader = read_typed_item(sink, list[k], indexed(path, k), constraint_list, type);
+    if (!item_reader) continue;
+    MapReader& r = *item_reader;
 
     ConstraintItemReader reader(sink, r, resolve, position_ok, desc, bodies);
     ConstraintDesc c;
@@ -416,7 +397,7 @@ void read_constraints(DiagnosticSink& sink, const Field& field, const std::strin
     }
     // The post-step projection moves particles only.
     if (ok && (c.body >= 0 || c.other_body >= 0) && desc.solver.constraint_projection) {
-      sink.error(r.mark(), item_path,
+      sink.error(r.mark(), r.path(),
                  "solver.constraint_projection does not handle constraints on rigid-body points (it projects "
                  "particle positions only)",
                  "remove `solver.constraint_projection` and rely on the feedback (solver.constraint_feedback)");

@@ -28,6 +28,7 @@
 #include "physim/scene/yaml_limits.hpp"
 #include "physim/scene/overrides.hpp"
 #include "physim/scene/rigid_body_reader.hpp"
+#include "physim/scene/typed_item.hpp"
 #include "physim/scene/scene_keys.hpp"
 #include "physim/scene/yaml_reader.hpp"
 
@@ -671,35 +672,15 @@ void SceneValidator::read_interactions(const Field& field, const std::string& pa
   const YAML::Node* list = as_list(field, path, "a list of interactions");
   if (list == nullptr) return;
   std::map<std::string, std::size_t> first_of_type;
-  std::vector<std::string_view> types(std::begin(kInteractionTypes), std::end(kInteractionTypes));
+  const TypedList interaction_list{"interaction", "an interaction", "e.g. `- {type: gravitation, G: 6.674e-11}`",
+                                   {std::begin(kInteractionTypes), std::end(kInteractionTypes)}, interaction_keys};
 
   for (std::size_t k = 0; k < list->size(); ++k) {
-    const YAML::Node item = (*list)[k];
-    const std::string item_path = indexed(path, k);
-    if (!item.IsMap()) {
-      sink_.error(item.Mark(), item_path, "expected an interaction mapping, got " + describe(item),
-                  "e.g. `- {type: gravitation, G: 6.674e-11}`");
-      continue;
-    }
-
-    // The type chooses the keys; peek at it before reading the mapping.
     std::string type;
-    for (auto it = item.begin(); it != item.end(); ++it) {
-      if (it->first.IsScalar() && it->first.Scalar() == "type" && it->second.IsScalar()) {
-        type = it->second.Scalar();
-        break;
-      }
-    }
-    MapReader r(sink_, item, item_path, interaction_keys(type));
-    type.clear();
-    if (!r.string("type", type) || type.empty()) continue;
+    std::optional<MapReader> item_reader = read_typed_item(sink_, (*list)[k], indexed(path, k), interaction_list, type);
+    if (!item_reader) continue;
+    MapReader& r = *item_reader;
     const Field& type_field = *r.find("type");
-    if (std::find(types.begin(), types.end(), type) == types.end()) {
-      sink_.error(type_field.mark(), r.path_of("type"),
-                  "unknown interaction type '" + type + "'" + did_you_mean(type, types),
-                  "interaction types: " + join_names(types));
-      continue;
-    }
     const auto [it, inserted] = first_of_type.emplace(type, k);
     if (!inserted) {
       sink_.error(type_field.mark(), r.path_of("type"),
