@@ -7,15 +7,19 @@ namespace physim::integrators {
 StepResult PositionBasedIntegrator::step(const OdeSystem& system, double& t, double h, VectorXd& y) {
   StepResult result;
   result.h_next = h;
-  result.status = check_second_order_split(name(), system, y);
+  const Index n = system.position_size;
+  // Rigid bodies follow the particles' [x | v] when the projector advances them.
+  const Index body_size = projector_ != nullptr ? projector_->body_state_size() : 0;
+  result.status = body_size > 0 && n >= 0 && y.size() == 2 * n + body_size
+                      ? Status::ok()
+                      : check_second_order_split(name(), system, y);
   if (!result.status.is_ok()) {
     result.accepted = false;
     return result;
   }
-  const Index n = system.position_size;
   if (dydt_.size() != y.size()) dydt_.resize(y.size());
   if (x_start_.size() != n) x_start_.resize(n);
-  const bool velocity_pass = projector_ != nullptr && projector_->has_velocity_pass();
+  const bool velocity_pass = projector_ != nullptr && (projector_->has_velocity_pass() || body_size > 0);
   if (velocity_pass && v_start_.size() != n) v_start_.resize(n);
   const bool kinematic_known = system.inverse_mass.size() == n;
 
@@ -31,10 +35,10 @@ StepResult PositionBasedIntegrator::step(const OdeSystem& system, double& t, dou
       result.accepted = false;
       return result;
     }
-    if (velocity_pass) v_start_ = y.tail(n);
+    if (velocity_pass) v_start_ = y.segment(n, n);
     if (projector_ == nullptr) {
-      y.tail(n) += hs * dydt_.tail(n);
-      y.head(n) += hs * y.tail(n);
+      y.segment(n, n) += hs * dydt_.segment(n, n);
+      y.head(n) += hs * y.segment(n, n);
     } else {
       // Kick, keep the start, drift: one pass, the same operations as the
       // three vector statements of the branch above.
@@ -48,6 +52,7 @@ StepResult PositionBasedIntegrator::step(const OdeSystem& system, double& t, dou
         start[c] = q[c];
         q[c] = q[c] + hs * velocity;
       }
+      if (body_size > 0) projector_->predict_bodies(hs, dydt_, y, x_start_.data());
       // Project, then take the velocity the projection implies.
       projector_->project(hs, x_start_.data(), y.data());
       const double inv_hs = 1.0 / hs;

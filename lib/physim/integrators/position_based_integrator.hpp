@@ -13,6 +13,10 @@
 ///   4. corrects velocities when the projector has a velocity pass (contact
 ///      restitution, pbd/contact_projector.hpp)
 ///
+/// Rigid bodies (y = [x | v | bodies], pbd/body_projector.hpp) are predicted by
+/// the projector after step 1 and get their velocities, contact velocity pass
+/// and momenta in step 4.
+///
 /// This is not a first-order ODE method: the constraints act only through the
 /// projection, which the Simulator binds (set_projector). Without a projector
 /// the step is symplectic Euler in `substeps` substeps (PBD with nothing to
@@ -36,6 +40,14 @@ class PositionProjector {
   /// After the velocity update of a substep: `v_start` the velocities at the
   /// substep's start (before the kick), `y` = [x; v] the updated state (3 N + 3 N).
   virtual void correct_velocities(const double* /*v_start*/, double* /*y*/) {}
+  /// Length of the rigid-body blocks of y that the projector advances itself
+  /// (0: none; y is then [x | v] only). With bodies y = [x | v | bodies].
+  virtual Index body_state_size() const { return 0; }
+  /// With bodies, after the particles' kick and drift of a substep h: predict
+  /// the body blocks of y from the derivative `dydt` at the substep's start
+  /// (pbd/body_projector.hpp). `x_start` as in project(); y stays bound to the
+  /// projector until correct_velocities() of the same substep.
+  virtual void predict_bodies(double /*h*/, const VectorXd& /*dydt*/, VectorXd& /*y*/, const double* /*x_start*/) {}
 };
 
 class PositionBasedIntegrator final : public Integrator {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "physim/core/assert.hpp"
+
 namespace physim::pbd {
 
 DistanceProjector::DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool,
@@ -12,7 +14,8 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
       pool_(pool),
       parallel_minimum_(parallel_minimum),
       inv_mass_(model.particles.inv_mass),
-      contacts_(model, pool, parallel_minimum) {
+      contacts_(model, pool, parallel_minimum),
+      bodies_(model.body_count() > 0 ? std::make_unique<BodyProjector>(model) : nullptr) {
   // Constraints: the springs with stiffness > 0, in spring order, then coloured.
   std::vector<int> spring_of, a, b;
   for (Index k = 0; k < model.springs.size(); ++k) {
@@ -123,7 +126,7 @@ void DistanceProjector::sweep(int begin, int end, const double* x_start, double*
 void DistanceProjector::project(double h, const double* x_start, double* p) {
   const std::size_t count = a_.size();
   const bool contacts = contacts_.active();
-  if (count == 0 && !contacts) return;
+  if (count == 0 && !contacts && !bodies_) return;
   if (contacts) contacts_.begin_substep(x_start, p);
 
   // Per-substep constants, recomputed only when the substep changes.
@@ -175,6 +178,24 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
       });
     }
     if (contacts) contacts_.project(x_start, p);
+    if (bodies_) {
+      PHYSIM_ASSERT(body_state_ != nullptr && body_state_->data() == p);
+      bodies_->project(x_start, p);
+    }
+  }
+}
+
+void DistanceProjector::predict_bodies(double h, const VectorXd& dydt, VectorXd& y, const double* x_start) {
+  body_state_ = &y;
+  bodies_->predict(h, dydt, y, x_start, y.data());
+}
+
+void DistanceProjector::correct_velocities(const double* v_start, double* y) {
+  if (contacts_.active()) contacts_.correct_velocities(v_start, y);
+  if (bodies_) {
+    PHYSIM_ASSERT(body_state_ != nullptr && body_state_->data() == y);
+    bodies_->finish(cached_h_, v_start, *body_state_);
+    body_state_ = nullptr;
   }
 }
 

@@ -28,13 +28,16 @@
 /// Particles with inverse mass 0 (fixed, pinned) are not moved.
 ///
 /// Contacts (planes, particle spheres: pbd/contact_projector.hpp) are projected
-/// after the distance sweep of every iteration, so each iteration ends on them.
+/// after the distance sweep of every iteration, so each iteration ends on them;
+/// then, with rigid bodies, the body contacts (pbd/body_projector.hpp).
+#include <memory>
 #include <vector>
 
 #include "physim/core/thread_pool.hpp"
 #include "physim/integrators/position_based_integrator.hpp"
 #include "physim/model/model.hpp"
 #include "physim/pbd/constraint_colouring.hpp"
+#include "physim/pbd/body_projector.hpp"
 #include "physim/pbd/contact_projector.hpp"
 
 namespace physim::pbd {
@@ -54,9 +57,16 @@ class DistanceProjector final : public integrators::PositionProjector {
                     int parallel_minimum = kDefaultParallelMinimum);
 
   void project(double h, const double* x_start, double* p) override;
-  bool has_velocity_pass() const override { return contacts_.active(); }
-  void correct_velocities(const double* v_start, double* y) override { contacts_.correct_velocities(v_start, y); }
+  bool has_velocity_pass() const override { return contacts_.active() || bodies_ != nullptr; }
+  void correct_velocities(const double* v_start, double* y) override;
+  Index body_state_size() const override { return bodies_ ? bodies_->state_size() : 0; }
+  void predict_bodies(double h, const VectorXd& dydt, VectorXd& y, const double* x_start) override;
   const ContactProjector& contacts() const { return contacts_; }
+  /// Contacts for /observables/contact_count: the particles' (ContactProjector)
+  /// and the bodies' active in the last substep.
+  int contact_count(const double* x) const {
+    return contacts_.contact_count(x) + (bodies_ ? bodies_->contact_count() : 0);
+  }
 
   int constraint_count() const { return static_cast<int>(a_.size()); }
   int colour_count() const { return colouring_offsets_.empty() ? 0 : static_cast<int>(colouring_offsets_.size()) - 1; }
@@ -85,6 +95,10 @@ class DistanceProjector final : public integrators::PositionProjector {
   std::vector<double> start_vector_[3];  ///< x_a - x_b at the substep's start (damped constraints) [m]
   double cached_h_ = 0.0;
   ContactProjector contacts_;
+  /// Rigid bodies (null without): their prediction, contacts and velocity pass,
+  /// serial, after the particle contacts of every iteration.
+  std::unique_ptr<BodyProjector> bodies_;
+  VectorXd* body_state_ = nullptr;  ///< y of the current substep (predict_bodies to correct_velocities)
 };
 
 }  // namespace physim::pbd

@@ -270,7 +270,8 @@ void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDe
   if (desc.rigid_bodies.empty()) return;
   const Field* bodies = top.find("rigid_bodies");
   const integrators::IntegratorInfo* info = integrators::find_integrator(desc.solver.integrator);
-  if (info != nullptr && (info->symplectic || info->implicit || info->position_based)) {
+  // pbd and xpbd advance bodies themselves (pbd/body_projector.hpp).
+  if (info != nullptr && (info->symplectic || info->implicit) && !info->position_based) {
     const Field* solver = top.find("solver");
     YAML::Mark mark = bodies->mark();
     if (solver != nullptr && solver->value.IsMap() && solver->value["integrator"]) {
@@ -279,7 +280,8 @@ void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDe
     sink.error(mark, "solver.integrator",
                "integrator '" + desc.solver.integrator + "' does not support rigid_bodies: it needs the state "
                "to be positions and velocities [x | v], and a body's state is [x | q | P | L]",
-               "use a first-order method: euler, midpoint, rk4, heun_euler, bs32, dopri5 or dop853");
+               "use a first-order method (euler, midpoint, rk4, heun_euler, bs32, dopri5 or dop853) or a "
+               "position-based one (pbd or xpbd)");
   }
   // Particle spheres meet bodies in the body contact solver (collision/body_contact_solver.hpp).
   // No body starts inside a plane.

@@ -120,8 +120,11 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   // Particles with a radius join it as point masses when there are bodies (issue #7, coupling).
   const bool particle_spheres = std::any_of(model.particles.radius.begin(), model.particles.radius.end(),
                                             [](double r) { return r > 0.0; });
+  // Position-based methods project body contacts themselves (pbd/body_projector.hpp).
+  const integrators::IntegratorInfo* method = integrators::find_integrator(settings.integrator);
   const bool body_contact =
-      model.body_count() > 1 || (model.body_count() > 0 && (!model.planes.empty() || particle_spheres));
+      !(method != nullptr && method->position_based) &&
+      (model.body_count() > 1 || (model.body_count() > 0 && (!model.planes.empty() || particle_spheres)));
   if (body_contact) body_contacts_ = std::make_unique<collision::BodyContactSolver>(model);
   if (body_contact && settings_.control != StepControl::kFixed) {
     settings_.dt_max = std::min(settings_.dt_max, settings_.dt);
@@ -195,7 +198,7 @@ bool Simulator::record_sample(Recorder* recorder, std::int64_t step, double t, c
     content += contact_energy;
     observables.contact_count = events_->contact_count(y);
   } else if (position_based_ && model_.collisions) {
-    observables.contact_count = position_based_->projector().contacts().contact_count(y.data());
+    observables.contact_count = position_based_->projector().contact_count(y.data());
   }
   if (result.samples == 0) {
     result.initial_energy = observables.total_energy;
