@@ -359,6 +359,15 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
       }
     }
   }
+  // Body contacts of pbd/xpbd are constraints of the projection (pbd/body_projector.hpp).
+  if (info != nullptr && info->position_based) {
+    if (const Field* f = solver.find("contact_iterations")) {
+      sink_.error(f->key.Mark(), solver.path_of("contact_iterations"),
+                  "'contact_iterations' sets the sweeps of the impulse contact solver of the first-order "
+                  "methods; '" + name + "' projects body contacts within its own iterations",
+                  "remove it, or raise solver.iterations or solver.substeps");
+    }
+  }
 
   // Step-size control: defaults from the method, and only what it supports.
   std::string mode;
