@@ -4,8 +4,8 @@
 # ball (R = 0.15 m, 0.2 kg) resting on the floor. Each particle against the
 # ball is a sphere-sphere contact in the body contact solver, with the
 # particle as a point mass (inverse mass 1/m, no rotation), so the sheet's
-# weight goes through the ball into the floor. rk4 (the position-based methods
-# do not take rigid bodies); the sheet's particles also collide with the floor
+# weight goes through the ball into the floor. rk4 (xpbd takes bodies too:
+# scenes/cloth_on_crate_xpbd.yaml); the sheet's particles also collide with the floor
 # and with each other (the event pass).
 name: cloth_on_ball
 duration: 1.5
