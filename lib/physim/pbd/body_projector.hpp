@@ -18,22 +18,31 @@
 ///    contact keeps its two surface points as anchors (body frame; a plane's in
 ///    the world; a particle's as a world offset from its centre) and its normal
 ///    n (from a to b); its depth d = n.(p_a - p_b) is re-evaluated at the
-///    current poses and, when d > 0, removed by the XPBD positional update with
-///    compliance 0 (hard contact):
-///      w_i = 1/m_i + (r_i x n)^T I_w,i^-1 (r_i x n)   (particles: 1/m)
-///      dlambda = d / (w_a + w_b),  p = dlambda n
-///      x_a -= p/m_a, q_a -= 1/2 [I_a^-1 (r_a x p), 0] (x) q_a, and + for b;
-///    static friction right after: the tangential part dp_t of the relative
-///    motion of the two anchors since the substep's start is removed by the same
-///    update along dp_t when the accumulated tangential multiplier stays within
-///    mu lambda_n (paper 3.5; mu is the contact's one Coulomb coefficient, used
-///    as mu_s and mu_d);
+///    current poses. The points of one pair (a run of contacts with the same
+///    a and b, at most kMaxGroup) are solved together, compliance 0 (hard):
+///      K lambda >= d, lambda >= 0, complementary,
+///      K_ij = sum over both ends of n_i.n_j / m + (r_i x n_i)^T I_w^-1 (r_j x n_j)
+///    by kGroupSweeps projected Gauss-Seidel sweeps on that small system, and
+///    applied as one move per end, p = sum lambda_i n_i:
+///      x_a -= p/m_a, q_a -= 1/2 [I_a^-1 sum r_i x lambda_i n_i, 0] (x) q_a, + for b.
+///    For one point this is the paper's update, lambda = d / (w_a + w_b) with
+///    the generalized inverse masses w = 1/m + (r x n)^T I_w^-1 (r x n)
+///    (particles: 1/m). Applied point by point instead, a box's four corners
+///    turn it by finite rotations about different axes whose commutator is a
+///    spin about the normal (README);
+///    then static friction, per point, after the normal corrections of all: the
+///    tangential part dp_t of the relative motion of the two anchors since the
+///    substep's start is removed by the XPBD update along dp_t when the
+///    accumulated tangential multiplier stays within mu lambda_n (paper 3.5; mu
+///    is the contact's one Coulomb coefficient, used as mu_s and mu_d);
 ///  finish (after the particles' velocity update): v = (x - x0)/h,
 ///    omega = 2 vec(q q0^-1)/h (the shorter way round); then, for every contact
-///    active in the substep (lambda_n > 0), the velocity pass (paper 3.6):
-///    dynamic friction, an impulse against the tangential relative velocity v_t
-///    of at most mu lambda_n / h (the substep's normal impulse) and at most what
-///    stops v_t; then restitution, the normal relative velocity becomes
+///    active in the substep (lambda_n > 0), the velocity pass (paper 3.6) in
+///    kVelocitySweeps Gauss-Seidel sweeps (the paper has one; with one, a
+///    resting box kept a residual velocity that became creep, README): per
+///    point, dynamic friction, an impulse against the tangential relative
+///    velocity v_t whose total per point is at most mu lambda_n / h (the
+///    substep's normal impulse); then the normal relative velocity becomes
 ///    -e vbar_n (vbar_n before the substep) for approaches faster than the
 ///    bounce speed, else 0; both by impulses with the generalized inverse mass
 ///    of their direction. Last, P = M v and L = I_w omega go back into y.
