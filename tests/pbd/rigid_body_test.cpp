@@ -125,15 +125,14 @@ TEST_CASE("xpbd: a box dropped flat on the floor comes to rest on it", "[pbd][ri
     if (sample.t < 1.0) continue;
     CHECK(rigid::body_kinetic_energy(model, sample.y) < rest_bound);
   }
-  // No sideways drift from a flat, central drop. The manifold's normal
-  // corrections are one linearised solve (symmetric for a flat box); their
-  // nonlinear residual, second order in the landing correction d = v h, is
-  // about d^2 / r for the lever r = 0.1 m, and static friction, corner by
-  // corner, can shift the box by at most that: with v^2 = 2 g 0.1 m,
-  //   d^2 / r = 2 g 0.1 h^2 / 0.1 = 2 g h^2 (4.9e-6 m; measured 3.2e-7 m).
-  // Without friction it is exactly 0 (no tangential correction at all).
+  // No sideways drift from a flat, central drop: the four floor points are
+  // solved together (normals, then static friction, then the velocity pass
+  // within the pair), which is symmetric for a flat box, so only round-off is
+  // left (measured 6e-17 m). 1e-12 m is far below any real slide (one substep
+  // of sliding at the landing speed would be v h = 7e-4 m); solved point by
+  // point the box slid 3e-7 to 5e-4 m (README).
   const ConstBodyView end(model.layout, out.samples.back().y);
-  CHECK(Vec3(end.x.col(0)).head<2>().norm() < 2 * kG * h * h);
+  CHECK(Vec3(end.x.col(0)).head<2>().norm() < 1e-12);
   // No creep once at rest: the position at 1 s and at 2 s agree to round-off.
   for (const Sample& sample : out.samples) {
     if (sample.t < 1.0) continue;

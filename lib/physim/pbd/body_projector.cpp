@@ -122,10 +122,6 @@ double BodyProjector::inverse_mass(int end, const Vec3& r, const Vec3& direction
   return inv_mass_[i] + arm.dot(inv_inertia_[i] * arm);
 }
 
-void BodyProjector::move(int end, const Vec3& r, const Vec3& impulse, double sign, double* y) {
-  displace(end, impulse, r.cross(impulse), sign, y);
-}
-
 Vec3 BodyProjector::velocity_at(int end, const Vec3& r, const double* y) const {
   if (end < 0) return Vec3::Zero();
   if (end < bodies_) return v_.col(end) + omega_.col(end).cross(r);
@@ -293,7 +289,9 @@ void BodyProjector::solve_group(std::size_t begin, std::size_t end, double* y) {
       k[i][j] = (wa + wb) * nn + arm_a[i].dot(turn_a[j]) + arm_b[i].dot(turn_b[j]);
     }
   }
-  for (int sweep = 0; sweep < kGroupSweeps; ++sweep) {
+  // One point (a particle on a body): one sweep is the exact solution.
+  const int sweeps = m == 1 ? 1 : kGroupSweeps;
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
     for (std::size_t i = 0; i < m; ++i) {
       if (!(k[i][i] > 0.0)) continue;
       double residual = depth[i];
@@ -337,7 +335,6 @@ void BodyProjector::displace(int end, const Vec3& impulse, const Vec3& moment, d
 }
 
 void BodyProjector::project(const double* x_start, double* y) {
-  const std::size_t count = contacts_.size();
   // Normal corrections of every contact first, then the static friction of
   // every contact: friction judged on the poses all normal corrections left,
   // so that one corner's push does not read as another's sliding (with the
@@ -346,30 +343,87 @@ void BodyProjector::project(const double* x_start, double* y) {
   for (std::size_t g = 0; g < groups; ++g) {
     solve_group(group_offsets_[g], group_offsets_[g + 1], y);
   }
-  for (std::size_t j = 0; j < count; ++j) {
-    Contact& c = contacts_[j];
-    if (!(c.friction > 0.0) || !(c.lambda_n > 0.0)) continue;
-    // Static friction: cancel the relative tangential motion of the anchors
-    // since the substep's start while the tangential multiplier stays within
-    // mu lambda_n.
+  for (std::size_t g = 0; g < groups; ++g) friction_group(group_offsets_[g], group_offsets_[g + 1], x_start, y);
+}
+
+void BodyProjector::friction_group(std::size_t begin, std::size_t end, const double* x_start, double* y) {
+  // Static friction of one pair's points, solved together as the normals are:
+  // the tangential relative motion dt_i of each point's anchors since the
+  // substep's start is to be removed, K_t lambda_t = dt, with each point's
+  // accumulated tangential multiplier clamped to the disc |lambda_t| <= mu
+  // lambda_n (projected Gauss-Seidel, then one move per end). Per point and
+  // in sequence, a box's corners shifted it sideways on a flat landing.
+  const std::size_t m = std::min(end - begin, kMaxGroup);
+  const Contact& first = contacts_[begin];
+  const int a = first.a, b = first.b;
+  constexpr std::size_t kRows = 2 * kMaxGroup;
+  std::array<Vec3, kRows> u, arm_a, arm_b, turn_a, turn_b;
+  std::array<double, kRows> target{}, lambda{};
+  bool any = false;
+  for (std::size_t i = 0; i < m; ++i) {
+    const Contact& c = contacts_[begin + i];
+    const bool active = c.friction > 0.0 && c.lambda_n > 0.0;
     const Vec3& n = c.normal;
-    const Vec3 pa = point(c.a, c.anchor_a, y, x_start, false);
-    const Vec3 pb = point(c.b, c.anchor_b, y, x_start, false);
-    const Vec3 motion = (pa - point(c.a, c.anchor_a, y, x_start, true)) - (pb - point(c.b, c.anchor_b, y, x_start, true));
+    const Vec3 pa = point(a, c.anchor_a, y, x_start, false);
+    const Vec3 pb = point(b, c.anchor_b, y, x_start, false);
+    const Vec3 motion = (pa - point(a, c.anchor_a, y, x_start, true)) - (pb - point(b, c.anchor_b, y, x_start, true));
     const Vec3 tangential = motion - motion.dot(n) * n;
-    const double length = tangential.norm();
-    if (!(length > 0.0)) continue;
-    const Vec3 t = tangential / length;
-    const Vec3 ra = c.a < 0 ? Vec3::Zero() : Vec3(pa - centre(c.a, y));
-    const Vec3 rb = pb - centre(c.b, y);
-    const double wt = inverse_mass(c.a, ra, t) + inverse_mass(c.b, rb, t);
-    if (!(wt > 0.0)) continue;
-    const double dlambda_t = length / wt;
-    if (c.lambda_t + dlambda_t > c.friction * c.lambda_n) continue;
-    c.lambda_t += dlambda_t;
-    move(c.a, ra, dlambda_t * t, -1.0, y);
-    move(c.b, rb, dlambda_t * t, 1.0, y);
+    any = any || (active && tangential.squaredNorm() > 0.0);
+    const Vec3 t1 = n.unitOrthogonal();
+    const Vec3 ra = a < 0 ? Vec3::Zero() : Vec3(pa - centre(a, y));
+    const Vec3 rb = pb - centre(b, y);
+    for (std::size_t k = 2 * i; k < 2 * i + 2; ++k) {
+      u[k] = !active ? Vec3::Zero() : (k == 2 * i ? t1 : Vec3(n.cross(t1)));
+      target[k] = u[k].dot(tangential);
+      arm_a[k] = ra.cross(u[k]);
+      arm_b[k] = rb.cross(u[k]);
+      turn_a[k] = a >= 0 && a < bodies_ ? Vec3(inv_inertia_[static_cast<std::size_t>(a)] * arm_a[k]) : Vec3::Zero();
+      turn_b[k] = b < bodies_ ? Vec3(inv_inertia_[static_cast<std::size_t>(b)] * arm_b[k]) : Vec3::Zero();
+    }
   }
+  if (!any) return;
+  const std::size_t rows = 2 * m;
+  const double wa = a < 0 ? 0.0 : inv_mass_[static_cast<std::size_t>(a)];
+  const double wb = inv_mass_[static_cast<std::size_t>(b)];
+  std::array<std::array<double, kRows>, kRows> k{};
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t j = 0; j < rows; ++j) {
+      k[i][j] = (wa + wb) * u[i].dot(u[j]) + arm_a[i].dot(turn_a[j]) + arm_b[i].dot(turn_b[j]);
+    }
+  }
+  const int sweeps = m == 1 ? 2 : kGroupSweeps;
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    for (std::size_t i = 0; i < m; ++i) {
+      const Contact& c = contacts_[begin + i];
+      if (!(c.friction > 0.0) || !(c.lambda_n > 0.0)) continue;
+      for (std::size_t r = 2 * i; r < 2 * i + 2; ++r) {
+        if (!(k[r][r] > 0.0)) continue;
+        double residual = target[r];
+        for (std::size_t j = 0; j < rows; ++j) residual -= k[r][j] * lambda[j];
+        lambda[r] += residual / k[r][r];
+      }
+      // The disc: the substep's total for the point within mu lambda_n.
+      const double t1 = c.lambda_t1 + lambda[2 * i], t2 = c.lambda_t2 + lambda[2 * i + 1];
+      const double size = std::sqrt(t1 * t1 + t2 * t2);
+      const double limit = c.friction * c.lambda_n;
+      if (size > limit) {
+        lambda[2 * i] = t1 * (limit / size) - c.lambda_t1;
+        lambda[2 * i + 1] = t2 * (limit / size) - c.lambda_t2;
+      }
+    }
+  }
+  Vec3 impulse = Vec3::Zero(), moment_a = Vec3::Zero(), moment_b = Vec3::Zero();
+  for (std::size_t r = 0; r < rows; ++r) {
+    impulse += lambda[r] * u[r];
+    moment_a += lambda[r] * arm_a[r];
+    moment_b += lambda[r] * arm_b[r];
+  }
+  for (std::size_t i = 0; i < m; ++i) {
+    contacts_[begin + i].lambda_t1 += lambda[2 * i];
+    contacts_[begin + i].lambda_t2 += lambda[2 * i + 1];
+  }
+  displace(a, impulse, moment_a, -1.0, y);
+  displace(b, impulse, moment_b, 1.0, y);
 }
 
 void BodyProjector::finish(double h, const double* v_start, VectorXd& y) {
@@ -407,8 +461,19 @@ void BodyProjector::finish(double h, const double* v_start, VectorXd& y) {
     c.normal_mass = inverse_mass(c.a, c.lever_a, c.normal) + inverse_mass(c.b, c.lever_b, c.normal);
     c.friction_impulse = Vec3::Zero();
   }
-  for (int sweep = 0; sweep < kVelocitySweeps && active_count_ > 0; ++sweep) {
-    for (Contact& c : contacts_) {
+  // Sweeps: kVelocityOuterSweeps over the pairs; within a pair of several
+  // points, kVelocitySweeps over its points (a box's manifold is a singular
+  // 4 x 4 problem that few sweeps leave unconverged: with 4 in all, a box
+  // landing flat at 8 substeps came out tilting and slid 6e-5 m); a pair of
+  // one point (a particle on a body) needs one.
+  const std::size_t groups = group_offsets_.empty() ? 0 : group_offsets_.size() - 1;
+  for (int outer = 0; outer < kVelocityOuterSweeps && active_count_ > 0; ++outer) {
+   for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t begin = group_offsets_[g], end = group_offsets_[g + 1];
+    const int sweeps = end - begin == 1 ? 1 : kVelocitySweeps;
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+     for (std::size_t j = begin; j < end; ++j) {
+      Contact& c = contacts_[j];
       if (!(c.lambda_n > 0.0)) continue;
       const Vec3& n = c.normal;
       const Vec3& ra = c.lever_a;
@@ -439,7 +504,9 @@ void BodyProjector::finish(double h, const double* v_start, VectorXd& y) {
       const double impulse = (c.target - n.dot(relative)) / c.normal_mass;
       push(c.a, ra, impulse * n, -1.0, state);
       push(c.b, rb, impulse * n, 1.0, state);
+     }
     }
+   }
   }
 
   // Back into y: P = M v, L = I_w omega.

@@ -30,16 +30,19 @@
 ///    (particles: 1/m). Applied point by point instead, a box's four corners
 ///    turn it by finite rotations about different axes whose commutator is a
 ///    spin about the normal (README);
-///    then static friction, per point, after the normal corrections of all: the
-///    tangential part dp_t of the relative motion of the two anchors since the
-///    substep's start is removed by the XPBD update along dp_t when the
-///    accumulated tangential multiplier stays within mu lambda_n (paper 3.5; mu
-///    is the contact's one Coulomb coefficient, used as mu_s and mu_d);
+///    then static friction, per pair after the normal corrections of all, in
+///    the same way: the tangential part dp_t of the relative motion of each
+///    point's anchors since the substep's start is to be removed (two rows per
+///    point), each point's accumulated tangential multiplier clamped to the
+///    disc |lambda_t| <= mu lambda_n (paper 3.5 stops at the cone instead of
+///    clamping; mu is the contact's one Coulomb coefficient, used as mu_s and mu_d);
 ///  finish (after the particles' velocity update): v = (x - x0)/h,
 ///    omega = 2 vec(q q0^-1)/h (the shorter way round); then, for every contact
 ///    active in the substep (lambda_n > 0), the velocity pass (paper 3.6) in
-///    kVelocitySweeps Gauss-Seidel sweeps (the paper has one; with one, a
-///    resting box kept a residual velocity that became creep, README): per
+///    Gauss-Seidel sweeps, kVelocityOuterSweeps over the pairs and, within a
+///    pair of several points, kVelocitySweeps over its points (the paper has
+///    one; with one, a resting box kept a residual velocity that became creep,
+///    README): per
 ///    point, dynamic friction, an impulse against the tangential relative
 ///    velocity v_t whose total per point is at most mu lambda_n / h (the
 ///    substep's normal impulse); then the normal relative velocity becomes
@@ -68,8 +71,10 @@ namespace physim::pbd {
 
 class BodyProjector {
  public:
-  /// Gauss-Seidel sweeps of the velocity pass (see the README's measurements).
-  static constexpr int kVelocitySweeps = 4;
+  /// Gauss-Seidel sweeps of the velocity pass over all pairs, and within a
+  /// pair of several points (see the README's measurements).
+  static constexpr int kVelocityOuterSweeps = 2;
+  static constexpr int kVelocitySweeps = 16;
   /// Points of one pair solved together (a box's 8 vertices on a plane).
   static constexpr std::size_t kMaxGroup = 8;
   /// Projected Gauss-Seidel sweeps on a group's small linear problem.
@@ -103,7 +108,8 @@ class BodyProjector {
     Vec3 anchor_a = Vec3::Zero(), anchor_b = Vec3::Zero();
     Vec3 normal = Vec3::UnitZ();  ///< unit, from a to b
     double friction = 0.0, restitution = 0.0;
-    double lambda_n = 0.0, lambda_t = 0.0;  ///< accumulated this substep [kg m]
+    double lambda_n = 0.0;  ///< accumulated this substep [kg m]
+    double lambda_t1 = 0.0, lambda_t2 = 0.0;  ///< tangential, along n.unitOrthogonal() and n x that [kg m]
     // Velocity pass (finish), per active contact.
     Vec3 lever_a = Vec3::Zero(), lever_b = Vec3::Zero();  ///< [m] contact point - centre
     double target = 0.0;       ///< [m/s] normal relative velocity to leave with
@@ -120,12 +126,12 @@ class BodyProjector {
   Vec3 centre(int end, const double* y) const;
   /// Generalized inverse mass of an end for a push along the unit `direction` at lever r.
   double inverse_mass(int end, const Vec3& r, const Vec3& direction) const;
-  /// Moves an end by the positional impulse `impulse` at lever r (sign +1 or -1).
-  void move(int end, const Vec3& r, const Vec3& impulse, double sign, double* y);
   /// Moves an end by the positional impulse `impulse` and turns it by I^-1 `moment` (sign +1 or -1).
   void displace(int end, const Vec3& impulse, const Vec3& moment, double sign, double* y);
   /// The normal corrections of contacts [begin, end) of one pair, solved together.
   void solve_group(std::size_t begin, std::size_t end, double* y);
+  /// The static friction of contacts [begin, end) of one pair, solved together.
+  void friction_group(std::size_t begin, std::size_t end, const double* x_start, double* y);
   Vec3 velocity_at(int end, const Vec3& r, const double* y) const;
   void push(int end, const Vec3& r, const Vec3& impulse, double sign, double* y);
   void refresh_inertia(int body, const double* y);
