@@ -271,42 +271,44 @@ TEST_CASE("xpbd: a sheet draped on a resting ball stays outside it", "[pbd][rigi
 
 TEST_CASE("xpbd: two boxes stacked on the floor come to rest", "[pbd][rigid][contact]") {
   // Body-body contacts through the narrow phase's manifold: a 0.2 m cube
-  // dropped 1 cm onto another, 2 cm off centre, on the floor; 8 substeps of
-  // one iteration (the paper's recommendation; see the README for the creep
-  // measured with more iterations).
+  // dropped 1 cm onto another, 2 cm off centre, on the floor; 8 substeps of one
+  // iteration (the paper's recommendation) and of two.
   const double h = 2e-3 / 8;
-  const auto s = load(
-      "duration: 2.0\ngravity: [0, 0, -9.81]\nsolver: {integrator: xpbd, dt: 2.0e-3, substeps: 8, iterations: 1}\n"
-      "output: {rate: 100}\n"
-      "planes:\n  - {point: [0, 0, 0], normal: [0, 0, 1], restitution: 0.0, friction: 0.5}\n"
-      "rigid_bodies:\n  - {name: low, shape: box, size: [0.2, 0.2, 0.2], mass: 1.0, position: [0, 0, 0.1]}\n"
-      "  - {name: top, shape: box, size: [0.2, 0.2, 0.2], mass: 1.0, position: [0.02, 0, 0.31]}\n");
-  const auto out = run(s);
-  REQUIRE(out.result.exit_code == ExitCode::kSuccess);
-  const Model& model = *s.model;
-  // Two stacked contacts, each at most one substep's fall under its load
-  // (as the single box), the lower one carrying both boxes.
-  const double sink_bound = kG * h * h * (1.0 + 2.0);
-  const double rest_bound = 0.5 * 2.0 * (kG * h) * (kG * h);
-  const VectorXd* at_one = nullptr;
-  for (const Sample& sample : out.samples) {
-    const ConstBodyView b(model.layout, sample.y);
-    CHECK(b.x(2, 1) - b.x(2, 0) >= 0.2 - sink_bound);
-    CHECK(b.x(2, 0) >= 0.1 - sink_bound);
-    if (sample.t >= 1.0) CHECK(rigid::body_kinetic_energy(model, sample.y) < rest_bound);
-    if (at_one == nullptr && sample.t >= 1.0) at_one = &sample.y;
+  for (const char* iterations : {"1", "2"}) {
+    INFO("iterations " << iterations);
+    const auto s = load(
+        std::string("duration: 2.0\ngravity: [0, 0, -9.81]\nsolver: {integrator: xpbd, dt: 2.0e-3, substeps: 8, "
+                    "iterations: ") + iterations + "}\noutput: {rate: 100}\n"
+        "planes:\n  - {point: [0, 0, 0], normal: [0, 0, 1], restitution: 0.0, friction: 0.5}\n"
+        "rigid_bodies:\n  - {name: low, shape: box, size: [0.2, 0.2, 0.2], mass: 1.0, position: [0, 0, 0.1]}\n"
+        "  - {name: top, shape: box, size: [0.2, 0.2, 0.2], mass: 1.0, position: [0.02, 0, 0.31]}\n");
+    const auto out = run(s);
+    REQUIRE(out.result.exit_code == ExitCode::kSuccess);
+    const Model& model = *s.model;
+    // Two stacked contacts, each at most one substep's fall under its load
+    // (as the single box), the lower one carrying both boxes.
+    const double sink_bound = kG * h * h * (1.0 + 2.0);
+    const double rest_bound = 0.5 * 2.0 * (kG * h) * (kG * h);
+    const VectorXd* at_one = nullptr;
+    for (const Sample& sample : out.samples) {
+      const ConstBodyView b(model.layout, sample.y);
+      CHECK(b.x(2, 1) - b.x(2, 0) >= 0.2 - sink_bound);
+      CHECK(b.x(2, 0) >= 0.1 - sink_bound);
+      if (sample.t >= 1.0) CHECK(rigid::body_kinetic_energy(model, sample.y) < rest_bound);
+      if (at_one == nullptr && sample.t >= 1.0) at_one = &sample.y;
+    }
+    REQUIRE(at_one != nullptr);
+    const ConstBodyView end(model.layout, out.samples.back().y);
+    CHECK(end.x(2, 1) == Approx(0.3).margin(sink_bound));
+    // No creep from 1 s to 2 s: with static friction spent in every iteration
+    // the pair crept 1.1e-5 m at two iterations (README); measured now 3e-9 m.
+    const ConstBodyView one(model.layout, *at_one);
+    CHECK((Vec3(end.x.col(1)) - Vec3(one.x.col(1))).norm() < 1e-7);
+    CHECK((Vec3(end.x.col(0)) - Vec3(one.x.col(0))).norm() < 1e-7);
+    // The landing (1 cm at 0.44 m/s, mu = 0.5, a stick) moved the top sideways
+    // by less than its landing correction v h = 1.1e-4 m.
+    CHECK(end.x(0, 1) == Approx(0.02).margin(std::sqrt(2 * kG * 0.01) * h));
   }
-  REQUIRE(at_one != nullptr);
-  const ConstBodyView end(model.layout, out.samples.back().y);
-  CHECK(end.x(2, 1) == Approx(0.3).margin(sink_bound));
-  // No creep from 1 s to 2 s: a creep at the 1e-5 m/s that two iterations per
-  // substep give (README) would move the top 1e-5 m; measured 3e-9 m.
-  const ConstBodyView one(model.layout, *at_one);
-  CHECK((Vec3(end.x.col(1)) - Vec3(one.x.col(1))).norm() < 1e-7);
-  CHECK((Vec3(end.x.col(0)) - Vec3(one.x.col(0))).norm() < 1e-7);
-  // The landing (1 cm at 0.44 m/s, mu = 0.5, a stick) moved the top sideways by
-  // less than its landing correction v h = 1.1e-4 m.
-  CHECK(end.x(0, 1) == Approx(0.02).margin(std::sqrt(2 * kG * 0.01) * h));
 }
 
 TEST_CASE("xpbd with rigid bodies: 1 and 2 threads give the same bits", "[pbd][rigid][threads]") {

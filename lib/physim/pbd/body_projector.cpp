@@ -334,7 +334,7 @@ void BodyProjector::displace(int end, const Vec3& impulse, const Vec3& moment, d
   refresh_inertia(end, y);
 }
 
-void BodyProjector::project(const double* x_start, double* y) {
+void BodyProjector::project(const double* x_start, double* y, bool friction) {
   // Normal corrections of every contact first, then the static friction of
   // every contact: friction judged on the poses all normal corrections left,
   // so that one corner's push does not read as another's sliding (with the
@@ -343,7 +343,7 @@ void BodyProjector::project(const double* x_start, double* y) {
   for (std::size_t g = 0; g < groups; ++g) {
     solve_group(group_offsets_[g], group_offsets_[g + 1], y);
   }
-  for (std::size_t g = 0; g < groups; ++g) friction_group(group_offsets_[g], group_offsets_[g + 1], x_start, y);
+  for (std::size_t g = 0; g < groups && friction; ++g) friction_group(group_offsets_[g], group_offsets_[g + 1], x_start, y);
 }
 
 void BodyProjector::friction_group(std::size_t begin, std::size_t end, const double* x_start, double* y) {

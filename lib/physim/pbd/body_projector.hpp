@@ -30,8 +30,10 @@
 ///    (particles: 1/m). Applied point by point instead, a box's four corners
 ///    turn it by finite rotations about different axes whose commutator is a
 ///    spin about the normal (README);
-///    then static friction, per pair after the normal corrections of all, in
-///    the same way: the tangential part dp_t of the relative motion of each
+///    then, in the last iteration only, static friction, per pair after the
+///    normal corrections of all, in the same way (spent in every iteration, a
+///    stack crept on the floor by 1e-5 m/s: later normal corrections moved
+///    the anchors after friction had been spent; README): the tangential part dp_t of the relative motion of each
 ///    point's anchors since the substep's start is to be removed (two rows per
 ///    point), each point's accumulated tangential multiplier clamped to the
 ///    disc |lambda_t| <= mu lambda_n (paper 3.5 stops at the cone instead of
@@ -92,7 +94,8 @@ class BodyProjector {
   void predict(double h, const VectorXd& dydt, VectorXd& y, const double* x_start, const double* p);
   /// One pass over the body contacts at the current poses (y's body blocks and
   /// the particle positions p = y's first 3 N numbers).
-  void project(const double* x_start, double* y);
+  /// `friction`: also the static friction (the substep's last iteration).
+  void project(const double* x_start, double* y, bool friction);
   /// Velocities from positions, the velocity pass, and P, L back into y;
   /// `v_start` the particles' velocities before the substep's kick.
   void finish(double h, const double* v_start, VectorXd& y);

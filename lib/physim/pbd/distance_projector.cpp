@@ -180,7 +180,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
     if (contacts) contacts_.project(x_start, p);
     if (bodies_) {
       PHYSIM_ASSERT(body_state_ != nullptr && body_state_->data() == p);
-      bodies_->project(x_start, p);
+      bodies_->project(x_start, p, iteration + 1 == iterations_);
     }
   }
 }
