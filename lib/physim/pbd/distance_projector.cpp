@@ -150,9 +150,11 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
     parallel = parallel || colouring_offsets_[static_cast<std::size_t>(c) + 1] -
                                    colouring_offsets_[static_cast<std::size_t>(c)] >= parallel_minimum_;
   }
-  if (tasks > 1 && parallel && !contacts) {
+  if (tasks > 1 && parallel && !contacts && !bodies_) {
     // One parallel region for all sweeps: a barrier per colour instead of a
-    // hand-off through the pool per colour. The lambda captures one
+    // hand-off through the pool per colour. (With contacts or bodies, their
+    // passes run between sweeps, the contacts' on the pool themselves: the
+    // hand-off path below.) The lambda captures one
     // reference, so std::function stores it without allocating.
     SpinBarrier barrier(tasks);
     struct Job {
