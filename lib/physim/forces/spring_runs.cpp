@@ -3,16 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "physim/core/simd_clones.hpp"
 #include "physim/core/thread_pool.hpp"
 
-// Three builds of each hot loop, chosen once by the dynamic loader (GCC's
-// function multi-versioning through an ifunc). The clones differ only in
-// vector width: the same IEEE operations in the same order (see the header).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define PHYSIM_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define PHYSIM_SIMD_CLONES
-#endif
 
 namespace physim::forces {
 

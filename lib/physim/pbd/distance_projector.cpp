@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "physim/core/simd_clones.hpp"
+
 #include "physim/core/assert.hpp"
 
 namespace physim::pbd {
@@ -45,81 +47,127 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
   for (auto& component : start_vector_) component.assign(count, 0.0);
 }
 
-template <bool kFirstSweep>
-void DistanceProjector::sweep(int begin, int end, const double* x_start, double* p) {
-  const bool xpbd = method_ == Method::kXpbd;
-  // Raw pointers: the loop reads only the arrays it needs, each sequentially
-  // (the ends' inverse masses are stored per constraint, not gathered).
-  const int* const ia = a_.data();
-  const int* const ib = b_.data();
-  const double* const wa_of = wa_.data();
-  const double* const wb_of = wb_.data();
-  const double* const rest = rest_.data();
-  const double* const alpha_tilde = alpha_tilde_.data();
-  const double* const gamma_of = gamma_.data();
-  const double* const inv_denominator_of = inv_denominator_.data();
-  double* const lambda = lambda_.data();
-  double* const e0_of = start_vector_[0].data();
-  double* const e1_of = start_vector_[1].data();
-  double* const e2_of = start_vector_[2].data();
+namespace {
+
+/// The constraint arrays a sweep reads and writes, in coloured order.
+struct SweepArrays {
+  const int* a;
+  const int* b;
+  const double* wa;
+  const double* wb;
+  const double* rest;
+  const double* alpha_tilde;
+  const double* gamma;
+  const double* inv_denominator;
+  double* lambda;
+  double* e0;
+  double* e1;
+  double* e2;
+};
+
+/// Projects constraints [begin, end) once. Within a colour no two constraints
+/// share a particle, so the iterations are independent (`ivdep`) and the
+/// compiler runs them in vector lanes, gathering and scattering the rows of p.
+/// Branch-free, so every lane does the same operations: a skipped constraint
+/// (both ends fixed, or length 0: no direction, left to the other
+/// constraints) and a fixed end (w = 0, which must stay exactly on its path
+/// even when dlambda is not finite: 0 inf would make it NaN) write back the
+/// values they read, bit for bit what not writing them would leave.
+///
+/// Damping: the constraint's rate over the substep, n.(dp_a - dp_b) = n.(d - e)
+/// with e = x_a - x_b at the substep's start, which the first sweep computes
+/// and keeps for the others (sequential loads instead of two more gathered
+/// rows per constraint and sweep).
+template <bool kFirstSweep, bool kXpbd>
+[[gnu::always_inline]] inline void sweep_body(int begin, int end, const SweepArrays& s,
+                                              const double* __restrict x_start, double* __restrict p) {
+  const int* __restrict ia = s.a;
+  const int* __restrict ib = s.b;
+  const double* __restrict wa_of = s.wa;
+  const double* __restrict wb_of = s.wb;
+  const double* __restrict rest = s.rest;
+  const double* __restrict alpha_tilde = s.alpha_tilde;
+  const double* __restrict gamma_of = s.gamma;
+  const double* __restrict inv_denominator_of = s.inv_denominator;
+  double* __restrict lambda = s.lambda;
+  double* __restrict e0_of = s.e0;
+  double* __restrict e1_of = s.e1;
+  double* __restrict e2_of = s.e2;
+#pragma GCC ivdep
   for (int k = begin; k < end; ++k) {
-    const double inv_denominator = inv_denominator_of[k];
-    if (inv_denominator == 0.0) continue;  // both ends fixed
-    double* pa = p + 3 * ia[k];
-    double* pb = p + 3 * ib[k];
-    const double pa0 = pa[0], pa1 = pa[1], pa2 = pa[2];
-    const double pb0 = pb[0], pb1 = pb[1], pb2 = pb[2];
+    const long a3 = 3L * ia[k], b3 = 3L * ib[k];
+    const double pa0 = p[a3], pa1 = p[a3 + 1], pa2 = p[a3 + 2];
+    const double pb0 = p[b3], pb1 = p[b3 + 1], pb2 = p[b3 + 2];
     const double d0 = pa0 - pb0, d1 = pa1 - pb1, d2 = pa2 - pb2;
     const double length = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-    if (!(length > 0.0)) continue;  // no direction: leave it to the other constraints
+    const double inv_denominator = inv_denominator_of[k];
+    const bool active = (inv_denominator != 0.0) & (length > 0.0);  // & not &&: no branch
     const double inv_length = 1.0 / length;
     const double n0 = d0 * inv_length, n1 = d1 * inv_length, n2 = d2 * inv_length;
     const double c = length - rest[k];
 
-    // Damping: the constraint's rate over the substep, n.(dp_a - dp_b) =
-    // n.(d - e) with e = x_a - x_b at the substep's start, which the first
-    // sweep gathers and keeps for the others (sequential loads instead of two
-    // more scattered rows per constraint and sweep).
     const double gamma = gamma_of[k];
-    double rate_term = 0.0;
-    if (gamma != 0.0) {
-      double e0, e1, e2;
-      if constexpr (kFirstSweep) {
-        const double* xa = x_start + 3 * ia[k];
-        const double* xb = x_start + 3 * ib[k];
-        e0 = xa[0] - xb[0];
-        e1 = xa[1] - xb[1];
-        e2 = xa[2] - xb[2];
-        e0_of[k] = e0;
-        e1_of[k] = e1;
-        e2_of[k] = e2;
-      } else {
-        e0 = e0_of[k];
-        e1 = e1_of[k];
-        e2 = e2_of[k];
-      }
-      rate_term = gamma * (n0 * (d0 - e0) + n1 * (d1 - e1) + n2 * (d2 - e2));
+    const bool damped = gamma != 0.0;
+    double e0, e1, e2;
+    if constexpr (kFirstSweep) {
+      e0 = x_start[a3] - x_start[b3];
+      e1 = x_start[a3 + 1] - x_start[b3 + 1];
+      e2 = x_start[a3 + 2] - x_start[b3 + 2];
+      const bool keep = active & damped;
+      e0_of[k] = keep ? e0 : e0_of[k];
+      e1_of[k] = keep ? e1 : e1_of[k];
+      e2_of[k] = keep ? e2 : e2_of[k];
+    } else {
+      e0 = e0_of[k];
+      e1 = e1_of[k];
+      e2 = e2_of[k];
     }
-    const double memory = xpbd ? alpha_tilde[k] * lambda[k] : 0.0;
+    const double rate_term = damped ? gamma * (n0 * (d0 - e0) + n1 * (d1 - e1) + n2 * (d2 - e2)) : 0.0;
+    const double lambda_k = lambda[k];
+    const double memory = kXpbd ? alpha_tilde[k] * lambda_k : 0.0;
     const double dlambda = (-c - memory - rate_term) * inv_denominator;
-    lambda[k] += dlambda;
+    lambda[k] = active ? lambda_k + dlambda : lambda_k;
 
-    // A fixed end (w = 0) is not touched at all, so that it stays exactly on its
-    // path even when dlambda is not finite (0 * inf would make it NaN).
-    const double wa = wa_of[k];
-    const double wb = wb_of[k];
-    if (wa != 0.0) {
-      const double sa = wa * dlambda;
-      pa[0] = pa0 + sa * n0;
-      pa[1] = pa1 + sa * n1;
-      pa[2] = pa2 + sa * n2;
-    }
-    if (wb != 0.0) {
-      const double sb = wb * dlambda;
-      pb[0] = pb0 - sb * n0;
-      pb[1] = pb1 - sb * n1;
-      pb[2] = pb2 - sb * n2;
-    }
+    const double wa = wa_of[k], wb = wb_of[k];
+    const bool move_a = active & (wa != 0.0), move_b = active & (wb != 0.0);
+    const double sa = wa * dlambda, sb = wb * dlambda;
+    p[a3] = move_a ? pa0 + sa * n0 : pa0;
+    p[a3 + 1] = move_a ? pa1 + sa * n1 : pa1;
+    p[a3 + 2] = move_a ? pa2 + sa * n2 : pa2;
+    p[b3] = move_b ? pb0 - sb * n0 : pb0;
+    p[b3 + 1] = move_b ? pb1 - sb * n1 : pb1;
+    p[b3 + 2] = move_b ? pb2 - sb * n2 : pb2;
+  }
+}
+
+PHYSIM_SIMD_CLONES
+void sweep_first_xpbd(int begin, int end, const SweepArrays& s, const double* x_start, double* p) {
+  sweep_body<true, true>(begin, end, s, x_start, p);
+}
+PHYSIM_SIMD_CLONES
+void sweep_later_xpbd(int begin, int end, const SweepArrays& s, const double* x_start, double* p) {
+  sweep_body<false, true>(begin, end, s, x_start, p);
+}
+PHYSIM_SIMD_CLONES
+void sweep_first_pbd(int begin, int end, const SweepArrays& s, const double* x_start, double* p) {
+  sweep_body<true, false>(begin, end, s, x_start, p);
+}
+PHYSIM_SIMD_CLONES
+void sweep_later_pbd(int begin, int end, const SweepArrays& s, const double* x_start, double* p) {
+  sweep_body<false, false>(begin, end, s, x_start, p);
+}
+
+}  // namespace
+
+template <bool kFirstSweep>
+void DistanceProjector::sweep(int begin, int end, const double* x_start, double* p) {
+  const SweepArrays s{a_.data(), b_.data(), wa_.data(), wb_.data(), rest_.data(), alpha_tilde_.data(),
+                      gamma_.data(), inv_denominator_.data(), lambda_.data(), start_vector_[0].data(),
+                      start_vector_[1].data(), start_vector_[2].data()};
+  if (method_ == Method::kXpbd) {
+    (kFirstSweep ? sweep_first_xpbd : sweep_later_xpbd)(begin, end, s, x_start, p);
+  } else {
+    (kFirstSweep ? sweep_first_pbd : sweep_later_pbd)(begin, end, s, x_start, p);
   }
 }
 
