@@ -206,6 +206,56 @@ TEST_CASE("xpbd: one projection of one constraint matches the formula by hand", 
   CHECK(p[0] == 0.0);
 }
 
+TEST_CASE("xpbd: a sweep in vector lanes keeps the skipped cases exact", "[pbd]") {
+  // 16 disjoint pairs (one colour, so the AVX-512 clone projects them 8 at a
+  // time): the pair of the test above, repeated, between four special pairs
+  // that the branch-free sweep must leave exactly as the scalar branches did:
+  // both ends fixed, ends at the same point (length 0: no direction), and a
+  // free end predicted at 1e300 m, whose dlambda is not finite while its fixed
+  // partner must stay exactly where it is.
+  constexpr int kPairs = 16;
+  Model model;
+  model.layout.particle_count = 2 * kPairs;
+  std::vector<double> x_start(6 * kPairs, 0.0), p(6 * kPairs, 0.0);
+  for (int k = 0; k < kPairs; ++k) {
+    const int a = 2 * k, b = 2 * k + 1;
+    model.particles.mass.insert(model.particles.mass.end(), {1.0, 2.0});
+    model.particles.inv_mass.insert(model.particles.inv_mass.end(), {0.0, 0.5});
+    model.springs.i.push_back(a);
+    model.springs.j.push_back(b);
+    model.springs.rest_length.push_back(1.0);
+    model.springs.stiffness.push_back(100.0);
+    model.springs.damping.push_back(4.0);
+    x_start[3 * b] = 1.4;
+    p[3 * b] = 1.5;
+    p[3 * a + 1] = x_start[3 * a + 1] = static_cast<double>(k);  // pairs apart along y
+    p[3 * b + 1] = x_start[3 * b + 1] = static_cast<double>(k);
+  }
+  const int both_fixed = 3, same_point = 6, far_away = 9;
+  model.particles.inv_mass[2 * both_fixed + 1] = 0.0;
+  p[3 * (2 * same_point + 1)] = 0.0;  // on top of its partner
+  p[3 * (2 * far_away + 1)] = 1.0e300;
+  const std::vector<double> before = p;
+  pbd::DistanceProjector projector(model, pbd::Method::kXpbd, 1, nullptr);
+  REQUIRE(projector.colour_count() == 1);
+  projector.project(0.01, x_start.data(), p.data());
+
+  const double dlambda = -0.9 / 102.5;  // the test above
+  for (int k = 0; k < kPairs; ++k) {
+    CAPTURE(k);
+    const auto a = static_cast<std::size_t>(3 * (2 * k)), b = static_cast<std::size_t>(3 * (2 * k + 1));
+    CHECK(std::memcmp(&p[a], &before[a], 3 * sizeof(double)) == 0);  // the fixed end, always
+    if (k == both_fixed || k == same_point) {
+      CHECK(std::memcmp(&p[b], &before[b], 3 * sizeof(double)) == 0);
+    } else if (k == far_away) {
+      CHECK_FALSE(std::isfinite(p[b]));  // it diverged; the simulator's finite check stops the run
+    } else {
+      CHECK(p[b] == Approx(1.5 + 0.5 * dlambda).epsilon(1e-15));
+      CHECK(p[b + 1] == static_cast<double>(k));
+    }
+  }
+}
+
 TEST_CASE("xpbd: a fixed particle with a velocity moves kinematically, dragging a rope", "[pbd]") {
   // The rope's start is fixed and moves at 1 m/s along y: projections never
   // touch it and the velocity update leaves its velocity alone, so after 1 s it
