@@ -8,22 +8,11 @@
 /// Integer and/add/or only, so the compiler vectorises it with SSE2 and the
 /// answer is exact (no floating-point operation, no rounding, no signalling NaN).
 #include <cstddef>
-#include <cstdint>
-#include <cstring>
 
 namespace physim {
 
-inline bool all_finite(const double* data, std::size_t count) {
-  constexpr std::uint64_t kExponent = 0x7FF0000000000000ULL;
-  constexpr std::uint64_t kExponentOne = 0x0010000000000000ULL;
-  constexpr std::uint64_t kSign = 0x8000000000000000ULL;
-  std::uint64_t seen = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    std::uint64_t bits;
-    std::memcpy(&bits, data + i, sizeof bits);
-    seen |= (bits & kExponent) + kExponentOne;
-  }
-  return (seen & kSign) == 0;
-}
+/// Built for AVX-512, AVX2 and baseline x86-64 (core/simd_clones.hpp): the
+/// answer is exact on each.
+bool all_finite(const double* data, std::size_t count);
 
 }  // namespace physim

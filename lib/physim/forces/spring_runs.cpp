@@ -74,6 +74,7 @@ void start_forces(long begin, long end, const double* v, double* const f[3],
 /// a = f / m, v += h a, x += h v for particles [begin, end) (x, v particle-major,
 /// f as three arrays): eval_derivative()'s a = f w and
 /// SymplecticEulerIntegrator's kick and drift.
+PHYSIM_SIMD_CLONES
 void kick_drift(long begin, long end, double h, const double* __restrict inv_mass, const double* const f[3],
                 double* __restrict x, double* __restrict v) {
   const double* __restrict f0 = f[0];
@@ -82,12 +83,15 @@ void kick_drift(long begin, long end, double h, const double* __restrict inv_mas
   for (long i = begin; i < end; ++i) {
     const double w = inv_mass[i];
     const double a0 = f0[i] * w, a1 = f1[i] * w, a2 = f2[i] * w;
-    v[3 * i] += h * a0;
-    v[3 * i + 1] += h * a1;
-    v[3 * i + 2] += h * a2;
-    x[3 * i] += h * v[3 * i];
-    x[3 * i + 1] += h * v[3 * i + 1];
-    x[3 * i + 2] += h * v[3 * i + 2];
+    // The new velocity from registers, not reloaded from v (a reload of a
+    // just-stored lane stalls store forwarding).
+    const double v0 = v[3 * i] + h * a0, v1 = v[3 * i + 1] + h * a1, v2 = v[3 * i + 2] + h * a2;
+    v[3 * i] = v0;
+    v[3 * i + 1] = v1;
+    v[3 * i + 2] = v2;
+    x[3 * i] = x[3 * i] + h * v0;
+    x[3 * i + 1] = x[3 * i + 1] + h * v1;
+    x[3 * i + 2] = x[3 * i + 2] + h * v2;
   }
 }
 
