@@ -15,6 +15,7 @@
 #include <cstddef>
 
 #include "constraints/constraint_test_support.hpp"
+#include "physim/pbd/distance_projector.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define PHYSIM_TEST_ASAN 1
@@ -103,4 +104,40 @@ TEST_CASE("constraint solver: derivative evaluations allocate nothing after the 
     CHECK(allocations == 0);
     allocations = 0;
   }
+}
+
+TEST_CASE("cloth: the fused explicit step and the XPBD projection allocate nothing after the first", "[forces][runs][pbd]") {
+#if defined(PHYSIM_TEST_ASAN)
+  REQUIRE(hook_installed != 0);
+#endif
+  // A 40 x 40 sheet (6 162 springs: above the parallel threshold of the
+  // spring pass) on 2 threads: the pool's hand-offs, the run kernel, the
+  // spinning barrier of the one-region projection. Counted on the calling
+  // thread, which takes part in every pass.
+  const std::string text =
+      "duration: 1\ngravity: [0, 0, -9.81]\ncloth:\n  - {name: c, corner: [0, 0, 0], size: [1, 1], "
+      "resolution: [40, 40], axes: [[1, 0, 0], [0, 0, 1]], mass: 16, stiffness: {stretch: 1000, shear: 1000}, "
+      "damping: 0.01, pin: [top_edge]}\n";
+  const LoadedScene s = load(text);
+  VectorXd y = scene::initial_state(s.desc, *s.model).y;
+  dynamics::Workspace ws(*s.model, 2);
+  REQUIRE(dynamics::can_fuse_symplectic_euler(*s.model, ws));
+  REQUIRE(dynamics::fused_symplectic_euler_step(*s.model, 1.0e-3, y, ws));  // first: sizes the scratch
+
+  pbd::DistanceProjector projector(*s.model, pbd::Method::kXpbd, 4, ws.pool.get(), 1);
+  std::vector<double> start(y.data(), y.data() + 3 * s.model->particle_count());
+  std::vector<double> p = start;
+  projector.project(1.0e-3, start.data(), p.data());
+
+  allocations = 0;
+  counting = true;
+  bool ok = true;
+  for (int k = 0; k < 10; ++k) {
+    ok = dynamics::fused_symplectic_euler_step(*s.model, 1.0e-3, y, ws) && ok;
+    projector.project(1.0e-3, start.data(), p.data());
+  }
+  counting = false;
+  CHECK(ok);
+  CHECK(allocations == 0);
+  allocations = 0;
 }
