@@ -9,18 +9,13 @@
 #include "physim/collision/geometry.hpp"
 #include "physim/collision/impulse.hpp"
 #include "physim/core/assert.hpp"
+#include "physim/pbd/rows.hpp"
 #include "physim/rigid/quaternion.hpp"
 
 namespace physim::pbd {
 
 namespace {
 
-inline Vec3 load(const double* p, Index i) { return Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]); }
-inline void store(double* p, Index i, const Vec3& v) {
-  p[3 * i] = v[0];
-  p[3 * i + 1] = v[1];
-  p[3 * i + 2] = v[2];
-}
 inline Eigen::Quaterniond load_quaternion(const double* q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); }
 
 double material(const std::vector<double>& values, std::size_t i) { return i < values.size() ? values[i] : 0.0; }
@@ -101,8 +96,8 @@ void BodyProjector::predict(double h, const VectorXd& dydt, VectorXd& y, const d
 
 Vec3 BodyProjector::centre(int end, const double* y) const {
   if (end < 0) return Vec3::Zero();
-  if (end < bodies_) return load(y + model_.layout.body_position_offset(), end);
-  return load(y, end - bodies_);
+  if (end < bodies_) return load_row(y + model_.layout.body_position_offset(), end);
+  return load_row(y, end - bodies_);
 }
 
 Vec3 BodyProjector::point(int end, const Vec3& anchor, const double* y, const double* x_start, bool start) const {
@@ -111,7 +106,7 @@ Vec3 BodyProjector::point(int end, const Vec3& anchor, const double* y, const do
     const auto i = static_cast<std::size_t>(end);
     return start ? Vec3(x0_.col(end) + q0_[i] * anchor) : Vec3(centre(end, y) + rotation_[i] * anchor);
   }
-  return (start ? load(x_start, end - bodies_) : load(y, end - bodies_)) + anchor;
+  return (start ? load_row(x_start, end - bodies_) : load_row(y, end - bodies_)) + anchor;
 }
 
 double BodyProjector::inverse_mass(int end, const Vec3& r, const Vec3& direction) const {
@@ -125,7 +120,7 @@ double BodyProjector::inverse_mass(int end, const Vec3& r, const Vec3& direction
 Vec3 BodyProjector::velocity_at(int end, const Vec3& r, const double* y) const {
   if (end < 0) return Vec3::Zero();
   if (end < bodies_) return v_.col(end) + omega_.col(end).cross(r);
-  return load(y + 3 * static_cast<std::ptrdiff_t>(particles_), end - bodies_);
+  return load_row(y + 3 * static_cast<std::ptrdiff_t>(particles_), end - bodies_);
 }
 
 void BodyProjector::push(int end, const Vec3& r, const Vec3& impulse, double sign, double* y) {
@@ -135,7 +130,7 @@ void BodyProjector::push(int end, const Vec3& r, const Vec3& impulse, double sig
   if (end >= bodies_) {
     double* v = y + 3 * static_cast<std::ptrdiff_t>(particles_);
     const Index particle = end - bodies_;
-    store(v, particle, load(v, particle) + (sign * inv_mass_[i]) * impulse);
+    store_row(v, particle, load_row(v, particle) + (sign * inv_mass_[i]) * impulse);
     return;
   }
   v_.col(end) += (sign * inv_mass_[i]) * impulse;
@@ -176,7 +171,7 @@ void BodyProjector::find_contacts(const double* x_start, const double* p, const 
     const double reach = collision::shape_half_extents(pose).norm();
     move = std::max(move, (pose.x - Vec3(x0_.col(k))).norm() + h_ * omega_.col(k).norm() * reach);
   }
-  for (const int i : spheres_) move = std::max(move, (load(p, i) - load(x_start, i)).norm());
+  for (const int i : spheres_) move = std::max(move, (load_row(p, i) - load_row(x_start, i)).norm());
   const double margin = collision::kContactMargin + move;
   for (int k = 0; k < bodies_; ++k) {
     const auto& pose = poses_[static_cast<std::size_t>(k)];
@@ -213,7 +208,7 @@ void BodyProjector::find_contacts(const double* x_start, const double* p, const 
       for (const int i : spheres_) {
         const auto si = static_cast<std::size_t>(i);
         const double r = model_.particles.radius[si];
-        const Vec3 xs = load(x_start, i), xp = load(p, i);
+        const Vec3 xs = load_row(x_start, i), xp = load_row(p, i);
         const double grow = r + 0.5 * margin;
         if (((xs.cwiseMax(xp).array() + grow) < lo_.col(k).array()).any() ||
             ((xs.cwiseMin(xp).array() - grow) > hi_.col(k).array()).any()) {
@@ -319,12 +314,12 @@ void BodyProjector::displace(int end, const Vec3& impulse, const Vec3& moment, d
   if (inv_mass_[i] == 0.0) return;
   if (end >= bodies_) {
     const Index particle = end - bodies_;
-    store(y, particle, load(y, particle) + (sign * inv_mass_[i]) * impulse);
+    store_row(y, particle, load_row(y, particle) + (sign * inv_mass_[i]) * impulse);
     return;
   }
   const StateLayout& layout = model_.layout;
   double* x = y + layout.body_position_offset();
-  store(x, end, load(x, end) + (sign * inv_mass_[i]) * impulse);
+  store_row(x, end, load_row(x, end) + (sign * inv_mass_[i]) * impulse);
   double* qp = y + layout.body_orientation_offset() + 4 * end;
   const Eigen::Quaterniond q = load_quaternion(qp);
   const Vec3 turn = sign * (inv_inertia_[i] * moment);
@@ -448,7 +443,7 @@ void BodyProjector::finish(double h, const double* v_start, VectorXd& y) {
   const auto start_velocity = [&](int end, const Vec3& r) -> Vec3 {
     if (end < 0) return Vec3::Zero();
     if (end < bodies_) return v0_.col(end) + omega0_.col(end).cross(r);
-    return load(v_start, end - bodies_);
+    return load_row(v_start, end - bodies_);
   };
   active_count_ = 0;
   for (Contact& c : contacts_) {

@@ -5,17 +5,12 @@
 
 #include "physim/collision/geometry.hpp"
 #include "physim/collision/impulse.hpp"
+#include "physim/pbd/rows.hpp"
 
 namespace physim::pbd {
 
 namespace {
 
-inline Vec3 load(const double* p, int i) { return Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]); }
-inline void store(double* p, int i, const Vec3& v) {
-  p[3 * i] = v[0];
-  p[3 * i + 1] = v[1];
-  p[3 * i + 2] = v[2];
-}
 
 /// The frictional correction of a tangential motion dt given the normal
 /// correction d: all of it (stick) when |dt| <= mu d, else mu d along it (slip).
@@ -61,7 +56,7 @@ void ContactProjector::begin_substep(const double* x_start, const double* p) {
     if (!planes_[k].finite) continue;
     // A rectangle blocks only what starts the substep with its centre in front of it.
     for (int i = 0; i < n_; ++i) {
-      const double side = planes_[k].normal.dot(load(x_start, i) - planes_[k].point);
+      const double side = planes_[k].normal.dot(load_row(x_start, i) - planes_[k].point);
       plane_front_[static_cast<std::size_t>(i) * plane_count + k] = side >= 0.0 ? 1 : 0;
     }
   }
@@ -72,9 +67,9 @@ void ContactProjector::begin_substep(const double* x_start, const double* p) {
   // the order of the predicted ones) rarely carry a pair into reach unseen; a
   // pair missed that way is caught at the next substep.
   double margin = 0.0;
-  for (int i = 0; i < n_; ++i) margin = std::max(margin, (load(p, i) - load(x_start, i)).lpNorm<Eigen::Infinity>());
+  for (int i = 0; i < n_; ++i) margin = std::max(margin, (load_row(p, i) - load_row(x_start, i)).lpNorm<Eigen::Infinity>());
   for (int i = 0; i < n_; ++i) {
-    const Vec3 xi = load(x_start, i), pi = load(p, i);
+    const Vec3 xi = load_row(x_start, i), pi = load_row(p, i);
     const double grow = radius_[static_cast<std::size_t>(i)] + margin;
     lo_.col(i) = xi.cwiseMin(pi).array() - grow;
     hi_.col(i) = xi.cwiseMax(pi).array() + grow;
@@ -125,7 +120,7 @@ void ContactProjector::project_pairs(const double* x_start, double* p) {
   for (std::size_t k = 0; k < candidates_.size(); ++k) {
     const int a = candidates_[k].first, b = candidates_[k].second;
     const auto sa = static_cast<std::size_t>(a), sb = static_cast<std::size_t>(b);
-    Vec3 pa = load(p, a), pb = load(p, b);
+    Vec3 pa = load_row(p, a), pb = load_row(p, b);
     const Vec3 d = pa - pb;
     const double reach = radius_[sa] + radius_[sb];
     const double length2 = d.squaredNorm();
@@ -142,14 +137,14 @@ void ContactProjector::project_pairs(const double* x_start, double* p) {
     if (mu > 0.0) {
       // Relative tangential motion over the substep; moving along the tangent
       // only lengthens |p_a - p_b| (to second order), so no new overlap.
-      const Vec3 relative = (pa - load(x_start, a)) - (pb - load(x_start, b));
+      const Vec3 relative = (pa - load_row(x_start, a)) - (pb - load_row(x_start, b));
       const Vec3 dt = friction_correction(relative - relative.dot(n) * n, mu, depth);
       pa -= (wa * inv_w) * dt;
       pb += (wb * inv_w) * dt;
     }
     // A fixed particle (w = 0) is not written at all: it stays exactly on its path.
-    if (wa != 0.0) store(p, a, pa);
-    if (wb != 0.0) store(p, b, pb);
+    if (wa != 0.0) store_row(p, a, pa);
+    if (wb != 0.0) store_row(p, b, pb);
     pair_hit_[k] = 1;
   }
 }
@@ -162,17 +157,17 @@ void ContactProjector::project_planes(int begin, int end, const double* x_start,
     const double r = radius_[si];
     for (std::size_t k = 0; k < plane_count; ++k) {
       const Plane& plane = planes_[k];
-      Vec3 pi = load(p, i);
+      Vec3 pi = load_row(p, i);
       const double gap = collision::plane_gap(plane, pi, r);
       if (!(gap < 0.0)) continue;
       if (plane.finite && (plane_front_[si * plane_count + k] == 0 || !collision::within_extent(plane, pi))) continue;
       const double depth = -gap;
       pi += depth * plane.normal;
       if (plane.friction > 0.0) {
-        const Vec3 motion = pi - load(x_start, i);
+        const Vec3 motion = pi - load_row(x_start, i);
         pi -= friction_correction(motion - motion.dot(plane.normal) * plane.normal, plane.friction, depth);
       }
-      store(p, i, pi);
+      store_row(p, i, pi);
       plane_hit_[si * plane_count + k] = 1;
     }
   }
@@ -215,24 +210,24 @@ void ContactProjector::correct_velocities(const double* v_start, double* y) {
     for (std::size_t k = 0; k < plane_count; ++k) {
       if (plane_hit_[si * plane_count + k] == 0) continue;
       const Vec3& n = planes_[k].normal;
-      Vec3 vi = load(v, i);
-      vi += (target(n.dot(load(v_start, i)), planes_[k].restitution) - n.dot(vi)) * n;
-      store(v, i, vi);
+      Vec3 vi = load_row(v, i);
+      vi += (target(n.dot(load_row(v_start, i)), planes_[k].restitution) - n.dot(vi)) * n;
+      store_row(v, i, vi);
     }
   }
   for (std::size_t k = 0; k < candidates_.size(); ++k) {
     if (pair_hit_[k] == 0) continue;
     const int a = candidates_[k].first, b = candidates_[k].second;
-    const Vec3 d = load(x, a) - load(x, b);
+    const Vec3 d = load_row(x, a) - load_row(x, b);
     const double length = d.norm();
     if (!(length > 0.0)) continue;
     const Vec3 n = d / length;
     const double wa = inv_mass_[static_cast<std::size_t>(a)], wb = inv_mass_[static_cast<std::size_t>(b)];
     const double inv_w = 1.0 / (wa + wb);
-    const Vec3 va = load(v, a), vb = load(v, b);
-    const double change = target(n.dot(load(v_start, a) - load(v_start, b)), pair_e_[k]) - n.dot(va - vb);
-    if (wa != 0.0) store(v, a, va + (wa * inv_w * change) * n);
-    if (wb != 0.0) store(v, b, vb - (wb * inv_w * change) * n);
+    const Vec3 va = load_row(v, a), vb = load_row(v, b);
+    const double change = target(n.dot(load_row(v_start, a) - load_row(v_start, b)), pair_e_[k]) - n.dot(va - vb);
+    if (wa != 0.0) store_row(v, a, va + (wa * inv_w * change) * n);
+    if (wb != 0.0) store_row(v, b, vb - (wb * inv_w * change) * n);
   }
 }
 
@@ -245,7 +240,7 @@ int ContactProjector::contact_count(const double* x) const {
   for (int i = 0; i < n_; ++i) {
     const auto si = static_cast<std::size_t>(i);
     if (inv_mass_[si] == 0.0) continue;
-    const Vec3 xi = load(x, i);
+    const Vec3 xi = load_row(x, i);
     const double slop = collision::contact_slop(xi.lpNorm<Eigen::Infinity>(), radius_[si]);
     for (std::size_t k = 0; k < plane_count; ++k) {
       const Plane& plane = planes_[k];
@@ -257,7 +252,7 @@ int ContactProjector::contact_count(const double* x) const {
   }
   for (std::size_t k = 0; k < candidates_.size(); ++k) {
     const int a = candidates_[k].first, b = candidates_[k].second;
-    const Vec3 xa = load(x, a), xb = load(x, b);
+    const Vec3 xa = load_row(x, a), xb = load_row(x, b);
     const double reach = radius_[static_cast<std::size_t>(a)] + radius_[static_cast<std::size_t>(b)];
     const double scale = std::max(xa.lpNorm<Eigen::Infinity>(), xb.lpNorm<Eigen::Infinity>());
     if (pair_hit_[k] != 0 || collision::sphere_gap(xa, xb, reach) <= collision::contact_slop(scale, reach)) ++count;
