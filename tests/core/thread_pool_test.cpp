@@ -53,6 +53,24 @@ TEST_CASE("thread pool: back-to-back and sleeping runs each run every task once"
   }  // destroyed while its worker sleeps
 }
 
+TEST_CASE("thread pool: pinned runs run every task once whether a worker is early, late or asleep", "[core]") {
+  // task_count == thread_count: worker k runs task k, or the caller takes it
+  // when the worker has not claimed it yet. Naps of 0 .. 60 us put the worker
+  // anywhere between spinning, going to sleep and waking when the next run is
+  // published: every task must still run exactly once per run, never a task
+  // of a run that has already returned.
+  for (const int threads : {2, 3}) {
+    CAPTURE(threads);
+    ThreadPool pool(threads);
+    bool ok = true;
+    for (int round = 0; round < 300 && ok; ++round) {
+      std::this_thread::sleep_for(std::chrono::microseconds((round * 7) % 61));
+      ok = run_jobs(pool, 5, threads);
+    }
+    CHECK(ok);
+  }
+}
+
 TEST_CASE("spin barrier: no task passes a phase before every task has finished the one before", "[core]") {
   // Each task writes its slot of phase k, waits, then reads every slot of
   // phase k: a task released early would read a slot not yet written. Phase

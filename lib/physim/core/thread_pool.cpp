@@ -20,10 +20,11 @@ inline void cpu_relax() {
 
 }  // namespace
 
-ThreadPool::ThreadPool(int thread_count) {
+ThreadPool::ThreadPool(int thread_count)
+    : claimed_(std::make_unique<std::atomic<bool>[]>(static_cast<std::size_t>(std::max(1, thread_count)))) {
   const int workers = std::max(0, thread_count - 1);
   workers_.reserve(static_cast<size_t>(workers));
-  for (int k = 0; k < workers; ++k) workers_.emplace_back([this] { worker_loop(); });
+  for (int k = 0; k < workers; ++k) workers_.emplace_back([this, k] { worker_loop(k + 1); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -43,22 +44,44 @@ void ThreadPool::run(int task_count, const std::function<void(int)>& fn) {
     for (int task = 0; task < task_count; ++task) fn(task);
     return;
   }
+  const bool pinned = task_count == thread_count();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = &fn;
     task_count_ = task_count;
-    next_task_ = 0;
+    next_task_ = pinned ? task_count : 0;  // pinned: nothing to take
+    pinned_ = pinned;
+    if (pinned) {
+      for (int task = 0; task < task_count; ++task) claimed_[static_cast<std::size_t>(task)].store(false, std::memory_order_relaxed);
+    }
     unfinished_.store(task_count, std::memory_order_relaxed);
     ++generation_;
     published_.store(generation_, std::memory_order_release);
   }
   wake_.notify_all();
-  drain();
+  if (pinned) {
+    // Our task, then any a worker has not claimed yet (it is asleep or
+    // descheduled on a busy machine: waiting for it would cost far more than
+    // the cache it would have saved).
+    for (int task = 0; task < task_count; ++task) {
+      if (!claimed_[static_cast<std::size_t>(task)].exchange(true, std::memory_order_acq_rel)) {
+        fn(task);
+        finish_task();
+      }
+    }
+  } else {
+    drain();
+  }
   // The last task usually ends within microseconds of our own: spin, then block.
   for (int spin = 0; spin < kSpinIterations && unfinished_.load(std::memory_order_acquire) != 0; ++spin) cpu_relax();
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [this] { return unfinished_.load(std::memory_order_relaxed) == 0; });
   job_ = nullptr;
+}
+
+void ThreadPool::finish_task() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (unfinished_.fetch_sub(1, std::memory_order_acq_rel) == 1) done_.notify_all();
 }
 
 // Takes tasks until none are left; signals when the last one finishes.
@@ -74,7 +97,7 @@ void ThreadPool::drain() {
   }
 }
 
-void ThreadPool::worker_loop() {
+void ThreadPool::worker_loop(int index) {
   long seen = 0;
   for (;;) {
     // Spin first: the next job often follows within microseconds.
@@ -88,6 +111,20 @@ void ThreadPool::worker_loop() {
       wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
       if (stopping_) return;
       seen = generation_;
+      if (pinned_ && job_ != nullptr) {
+        // One task per thread: ours is our index, every run, unless the caller
+        // took it because we were late. Claimed under the lock, in the
+        // generation we woke for: the caller cannot end this job (and reset
+        // the claims for the next) before a claimed task has finished.
+        const bool ours = !claimed_[static_cast<std::size_t>(index)].exchange(true, std::memory_order_acq_rel);
+        const auto* job = job_;
+        lock.unlock();
+        if (ours) {
+          (*job)(index);
+          finish_task();
+        }
+        continue;
+      }
     }
     drain();
   }
