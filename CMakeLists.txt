@@ -23,6 +23,19 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
 
+# Precompiled headers (README "Continuous integration"): the standard, Eigen
+# (and in the tests Catch2) headers that nearly every file includes, parsed once
+# per target instead of once per file; about a fifth of each compile. Only
+# headers from outside the project, so that editing a physim header still
+# rebuilds only what includes it. The header is force-included into every file
+# of the target: build with -DPHYSIM_PCH=OFF to check that each file includes
+# what it uses.
+option(PHYSIM_PCH "Precompile the common standard, Eigen and Catch2 headers" ON)
+set(PHYSIM_PCH_HEADERS
+  <algorithm> <array> <cmath> <cstdint> <cstdio> <functional> <limits> <memory>
+  <optional> <sstream> <stdexcept> <string> <string_view> <unordered_map>
+  <utility> <vector> <Eigen/Core> <Eigen/Geometry> <Eigen/Sparse>)
+
 option(PHYSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 
 add_subdirectory(lib)
@@ -47,5 +60,6 @@ if(PHYSIM_FUZZ)
   add_executable(scene_loader_fuzz tools/fuzz/scene_loader_fuzz.cpp)
   target_compile_options(scene_loader_fuzz PRIVATE ${PHYSIM_CXX_FLAGS} -fsanitize=fuzzer)
   target_link_options(scene_loader_fuzz PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(scene_loader_fuzz PRIVATE physim_lib)
+  # physim_loader_lib: only the loader's and model builder's sources (lib/CMakeLists.txt).
+  target_link_libraries(scene_loader_fuzz PRIVATE physim_loader_lib)
 endif()

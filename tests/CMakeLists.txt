@@ -8,23 +8,35 @@ include(Catch)
 file(GLOB_RECURSE PHYSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 file(GLOB PHYSIM_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_gl_test.cpp)
 list(FILTER PHYSIM_TEST_SOURCES EXCLUDE REGEX "_gl_test\\.cpp$")
-add_executable(physim_tests catch_main.cpp ${PHYSIM_TEST_SOURCES})
+# Catch2's main (the costliest file of the tests), compiled once for both binaries.
+add_library(physim_catch_main OBJECT catch_main.cpp)
+target_compile_options(physim_catch_main PRIVATE ${PHYSIM_CXX_FLAGS})
+target_link_libraries(physim_catch_main PRIVATE Catch2::Catch2)
+add_executable(physim_tests ${PHYSIM_TEST_SOURCES})
 target_include_directories(physim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib)
 target_include_directories(physim_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_options(physim_tests PRIVATE ${PHYSIM_CXX_FLAGS})
-target_compile_definitions(physim_tests PRIVATE
-  PHYSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PHYSIM_CXX_FLAGS_USED="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${CMAKE_BUILD_TYPE}}")
-target_link_libraries(physim_tests PRIVATE physim_lib Catch2::Catch2 yaml-cpp ${HDF5_C_LIBRARIES})
+# The same definitions as physim_render_tests, which reuses the precompiled header.
+target_compile_definitions(physim_tests PRIVATE PHYSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(physim_tests PRIVATE physim_catch_main physim_lib Catch2::Catch2 yaml-cpp ${HDF5_C_LIBRARIES})
+# One precompiled header for both test binaries (top CMakeLists.txt, PHYSIM_PCH):
+# the library's headers and Catch2's. Not in catch_main.cpp, whose
+# CATCH_CONFIG_MAIN must come before Catch2's header.
+if(PHYSIM_PCH)
+  target_precompile_headers(physim_tests PRIVATE ${PHYSIM_PCH_HEADERS} <catch2/catch.hpp>)
+endif()
 catch_discover_tests(physim_tests
   TEST_SPEC "~[bench]"
   PROPERTIES LABELS unit)
 
-add_executable(physim_render_tests catch_main.cpp ${PHYSIM_RENDER_TEST_SOURCES})
+add_executable(physim_render_tests ${PHYSIM_RENDER_TEST_SOURCES})
 target_include_directories(physim_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib)
 target_compile_options(physim_render_tests PRIVATE ${PHYSIM_CXX_FLAGS})
 target_compile_definitions(physim_render_tests PRIVATE PHYSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(physim_render_tests PRIVATE physim_lib physim_render_objects Catch2::Catch2)
+target_link_libraries(physim_render_tests PRIVATE physim_catch_main physim_lib physim_render_objects Catch2::Catch2)
+if(PHYSIM_PCH)
+  target_precompile_headers(physim_render_tests REUSE_FROM physim_tests)
+endif()
 # Labelled gl (not unit: catch_discover_tests flattens a list of labels), so
 # that `ctest -LE gl` skips them, e.g. under ASan, which OSMesa's and LLVM's
 # library constructors trip before it is initialised.
@@ -48,14 +60,35 @@ add_dependencies(physim_tests physim_render_wrong_abi)
 set(PHYSIM_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
     "Python interpreter with pytest, numpy, h5py and jsonschema (tools/setup.sh makes it)")
 if(EXISTS ${PHYSIM_PYTHON})
-  add_test(NAME e2e
-           COMMAND ${PHYSIM_PYTHON} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
-  # COST: with -j2, ctest starts the costliest first, so this one serial pytest
-  # run (the longest test) overlaps the Catch2 cases instead of running last alone.
-  set_tests_properties(e2e PROPERTIES
-    LABELS e2e
-    COST 1000
-    ENVIRONMENT "PHYSIM_BIN=$<TARGET_FILE:physim>;PHYSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PHYSIM_WRONG_ABI_MODULE=$<TARGET_FILE:physim_render_wrong_abi>")
+  # One ctest entry per test file ("e2e: test_run.py"), so that ctest -j2 spreads
+  # them over both cores beside the Catch2 cases instead of one serial pytest
+  # run outlasting everything else (the long pole of the sanitized suite). Each
+  # has its own pytest --basetemp, so concurrent sessions never clean up each
+  # other's temporary directories. COST: seconds measured under the sanitizers
+  # (README "Continuous integration"); ctest starts the costliest first.
+  # --durations=10: the slowest tests of each file in the log.
+  set(PHYSIM_E2E_COSTS
+    test_checkpoint.py=120 test_collisions.py=60 test_run.py=60 test_rigid_bodies.py=40
+    test_render.py=40 test_deformables.py=30 test_constraints.py=30 test_render_bodies.py=20
+    test_resources.py=20 test_io_faults.py=20 test_render_resume.py=20 test_bad_scenes.py=20
+    test_study.py=10 test_sweep.py=10 test_schema.py=10 test_xdmf.py=10 test_render_module.py=5)
+  file(GLOB PHYSIM_E2E_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_*.py)
+  foreach(file ${PHYSIM_E2E_FILES})
+    get_filename_component(name ${file} NAME)
+    set(cost 5)
+    foreach(entry ${PHYSIM_E2E_COSTS})
+      if(entry MATCHES "^${name}=([0-9]+)$")
+        set(cost ${CMAKE_MATCH_1})
+      endif()
+    endforeach()
+    add_test(NAME "e2e: ${name}"
+             COMMAND ${PHYSIM_PYTHON} -m pytest -q -rs -p no:cacheprovider --durations=10
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/e2e-tmp/${name} ${file})
+    set_tests_properties("e2e: ${name}" PROPERTIES
+      LABELS e2e
+      COST ${cost}
+      ENVIRONMENT "PHYSIM_BIN=$<TARGET_FILE:physim>;PHYSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PHYSIM_WRONG_ABI_MODULE=$<TARGET_FILE:physim_render_wrong_abi>")
+  endforeach()
 else()
   message(WARNING "No Python at ${PHYSIM_PYTHON}: end-to-end tests are not registered. Run tools/setup.sh.")
 endif()

@@ -42,6 +42,7 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$repo/tools/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
+source "$repo/tools/cpu_times.sh"  # cpu_since: CPU seconds of each step
 stamp() { echo "$(date -u +%H:%M:%S), load average $(cut -d" " -f1-3 /proc/loadavg)"; }
 since() { echo $(($(date +%s) - $1)); }
 
@@ -49,13 +50,15 @@ since() { echo $(($(date +%s) - $1)); }
 fuzz() {
   local build="$repo/build-fuzz" t0
   t0=$(date +%s)
+  cpu_since
   # fuzzer-no-link: coverage for libFuzzer in the library the target calls.
   CC=clang CXX=clang++ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None \
     -DCMAKE_CXX_FLAGS="$flags -fsanitize=fuzzer-no-link" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
     -DPHYSIM_FUZZ=ON -DPHYSIM_BUILD_TESTS=OFF -DPHYSIM_BUILD_BENCH=OFF >/dev/null
   cmake --build "$build" --target scene_loader_fuzz -- -j"$1" >"$build/build.log" 2>&1 ||
     { cat "$build/build.log" >&2; return 1; }
-  echo "sanitize: fuzz target built in $(since "$t0") s ($(stamp)); fuzzing ${fuzz_seconds} s, -seed=$fuzz_seed" >&2
+  cpu_since
+  echo "sanitize: fuzz target built in $(since "$t0") s, $cpu_phase s of CPU ($(stamp)); fuzzing ${fuzz_seconds} s, -seed=$fuzz_seed" >&2
   local corpus
   corpus="$(mktemp -d)"
   cp "$repo"/scenes/*.yaml "$repo"/tests/data/bad_scenes/*.yaml "$corpus"/
@@ -76,7 +79,8 @@ fuzz() {
     return 1
   fi
   grep -E "^stat::number_of_executed_units|^stat::new_units_added|^stat::peak_rss_mb" "$build/fuzz.log" >&2 || true
-  echo "sanitize: fuzzing found nothing in $(since "$t0") s ($(stamp))" >&2
+  cpu_since
+  echo "sanitize: fuzzing found nothing in $(since "$t0") s, $cpu_phase s of CPU ($(stamp))" >&2
   rm -rf "$corpus"
 }
 
@@ -86,12 +90,14 @@ if [ "$mode" = --fuzz-only ]; then
 fi
 
 t0=$(date +%s)
+cpu_since
 build="$repo/build-sanitize"
 CC=gcc CXX=g++ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
   -DPHYSIM_PYTHON="$repo/.venv/bin/python" -DPHYSIM_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -- -j"$jobs"
-echo "sanitize: sanitized build in $(since "$t0") s ($(stamp))" >&2
+cpu_since
+echo "sanitize: sanitized build in $(since "$t0") s, $cpu_phase s of CPU ($(stamp))" >&2
 
 fuzz_pid=""
 if [ "$mode" = all ]; then
@@ -101,7 +107,8 @@ fi
 t0=$(date +%s)
 status=0
 PHYSIM_SANITIZED=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" -LE bench || status=$?
-echo "sanitize: sanitized test suite in $(since "$t0") s ($(stamp)), exit $status" >&2
+cpu_since
+echo "sanitize: sanitized test suite in $(since "$t0") s, $cpu_phase s of CPU ($(stamp)), exit $status" >&2
 if [ -n "$fuzz_pid" ]; then
   wait "$fuzz_pid" || status=1
 fi

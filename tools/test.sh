@@ -8,8 +8,14 @@
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 start=$(date +%s)
-# Phase times with the load average beside them (CI machines are shared too).
-phase() { echo "test: $1 done at $(($(date +%s) - start)) s (load average $(cut -d' ' -f1-3 /proc/loadavg))" >&2; }
+# Phase times with the load average beside them (CI machines are shared too),
+# and the CPU time (user + system) of what the phase ran: the figure that a
+# shared machine does not blur (tools/cpu_times.sh).
+source "$repo/tools/cpu_times.sh"
+phase() {
+  cpu_since
+  echo "test: $1 done at $(($(date +%s) - start)) s, $cpu_phase s of CPU (load average $(cut -d' ' -f1-3 /proc/loadavg))" >&2
+}
 "$repo/tools/setup.sh"
 "$repo/tools/build.sh"
 phase "Release build"

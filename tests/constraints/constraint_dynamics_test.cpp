@@ -191,7 +191,7 @@ TEST_CASE("projection: after every step the state is back on C = 0 and C' = 0", 
   const std::vector<std::string> coarse = {"solver.integrator=rk4", "solver.dt=1.0e-2",
                                            "solver.constraint_feedback={stiffness: 0, damping: 0}"};
   std::vector<std::string> projected = coarse;
-  projected.push_back("solver.constraint_projection=true");
+  projected.emplace_back("solver.constraint_projection=true");
   const RunOutput drifting = run(load(text, coarse));
   const RunOutput on = run(load(text, projected));
   REQUIRE(on.result.exit_code == ExitCode::kSuccess);

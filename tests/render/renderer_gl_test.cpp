@@ -14,6 +14,7 @@
 
 using namespace physim;
 using namespace physim::render;
+using namespace std::string_literals;
 
 namespace {
 
@@ -306,8 +307,9 @@ TEST_CASE("the same frame renders to the same bytes, with its provenance", "[ren
   CHECK(bytes.substr(1, 3) == "PNG");
   CHECK(static_cast<unsigned char>(bytes[19]) == 64);  // width, big-endian, in IHDR
   CHECK(static_cast<unsigned char>(bytes[23]) == 48);
-  CHECK(bytes.find(std::string("tEXtphysim:scene_sha256") + '\0' + "abc123") != std::string::npos);
-  CHECK(bytes.find(std::string("tEXtphysim:frame") + '\0' + "7") != std::string::npos);
+  // The ""s literal keeps the embedded NUL (keyword, NUL, text).
+  CHECK(bytes.find("tEXtphysim:scene_sha256\0abc123"s) != std::string::npos);
+  CHECK(bytes.find("tEXtphysim:frame\0" "7"s) != std::string::npos);
   CHECK(bytes.find("tIME") == std::string::npos);
 }
 

@@ -43,3 +43,10 @@ target_link_libraries(collision_bench PRIVATE physim_lib)
 add_executable(rigid_bench rigid_bench.cpp)
 target_compile_options(rigid_bench PRIVATE ${PHYSIM_CXX_FLAGS})
 target_link_libraries(rigid_bench PRIVATE physim_lib)
+
+# The library's precompiled header (top CMakeLists.txt, PHYSIM_PCH): the same flags.
+if(PHYSIM_PCH)
+  foreach(bench physim_bench adaptive_bench constraint_bench render_bench cloth_bench collision_bench rigid_bench)
+    target_precompile_headers(${bench} REUSE_FROM physim_lib)
+  endforeach()
+endif()
