@@ -36,8 +36,9 @@ set_target_properties(physim_lib PROPERTIES OUTPUT_NAME physim)
 
 # The fuzzing build (PHYSIM_FUZZ, tools/sanitize.sh) links the scene loader and
 # the model builder alone: a library of only the folders and files that their
-# link pulls in (30 of the 81 sources: scene/, integrators/ for the registry,
-# the errors, mass properties and the body-plane contact), so that clang
+# link pulls in (31 of the 79 sources, of which the link takes 30: scene/,
+# integrators/ for the registry, the errors, mass properties and the
+# body-plane contact; README "Continuous integration"), so that clang
 # compiles those instead of the whole engine. A dependency added outside these
 # shows up as an undefined reference at the fuzz target's link: add its file here.
 if(PHYSIM_FUZZ)

@@ -83,7 +83,7 @@ if(EXISTS ${PHYSIM_PYTHON})
     endforeach()
     add_test(NAME "e2e: ${name}"
              COMMAND ${PHYSIM_PYTHON} -m pytest -q -rs -p no:cacheprovider --durations=10
-                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/e2e-tmp/${name} ${file})
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/e2e-tmp-${name} ${file})
     set_tests_properties("e2e: ${name}" PROPERTIES
       LABELS e2e
       COST ${cost}

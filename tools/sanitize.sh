@@ -9,7 +9,8 @@
 #     sanitizers say why, listed in README "Tests"). The same compiler as the
 #     normal build, so the bit-for-bit tests compare what they compare there.
 #  2. clang (libFuzzer) with the same sanitizers into build-fuzz/, only the
-#     target tools/fuzz/scene_loader_fuzz.cpp and the library, then fuzzes the
+#     target tools/fuzz/scene_loader_fuzz.cpp and the part of the library it
+#     links (physim_loader_lib, lib/CMakeLists.txt), then fuzzes the
 #     scene loader for PHYSIM_FUZZ_SECONDS (default 60) from the example and
 #     bad scenes, with the fixed seed PHYSIM_FUZZ_SEED (default 1, printed) and
 #     a dictionary of the schema's keys (tools/fuzz/make_dict.py).
