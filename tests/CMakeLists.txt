@@ -68,14 +68,15 @@ if(EXISTS ${PHYSIM_PYTHON})
   # (README "Continuous integration"); ctest starts the costliest first.
   # --durations=10: the slowest tests of each file in the log.
   set(PHYSIM_E2E_COSTS
-    test_checkpoint.py=120 test_collisions.py=60 test_run.py=60 test_rigid_bodies.py=40
-    test_render.py=40 test_deformables.py=30 test_constraints.py=30 test_render_bodies.py=20
-    test_resources.py=20 test_io_faults.py=20 test_render_resume.py=20 test_bad_scenes.py=20
-    test_study.py=10 test_sweep.py=10 test_schema.py=10 test_xdmf.py=10 test_render_module.py=5)
+    test_run.py=185 test_render_resume.py=80 test_rigid_bodies.py=70 test_checkpoint.py=40
+    test_collisions.py=18 test_bad_scenes.py=15 test_deformables.py=15 test_render.py=13
+    test_resources.py=13 test_io_faults.py=8 test_constraints.py=7 test_study.py=6
+    test_schema.py=6 test_render_module.py=4 test_render_bodies.py=3 test_xdmf.py=3
+    test_sweep.py=2 test_readme.py=1)
   file(GLOB PHYSIM_E2E_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_*.py)
   foreach(file ${PHYSIM_E2E_FILES})
     get_filename_component(name ${file} NAME)
-    set(cost 5)
+    set(cost 5)  # a new file, until it is measured
     foreach(entry ${PHYSIM_E2E_COSTS})
       if(entry MATCHES "^${name}=([0-9]+)$")
         set(cost ${CMAKE_MATCH_1})

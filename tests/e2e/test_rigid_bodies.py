@@ -8,6 +8,9 @@ import subprocess
 import h5py
 import numpy as np
 import pytest
+import yaml
+
+import test_run  # SANITIZED_DURATIONS: the scenes it shortens under the sanitizers
 
 # A sphere (isotropic inertia: omega stays constant exactly) spinning at 2 rad/s
 # about (1, 1, 1)/sqrt(3) while it drifts, next to a box.
@@ -119,15 +122,15 @@ def test_two_runs_give_identical_bytes(physim_bin, tmp_path):
 
 @pytest.mark.parametrize("scene", ["tumbling_box", "spinning_top", "crate_ball_spring", "crates_on_floor",
                                    "ten_box_stack", "dominoes", "mixed_pile"])
-def test_shipped_rigid_scenes_run(physim_bin, source_dir, scene, tmp_path):
-    out = tmp_path / f"{scene}.h5"
-    proc = subprocess.run([physim_bin, "run", source_dir / "scenes" / f"{scene}.yaml", "-o", out],
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0, proc.stderr
-    with h5py.File(out, "r") as f:
-        q = f["particles/rigid_bodies/orientation/value"][:]
-        # Renormalised after every step: unit to rounding.
-        assert np.allclose(np.linalg.norm(q, axis=2), 1.0, atol=1e-15)
+def test_shipped_rigid_scenes_run(source_dir, scene):
+    # test_run.py::test_every_scene_runs_to_a_complete_h5md_file runs every scene in
+    # scenes/ in full, checks the complete file and, where the scene has rigid bodies,
+    # that the orientations stay unit quaternions; running them here again cost 110 s
+    # under the sanitizers. Here: each is shipped, has bodies (so that check applies)
+    # and is not among the scenes it shortens under the sanitizers.
+    text = yaml.safe_load((source_dir / "scenes" / f"{scene}.yaml").read_text())
+    assert text.get("rigid_bodies")
+    assert scene not in test_run.SANITIZED_DURATIONS
 
 
 def test_study_refuses_rigid_bodies_rather_than_measuring_nothing(physim_bin, source_dir, tmp_path):

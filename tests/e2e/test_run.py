@@ -93,6 +93,12 @@ def test_every_scene_runs_to_a_complete_h5md_file(scene, tmp_path):
         has_springs = any(key in text.decode() for key in ("cloth:", "rope:", "soft_body:")) or (
             "springs:" in text.decode() and "rigid_bodies:" not in text.decode())
         assert ("connectivity" in f) == has_springs
+        # Rigid bodies' orientations, renormalised after every step: unit to rounding.
+        # (This is the run of the shipped rigid scenes; test_rigid_bodies.py does not
+        # run them again: mixed_pile alone takes 78 s under the sanitizers.)
+        if "rigid_bodies" in f["particles"]:
+            q = f["particles/rigid_bodies/orientation/value"][:]
+            assert np.allclose(np.linalg.norm(q, axis=2), 1.0, atol=1e-15)
 
 
 def test_free_fall_is_exact_for_rk4(tmp_path):
