@@ -107,9 +107,16 @@ if [ "$mode" = all ]; then
 fi
 t0=$(date +%s)
 status=0
-PHYSIM_SANITIZED=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" -LE bench || status=$?
-cpu_since
-echo "sanitize: sanitized test suite in $(since "$t0") s, $cpu_phase s of CPU ($(stamp)), exit $status" >&2
+# In a subshell, so that its CPU time is the suite's alone: this shell reaps the
+# background fuzzing whenever that ends, which would count it here.
+(
+  cpu_since  # the subshell's children start from zero
+  suite=0
+  PHYSIM_SANITIZED=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" -LE bench || suite=$?
+  cpu_since
+  echo "sanitize: sanitized test suite in $(since "$t0") s, $cpu_phase s of CPU ($(stamp)), exit $suite" >&2
+  exit "$suite"
+) || status=$?
 if [ -n "$fuzz_pid" ]; then
   wait "$fuzz_pid" || status=1
 fi
