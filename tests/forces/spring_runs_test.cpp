@@ -190,15 +190,27 @@ TEST_CASE("spring runs: the fused symplectic Euler step equals derivative + kick
       ++generic_calls;
       return dynamics::eval_derivative(model, t, y, dydt, ws);
     };
-    system.fused_symplectic_euler = [&](double h, VectorXd& y) {
-      return dynamics::fused_symplectic_euler_step(model, h, y, ws);
+    system.fused_symplectic_euler = [&](double h, VectorXd& y, bool& finite) {
+      return dynamics::fused_symplectic_euler_step(model, h, y, ws, &finite);
     };
     integrators::SymplecticEulerIntegrator stepper;
     VectorXd y = y0;
     double t = 0.0;
-    for (int s = 0; s < kSteps; ++s) REQUIRE(stepper.step(system, t, kH, y).status.is_ok());
+    for (int s = 0; s < kSteps; ++s) {
+      const integrators::StepResult r = stepper.step(system, t, kH, y);
+      REQUIRE(r.status.is_ok());
+      CHECK(r.finite_checked == 1);
+    }
     CHECK(generic_calls == 0);  // every step took the fused path
     CHECK(same_bits(y.data(), expected.data(), y.size()));
+
+    // The step's own finite test: a velocity of 1e308 / h overflows to inf, so
+    // the step writes x = inf and v = inf for that particle and says so.
+    VectorXd bad = y0;
+    ParticleView(model.layout, bad).v(0, 5) = 1.0e308 / kH;
+    const integrators::StepResult r = stepper.step(system, t, kH, bad);
+    CHECK(r.finite_checked == 0);
+    CHECK_FALSE(bad.allFinite());
   }
 }
 

@@ -118,13 +118,13 @@ bool can_fuse_symplectic_euler(const Model& model, const Workspace& ws) {
          model.layout.size() == 6 * model.particle_count();
 }
 
-bool fused_symplectic_euler_step(const Model& model, double h, VectorXd& y, Workspace& ws) {
+bool fused_symplectic_euler_step(const Model& model, double h, VectorXd& y, Workspace& ws, bool* finite) {
   forces::SpringRunKernel::ParticleTerms terms;
   terms.mass = model.particles.mass.data();
   terms.inv_mass = model.particles.inv_mass.data();
   terms.gravity = model.has_gravity ? model.gravity.data() : nullptr;
   terms.drag = model.drag;
-  return ws.spring_runs.symplectic_euler_step(h, y.data(), terms, ws.pool.get());
+  return ws.spring_runs.symplectic_euler_step(h, y.data(), terms, ws.pool.get(), finite);
 }
 
 }  // namespace physim::dynamics

@@ -47,7 +47,10 @@ bool can_fuse_symplectic_euler(const Model& model, const Workspace& ws);
 /// the spring pass, instead of seven): the same bits as eval_derivative()
 /// followed by SymplecticEulerIntegrator's update. ws.force is not written.
 /// false, with y unchanged, when the fused pass cannot take this step (a
-/// spring of length 0): the caller then runs the generic step.
-bool fused_symplectic_euler_step(const Model& model, double h, VectorXd& y, Workspace& ws);
+/// spring of length 0): the caller then runs the generic step. With `finite`,
+/// also whether every component of the new y is finite (the model's y is
+/// particles only, and every component is written).
+bool fused_symplectic_euler_step(const Model& model, double h, VectorXd& y, Workspace& ws,
+                                 bool* finite = nullptr);
 
 }  // namespace physim::dynamics

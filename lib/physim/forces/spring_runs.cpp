@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "physim/core/simd_clones.hpp"
 #include "physim/core/thread_pool.hpp"
@@ -73,10 +75,22 @@ void start_forces(long begin, long end, const double* v, double* const f[3],
 
 /// a = f / m, v += h a, x += h v for particles [begin, end) (x, v particle-major,
 /// f as three arrays): eval_derivative()'s a = f w and
-/// SymplecticEulerIntegrator's kick and drift.
+/// SymplecticEulerIntegrator's kick and drift. Returns whether every new x
+/// and v is finite (core/finite.hpp's exponent test on the values as they are
+/// written, so that the simulator need not read the rows again: on two
+/// threads that read pulled every row into the caller's core each step).
 PHYSIM_SIMD_CLONES
-void kick_drift(long begin, long end, double h, const double* __restrict inv_mass, const double* const f[3],
+bool kick_drift(long begin, long end, double h, const double* __restrict inv_mass, const double* const f[3],
                 double* __restrict x, double* __restrict v) {
+  constexpr std::uint64_t kExponent = 0x7FF0000000000000ULL;
+  constexpr std::uint64_t kExponentOne = 0x0010000000000000ULL;
+  constexpr std::uint64_t kSign = 0x8000000000000000ULL;
+  std::uint64_t seen = 0;
+  const auto watch = [&seen](double value) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    seen |= (bits & kExponent) + kExponentOne;
+  };
   const double* __restrict f0 = f[0];
   const double* __restrict f1 = f[1];
   const double* __restrict f2 = f[2];
@@ -89,10 +103,18 @@ void kick_drift(long begin, long end, double h, const double* __restrict inv_mas
     v[3 * i] = v0;
     v[3 * i + 1] = v1;
     v[3 * i + 2] = v2;
-    x[3 * i] = x[3 * i] + h * v0;
-    x[3 * i + 1] = x[3 * i + 1] + h * v1;
-    x[3 * i + 2] = x[3 * i + 2] + h * v2;
+    const double x0 = x[3 * i] + h * v0, x1 = x[3 * i + 1] + h * v1, x2 = x[3 * i + 2] + h * v2;
+    x[3 * i] = x0;
+    x[3 * i + 1] = x1;
+    x[3 * i + 2] = x2;
+    watch(v0);
+    watch(v1);
+    watch(v2);
+    watch(x0);
+    watch(x1);
+    watch(x2);
   }
+  return (seen & kSign) == 0;
 }
 
 /// Rows [begin, end) of a particle-major array (3 per particle) into three arrays.
@@ -229,20 +251,20 @@ int SpringRunKernel::gather(const Pass& pass, long begin, long end) {
   return add_forces(begin, end, pass.x, pass.v);
 }
 
-void SpringRunKernel::scatter(const Pass& pass, long begin, long end) {
+bool SpringRunKernel::scatter(const Pass& pass, long begin, long end) {
   double* f[3];
   force_columns(f);
   if (pass.terms == nullptr) {
     join_rows(begin, end, f, pass.f);
-  } else {
-    kick_drift(begin, end, pass.h, pass.terms->inv_mass, f, pass.y, pass.y + 3 * pass.particles);
+    return true;
   }
+  return kick_drift(begin, end, pass.h, pass.terms->inv_mass, f, pass.y, pass.y + 3 * pass.particles);
 }
 
 bool SpringRunKernel::run_passes(const Pass& pass, ThreadPool* pool) {
   if (pass.tasks == 1) {
     if (gather(pass, 0, pass.particles) != 0) return false;
-    scatter(pass, 0, pass.particles);
+    finite_ = scatter(pass, 0, pass.particles);
     return true;
   }
   // Pass 1 reads every particle's x and v; pass 2 writes a range of them
@@ -253,7 +275,10 @@ bool SpringRunKernel::run_passes(const Pass& pass, ThreadPool* pool) {
         pass.kernel->gather(pass, pass.begin(task), pass.end(task));
   });
   if (!std::all_of(degenerate_.begin(), degenerate_.end(), [](int d) { return d == 0; })) return false;
-  pool->run(pass.tasks, [&pass](int task) { pass.kernel->scatter(pass, pass.begin(task), pass.end(task)); });
+  pool->run(pass.tasks, [&pass](int task) {
+    pass.kernel->degenerate_[static_cast<std::size_t>(task)] = pass.kernel->scatter(pass, pass.begin(task), pass.end(task)) ? 0 : 1;
+  });
+  finite_ = std::all_of(degenerate_.begin(), degenerate_.end(), [](int d) { return d == 0; });
   return true;
 }
 
@@ -262,10 +287,13 @@ bool SpringRunKernel::accumulate(const double* x, const double* v, double* f, Th
   return run_passes(pass, pool);
 }
 
-bool SpringRunKernel::symplectic_euler_step(double h, double* y, const ParticleTerms& terms, ThreadPool* pool) {
+bool SpringRunKernel::symplectic_euler_step(double h, double* y, const ParticleTerms& terms, ThreadPool* pool,
+                                            bool* finite) {
   const long particles = static_cast<long>(particle_count_);
   const Pass pass{this, y, y + 3 * particles, nullptr, y, h, &terms, particles, tasks_for(pool)};
-  return run_passes(pass, pool);
+  const bool taken = run_passes(pass, pool);
+  if (finite != nullptr) *finite = taken && finite_;
+  return taken;
 }
 
 }  // namespace physim::forces

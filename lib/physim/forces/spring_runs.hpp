@@ -87,8 +87,10 @@ class SpringRunKernel {
   /// f = 0 (+ m g) (- drag v) + springs, a = f / m, v += h a, x += h v, in the
   /// same operations as eval_derivative() followed by the integrator's kick
   /// and drift, so the same bits. `y` is [x | v], 6 per particle. false, with
-  /// y unchanged, when a spring has length 0.
-  bool symplectic_euler_step(double h, double* y, const ParticleTerms& terms, ThreadPool* pool);
+  /// y unchanged, when a spring has length 0. With `finite`, also whether
+  /// every new x and v is finite (tested as they are written).
+  bool symplectic_euler_step(double h, double* y, const ParticleTerms& terms, ThreadPool* pool,
+                             bool* finite = nullptr);
 
  private:
   struct Pass;
@@ -102,8 +104,9 @@ class SpringRunKernel {
   /// Pass 1 for particles [begin, end): their forces, starting from f's rows
   /// (accumulate) or from gravity and drag (the fused step), plus the springs.
   int gather(const Pass& pass, long begin, long end);
-  /// Pass 2: the forces back into f's rows, or the kick and drift.
-  void scatter(const Pass& pass, long begin, long end);
+  /// Pass 2: the forces back into f's rows, or the kick and drift; false when
+  /// the kick and drift wrote a value that is not finite.
+  bool scatter(const Pass& pass, long begin, long end);
   bool run_passes(const Pass& pass, ThreadPool* pool);
   int tasks_for(ThreadPool* pool) const;
 
@@ -111,7 +114,8 @@ class SpringRunKernel {
   Index particle_count_ = 0;
   std::vector<SpringRun> runs_;
   std::vector<double> columns_;  ///< forces, three arrays of N (x, y, z)
-  std::vector<int> degenerate_;  ///< zero-length springs seen per task
+  std::vector<int> degenerate_;  ///< zero-length springs seen per task (pass 1), non-finite ranges (pass 2)
+  bool finite_ = true;           ///< the last fused step wrote only finite values
   bool usable_ = false;
 };
 

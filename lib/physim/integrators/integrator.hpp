@@ -40,8 +40,9 @@ struct OdeSystem {
   /// Optional (symplectic_euler): the whole step v += h a(x, v), x += h v in
   /// one fused pass, bit for bit what `derivative` and the update would give
   /// (dynamics::fused_symplectic_euler_step). Returns false, with y unchanged,
-  /// when it cannot take this step; the generic step then runs.
-  std::function<bool(double h, VectorXd& y)> fused_symplectic_euler;
+  /// when it cannot take this step; the generic step then runs. Sets `finite`
+  /// to whether every component of the new y is finite.
+  std::function<bool(double h, VectorXd& y, bool& finite)> fused_symplectic_euler;
 };
 
 /// Outcome of one call to Integrator::step (odeint's success/fail, Drake's DoStep).
@@ -52,6 +53,10 @@ struct StepResult {
   double h_next = 0.0;        ///< [s] suggested next step
   double error_norm = 0.0;    ///< weighted RMS error estimate; 0 for methods without one
   int rhs_evaluations = 0;    ///< derivative evaluations spent in this call
+  /// The step itself tested every component of the new y: 1 all finite, 0 not;
+  /// -1 not tested (the caller's check runs). Only a step that writes all of y
+  /// (the fused symplectic Euler pass) sets it.
+  int finite_checked = -1;
 };
 
 /// Error control of adaptive methods: weighted RMS norm of the error estimate

@@ -18,7 +18,9 @@ StepResult SymplecticEulerIntegrator::step(const OdeSystem& system, double& t, d
   const Index p = system.position_size;
 
   // The fused pass, when the system has one and it can take this step.
-  if (system.fused_symplectic_euler && system.fused_symplectic_euler(h, y)) {
+  bool finite = false;
+  if (system.fused_symplectic_euler && system.fused_symplectic_euler(h, y, finite)) {
+    result.finite_checked = finite ? 1 : 0;
     t += h;
     result.h_taken = h;
     result.rhs_evaluations = 1;

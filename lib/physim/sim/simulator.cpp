@@ -172,8 +172,8 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   system_.inverse_mass = dynamics::coordinate_inverse_mass(model);
   // Symplectic Euler on springs, gravity and drag only: the fused step (same bits, fewer passes).
   if (settings.integrator == "symplectic_euler" && !events_ && dynamics::can_fuse_symplectic_euler(model_, workspace_)) {
-    system_.fused_symplectic_euler = [this](double h, VectorXd& y) {
-      return dynamics::fused_symplectic_euler_step(model_, h, y, workspace_);
+    system_.fused_symplectic_euler = [this](double h, VectorXd& y, bool& finite) {
+      return dynamics::fused_symplectic_euler_step(model_, h, y, workspace_, &finite);
     };
   }
 
@@ -370,8 +370,13 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       if (resolve_body_contacts(h, row)) integrator_->reset();
       if (!project_if_asked(result)) return result;
 
-      // The one chokepoint for numerical failure.
-      if (!all_finite(state_.y.data(), static_cast<std::size_t>(state_.y.size()))) {
+      // The one chokepoint for numerical failure. A step that tested all of y
+      // as it wrote it (the fused pass: no contacts or projection follow it)
+      // spares the second read, which on two threads would pull every row
+      // into this core each step.
+      const bool finite = r.finite_checked == 1 ||
+                          (r.finite_checked == -1 && all_finite(state_.y.data(), static_cast<std::size_t>(state_.y.size())));
+      if (!finite) {
         fail(result, describe_non_finite(state_.t, step));
         return result;
       }
