@@ -94,8 +94,8 @@ def test_jelly_cube_falls_exactly_as_the_discrete_free_fall_then_lands_on_the_fl
 
 
 def test_the_parallel_passes_give_the_same_file_on_1_and_2_threads(physim_bin, source_dir, tmp_path):
-    # The 128 x 128 sheet is above both parallel thresholds: 64 770 springs (the
-    # explicit spring pass runs on the pool from 16 384) and about 8 000
+    # The 128 x 128 sheet is above both parallel thresholds: 64 770 springs in
+    # runs (the fused explicit step shares them from 2 048) and about 8 000
     # constraints per colour (the projection, from 4 096).
     scene = source_dir / "scenes" / "cloth_128.yaml"
     solvers = {"xpbd": [], "symplectic_euler": ["--set", "solver={integrator: symplectic_euler, dt: 1.0416666666666667e-3}"]}

@@ -8,7 +8,9 @@
 // for part of its wall time, which the CPU time leaves out (for one thread it
 // is the throughput a free core gives; for two it also counts the spinning of
 // the pool, so there only the wall time is a throughput). First, per size, the
-// two kernels alone in thread CPU time (kernel_rows).
+// kernels alone in thread CPU time (kernel_rows): the plain loop's forces, the
+// run-organised spring pass (physim_runs: what the simulator uses for a
+// generated cloth), the serial spring pass (physim) and the XPBD sweep.
 //
 // usage: cloth_bench [repeats]     prints one JSON object per configuration
 #include <algorithm>
