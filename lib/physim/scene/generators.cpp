@@ -157,36 +157,34 @@ void generate_soft_body(const SoftBodySpec& spec, int first_particle, Generated&
 
   if (spec.shear > 0.0) {
     const double ks = spec.shear;
-    // Diagonals along a lattice row (i = 0 .. n - 2 or n - 1) for fixed (j, k),
-    // one kind after the other, so that each is a run of consecutive particles
-    // for the spring pass (forces/spring_runs.hpp).
-    const auto row = [&](int count, int j, int k, int ax, int ay, int az, int bx, int by, int bz) {
-      for (int i = 0; i < count; ++i) spring(id(i + ax, j + ay, k + az), id(i + bx, j + by, k + bz), ks);
-    };
     // Face diagonals: xy, xz, yz planes, both diagonals of every face.
     for (int k = 0; k < nz; ++k)
-      for (int j = 0; j + 1 < ny; ++j) {
-        row(nx - 1, j, k, 0, 0, 0, 1, 1, 0);
-        row(nx - 1, j, k, 1, 0, 0, 0, 1, 0);
-      }
+      for (int j = 0; j + 1 < ny; ++j)
+        for (int i = 0; i + 1 < nx; ++i) {
+          spring(id(i, j, k), id(i + 1, j + 1, k), ks);
+          spring(id(i + 1, j, k), id(i, j + 1, k), ks);
+        }
     for (int k = 0; k + 1 < nz; ++k)
-      for (int j = 0; j < ny; ++j) {
-        row(nx - 1, j, k, 0, 0, 0, 1, 0, 1);
-        row(nx - 1, j, k, 1, 0, 0, 0, 0, 1);
-      }
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i + 1 < nx; ++i) {
+          spring(id(i, j, k), id(i + 1, j, k + 1), ks);
+          spring(id(i + 1, j, k), id(i, j, k + 1), ks);
+        }
     for (int k = 0; k + 1 < nz; ++k)
-      for (int j = 0; j + 1 < ny; ++j) {
-        row(nx, j, k, 0, 0, 0, 0, 1, 1);
-        row(nx, j, k, 0, 1, 0, 0, 0, 1);
-      }
+      for (int j = 0; j + 1 < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          spring(id(i, j, k), id(i, j + 1, k + 1), ks);
+          spring(id(i, j + 1, k), id(i, j, k + 1), ks);
+        }
     // Body diagonals of every cell.
     for (int k = 0; k + 1 < nz; ++k)
-      for (int j = 0; j + 1 < ny; ++j) {
-        row(nx - 1, j, k, 0, 0, 0, 1, 1, 1);
-        row(nx - 1, j, k, 1, 0, 0, 0, 1, 1);
-        row(nx - 1, j, k, 0, 1, 0, 1, 0, 1);
-        row(nx - 1, j, k, 1, 1, 0, 0, 0, 1);
-      }
+      for (int j = 0; j + 1 < ny; ++j)
+        for (int i = 0; i + 1 < nx; ++i) {
+          spring(id(i, j, k), id(i + 1, j + 1, k + 1), ks);
+          spring(id(i + 1, j, k), id(i, j + 1, k + 1), ks);
+          spring(id(i, j + 1, k), id(i + 1, j, k + 1), ks);
+          spring(id(i + 1, j + 1, k), id(i, j, k + 1), ks);
+        }
   }
   set_rest_lengths(out, first_spring, first_particle, first_local);
 }
