@@ -46,11 +46,14 @@ enum class Method { kPbd, kXpbd };
 
 class DistanceProjector final : public integrators::PositionProjector {
  public:
-  /// A colour with fewer constraints than this is swept on the calling thread:
-  /// waking the pool costs about as much as projecting a few thousand constraints
-  /// (tools/bench/cloth_bench: 64 x 64 cloth, about 2000 per colour, was slower on 2 threads).
-  /// Which path runs changes no bit of the result.
-  static constexpr int kDefaultParallelMinimum = 4096;
+  /// A colour with fewer constraints than this is swept on the calling thread.
+  /// Measured with tools/bench/cloth_bench on the idle machine, pinned pool and
+  /// one-region projection: at 1024 the 64 x 64 sheet (about 2000 per colour)
+  /// runs 1.27x (1 sweep) and 1.6x (4 sweeps) faster on 2 threads; at 256 the
+  /// 32 x 32 sheet (about 500 per colour) gained nothing with one sweep. (With
+  /// a pool hand-off per colour the threshold had to be 4096.) Which path runs
+  /// changes no bit of the result.
+  static constexpr int kDefaultParallelMinimum = 1024;
 
   /// `pool` (may be null: serial) must outlive the projector.
   DistanceProjector(const Model& model, Method method, int iterations, ThreadPool* pool,
