@@ -8,8 +8,23 @@
 /// Integer and/add/or only, so the compiler vectorises it with SSE2 and the
 /// answer is exact (no floating-point operation, no rounding, no signalling NaN).
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 namespace physim {
+
+/// The exponent test for one value, to OR into an accumulator that starts at
+/// 0: the accumulator's sign bit ends set exactly when some value was inf or
+/// NaN (finite_marks_ok). For loops that test values as they write them.
+inline std::uint64_t finite_mark(double value) {
+  constexpr std::uint64_t kExponent = 0x7FF0000000000000ULL;
+  constexpr std::uint64_t kExponentOne = 0x0010000000000000ULL;
+  std::uint64_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return (bits & kExponent) + kExponentOne;
+}
+
+inline bool finite_marks_ok(std::uint64_t marks) { return (marks & 0x8000000000000000ULL) == 0; }
 
 /// Built for AVX-512, AVX2 and baseline x86-64 (core/simd_clones.hpp): the
 /// answer is exact on each.

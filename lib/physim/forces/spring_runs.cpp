@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
+#include "physim/core/finite.hpp"
 #include "physim/core/simd_clones.hpp"
 #include "physim/core/thread_pool.hpp"
 
@@ -82,15 +82,7 @@ void start_forces(long begin, long end, const double* v, double* const f[3],
 PHYSIM_SIMD_CLONES
 bool kick_drift(long begin, long end, double h, const double* __restrict inv_mass, const double* const f[3],
                 double* __restrict x, double* __restrict v) {
-  constexpr std::uint64_t kExponent = 0x7FF0000000000000ULL;
-  constexpr std::uint64_t kExponentOne = 0x0010000000000000ULL;
-  constexpr std::uint64_t kSign = 0x8000000000000000ULL;
-  std::uint64_t seen = 0;
-  const auto watch = [&seen](double value) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &value, sizeof bits);
-    seen |= (bits & kExponent) + kExponentOne;
-  };
+  std::uint64_t marks = 0;
   const double* __restrict f0 = f[0];
   const double* __restrict f1 = f[1];
   const double* __restrict f2 = f[2];
@@ -107,14 +99,10 @@ bool kick_drift(long begin, long end, double h, const double* __restrict inv_mas
     x[3 * i] = x0;
     x[3 * i + 1] = x1;
     x[3 * i + 2] = x2;
-    watch(v0);
-    watch(v1);
-    watch(v2);
-    watch(x0);
-    watch(x1);
-    watch(x2);
+    marks |= finite_mark(v0) | finite_mark(v1) | finite_mark(v2) | finite_mark(x0) | finite_mark(x1) |
+             finite_mark(x2);
   }
-  return (seen & kSign) == 0;
+  return finite_marks_ok(marks);
 }
 
 /// Rows [begin, end) of a particle-major array (3 per particle) into three arrays.
