@@ -29,6 +29,9 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
   }
   const Colouring colouring = colour_pairs(a, b, static_cast<int>(model.particle_count()));
   colouring_offsets_ = colouring.offsets;
+  for (std::size_t c = 0; c + 1 < colouring_offsets_.size(); ++c) {
+    splits_a_colour_ = splits_a_colour_ || colouring_offsets_[c + 1] - colouring_offsets_[c] >= parallel_minimum_;
+  }
   for (const int c : colouring.order) {
     const auto s = static_cast<std::size_t>(spring_of[static_cast<std::size_t>(c)]);
     a_.push_back(model.springs.i[s]);
@@ -159,15 +162,14 @@ void sweep_later_pbd(int begin, int end, const SweepArrays& s, const double* x_s
 
 }  // namespace
 
-template <bool kFirstSweep>
-void DistanceProjector::sweep(int begin, int end, const double* x_start, double* p) {
+void DistanceProjector::sweep(bool first, int begin, int end, const double* x_start, double* p) {
   const SweepArrays s{a_.data(), b_.data(), wa_.data(), wb_.data(), rest_.data(), alpha_tilde_.data(),
                       gamma_.data(), inv_denominator_.data(), lambda_.data(), start_vector_[0].data(),
                       start_vector_[1].data(), start_vector_[2].data()};
   if (method_ == Method::kXpbd) {
-    (kFirstSweep ? sweep_first_xpbd : sweep_later_xpbd)(begin, end, s, x_start, p);
+    (first ? sweep_first_xpbd : sweep_later_xpbd)(begin, end, s, x_start, p);
   } else {
-    (kFirstSweep ? sweep_first_pbd : sweep_later_pbd)(begin, end, s, x_start, p);
+    (first ? sweep_first_pbd : sweep_later_pbd)(begin, end, s, x_start, p);
   }
 }
 
@@ -193,12 +195,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
 
   const int colours = colour_count();
   const int tasks = pool_ != nullptr ? pool_->thread_count() : 1;
-  bool parallel = false;
-  for (int c = 0; c < colours; ++c) {
-    parallel = parallel || colouring_offsets_[static_cast<std::size_t>(c) + 1] -
-                                   colouring_offsets_[static_cast<std::size_t>(c)] >= parallel_minimum_;
-  }
-  if (tasks > 1 && parallel && !contacts && !bodies_) {
+  if (tasks > 1 && splits_a_colour_ && !contacts && !bodies_) {
     // One parallel region for all sweeps: a barrier per colour instead of a
     // hand-off through the pool per colour. (With contacts or bodies, their
     // passes run between sweeps, the contacts' on the pool themselves: the
@@ -220,11 +217,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
       const int begin = colouring_offsets_[static_cast<std::size_t>(c)];
       const int end = colouring_offsets_[static_cast<std::size_t>(c) + 1];
       if (tasks == 1 || end - begin < parallel_minimum_) {
-        if (iteration == 0) {
-          sweep<true>(begin, end, x_start, p);
-        } else {
-          sweep<false>(begin, end, x_start, p);
-        }
+        sweep(iteration == 0, begin, end, x_start, p);
         continue;
       }
       // Disjoint particles within a colour: any split gives the same bits. The
@@ -240,11 +233,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
         const long size = job.size;
         const int lo = job.begin + static_cast<int>(size * task / job.tasks);
         const int hi = job.begin + static_cast<int>(size * (task + 1) / job.tasks);
-        if (job.first) {
-          job.self->sweep<true>(lo, hi, job.x_start, job.p);
-        } else {
-          job.self->sweep<false>(lo, hi, job.x_start, job.p);
-        }
+        job.self->sweep(job.first, lo, hi, job.x_start, job.p);
       });
     }
     if (contacts) contacts_.project(x_start, p);
@@ -283,11 +272,7 @@ void DistanceProjector::sweep_region(int task, int tasks, SpinBarrier& barrier, 
       } else if (task != 0) {
         hi = lo;  // a small colour: task 0 alone
       }
-      if (iteration == 0) {
-        sweep<true>(lo, hi, x_start, p);
-      } else {
-        sweep<false>(lo, hi, x_start, p);
-      }
+      sweep(iteration == 0, lo, hi, x_start, p);
       barrier.arrive_and_wait();  // the next colour may move these particles
     }
   }

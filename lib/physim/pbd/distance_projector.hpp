@@ -76,9 +76,8 @@ class DistanceProjector final : public integrators::PositionProjector {
 
  private:
   /// Projects constraints [begin, end) of the coloured order once; the first
-  /// sweep of a substep also stores each constraint's start vector x_a - x_b.
-  template <bool kFirstSweep>
-  void sweep(int begin, int end, const double* x_start, double* p);
+  /// sweep of a substep (`first`) also stores each constraint's start vector x_a - x_b.
+  void sweep(bool first, int begin, int end, const double* x_start, double* p);
   /// Task `task` of `tasks` of a projection run as one parallel region: every
   /// sweep and colour, its share of each colour from parallel_minimum_ up
   /// (task 0 takes smaller colours whole), a barrier after each colour.
@@ -88,6 +87,7 @@ class DistanceProjector final : public integrators::PositionProjector {
   int iterations_;
   ThreadPool* pool_;
   int parallel_minimum_;
+  bool splits_a_colour_ = false;  ///< some colour has parallel_minimum_ constraints or more
   // Structure-of-arrays in coloured order.
   std::vector<int> a_, b_;
   std::vector<double> rest_, compliance_, damping_;  ///< r [m], alpha = 1/k [m/N], beta = kd [N s/m]
