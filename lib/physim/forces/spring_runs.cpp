@@ -257,16 +257,16 @@ bool SpringRunKernel::run_passes(const Pass& pass, ThreadPool* pool) {
   }
   // Pass 1 reads every particle's x and v; pass 2 writes a range of them
   // (the fused step) or of f, so a hand-off between the two.
-  degenerate_.assign(static_cast<std::size_t>(pass.tasks), 0);
+  task_counts_.assign(static_cast<std::size_t>(pass.tasks), 0);
   pool->run(pass.tasks, [&pass](int task) {
-    pass.kernel->degenerate_[static_cast<std::size_t>(task)] =
+    pass.kernel->task_counts_[static_cast<std::size_t>(task)] =
         pass.kernel->gather(pass, pass.begin(task), pass.end(task));
   });
-  if (!std::all_of(degenerate_.begin(), degenerate_.end(), [](int d) { return d == 0; })) return false;
+  if (!std::all_of(task_counts_.begin(), task_counts_.end(), [](int d) { return d == 0; })) return false;
   pool->run(pass.tasks, [&pass](int task) {
-    pass.kernel->degenerate_[static_cast<std::size_t>(task)] = pass.kernel->scatter(pass, pass.begin(task), pass.end(task)) ? 0 : 1;
+    pass.kernel->task_counts_[static_cast<std::size_t>(task)] = pass.kernel->scatter(pass, pass.begin(task), pass.end(task)) ? 0 : 1;
   });
-  finite_ = std::all_of(degenerate_.begin(), degenerate_.end(), [](int d) { return d == 0; });
+  finite_ = std::all_of(task_counts_.begin(), task_counts_.end(), [](int d) { return d == 0; });
   return true;
 }
 

@@ -114,7 +114,7 @@ class SpringRunKernel {
   Index particle_count_ = 0;
   std::vector<SpringRun> runs_;
   std::vector<double> columns_;  ///< forces, three arrays of N (x, y, z)
-  std::vector<int> degenerate_;  ///< zero-length springs seen per task (pass 1), non-finite ranges (pass 2)
+  std::vector<int> task_counts_;  ///< per task: zero-length springs met (pass 1), then 1 if it wrote a non-finite value (pass 2)
   bool finite_ = true;           ///< the last fused step wrote only finite values
   bool usable_ = false;
 };
