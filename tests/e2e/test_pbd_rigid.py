@@ -4,12 +4,11 @@ The body prediction and contacts keep no state outside y (contacts are found
 anew every substep), so a run stopped by SIGTERM and resumed from its
 checkpoint holds the same bits as an uninterrupted one; and every body pass is
 serial in a fixed order, so 1 and 2 threads write the same bytes."""
-import signal
 import subprocess
-import time
 
 import h5py
-import numpy as np
+
+from resume_support import assert_same_datasets, run_until_sigterm
 
 # An 8 x 8 sheet of sphere particles on a crate, next to a ball, on a floor:
 # body-plane, body-particle and (sheet edge over the ball) contacts.
@@ -30,47 +29,17 @@ cloth:
 """
 
 
-def datasets(path):
-    """Every dataset but the checkpoint's, as bytes by name."""
-    out = {}
-    with h5py.File(path, "r") as f:
-        def visit(name, obj):
-            if isinstance(obj, h5py.Dataset) and not name.startswith("physim/checkpoint"):
-                value = obj[()]
-                data = value.tolist() if obj.dtype.kind == "O" else np.asarray(value).tobytes()
-                out[name] = (obj.shape, obj.dtype.str, data)
-        f.visititems(visit)
-    return out
-
-
 def test_xpbd_bodies_resume_bit_for_bit(physim_bin, tmp_path):
     scene = tmp_path / "scene.yaml"
     scene.write_text(SCENE)
     whole = tmp_path / "whole.h5"
     proc = subprocess.run([physim_bin, "run", scene, "-o", whole, "-q"], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
-    partial = tmp_path / "cut.h5.partial"
-    run = subprocess.Popen([physim_bin, "run", scene, "-o", "cut.h5", "--flush-interval", "0.02"], cwd=tmp_path,
-                           stderr=subprocess.PIPE, text=True)
-    while run.poll() is None:
-        try:
-            with h5py.File(partial, "r") as f:
-                rows = f["particles/points/position/time"].shape[0]
-        except (OSError, KeyError):
-            rows = 0
-        if rows >= 0.2 * (10 * 50 + 1):
-            run.send_signal(signal.SIGTERM)
-            break
-        time.sleep(0.005)
-    _, stderr = run.communicate(timeout=120)
-    assert run.returncode == 75, f"exit {run.returncode} (finished before the signal?)\n{stderr}"
+    partial = run_until_sigterm(physim_bin, scene, tmp_path, "particles/points/position/time", 0.2 * (10 * 50 + 1))
     proc = subprocess.run([physim_bin, "run", scene, "--resume", partial, "-q"], cwd=tmp_path, capture_output=True,
                           text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
-    a, b = datasets(whole), datasets(tmp_path / "cut.h5")
-    assert a.keys() == b.keys()
-    differing = [name for name in a if a[name] != b[name]]
-    assert not differing, f"datasets differ after resume: {differing}"
+    assert_same_datasets(whole, tmp_path / "cut.h5")
     # The sheet lies on the crate: the run is not of bodies that never touched anything.
     with h5py.File(whole, "r") as f:
         z = f["particles/points/position/value"][-1, :, 2]

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
+from resume_support import assert_same_datasets, run_until_sigterm
 import test_run  # SANITIZED_DURATIONS: the scenes it shortens under the sanitizers
 
 # A sphere (isotropic inertia: omega stays constant exactly) spinning at 2 rad/s
@@ -222,53 +223,22 @@ def test_a_pile_run_twice_gives_identical_bytes(physim_bin, source_dir, tmp_path
     assert outs[0] == outs[1]
 
 
-def rigid_datasets(path):
-    """Every dataset but the checkpoint's, as bytes by name."""
-    out = {}
-    with h5py.File(path, "r") as f:
-        def visit(name, obj):
-            if isinstance(obj, h5py.Dataset) and not name.startswith("physim/checkpoint"):
-                value = obj[()]
-                data = value.tolist() if obj.dtype.kind == "O" else np.asarray(value).tobytes()
-                out[name] = (obj.shape, obj.dtype.str, data)
-        f.visititems(visit)
-    return out
-
-
 def test_resume_with_a_warm_started_contact_cache_equals_the_uninterrupted_run(physim_bin, source_dir, tmp_path):
     # The ten-box stack rests on warm-started impulses: a resumed run must get the
     # cache from the checkpoint (/physim/checkpoint/contact_cache) to continue
     # bit for bit. SIGTERM once the partial file holds a fifth of the samples.
-    import signal
-    import time
     scene = source_dir / "scenes" / "ten_box_stack.yaml"
     extra = ["--set", "duration=20"]
     whole = tmp_path / "whole.h5"
     proc = subprocess.run([physim_bin, "run", scene, "-o", whole, "-q", *extra], capture_output=True, text=True,
                           timeout=300)
     assert proc.returncode == 0, proc.stderr
-    partial = tmp_path / "cut.h5.partial"
-    run = subprocess.Popen([physim_bin, "run", scene, "-o", "cut.h5", *extra, "--flush-interval", "0.02"],
-                           cwd=tmp_path, stderr=subprocess.PIPE, text=True)
-    while run.poll() is None:
-        try:
-            with h5py.File(partial, "r") as f:
-                rows = f["particles/rigid_bodies/position/time"].shape[0]
-        except (OSError, KeyError):
-            rows = 0
-        if rows >= 0.2 * (20 * 50 + 1):
-            run.send_signal(signal.SIGTERM)
-            break
-        time.sleep(0.005)
-    _, stderr = run.communicate(timeout=120)
-    assert run.returncode == 75, f"exit {run.returncode} (finished before the signal?)\n{stderr}"
+    partial = run_until_sigterm(physim_bin, scene, tmp_path, "particles/rigid_bodies/position/time",
+                                0.2 * (20 * 50 + 1), extra)
     with h5py.File(partial, "r") as f:
         cache = f["physim/checkpoint/contact_cache"][:]
         assert cache[0] == 40  # 4 points on the floor and under each of the 9 boxes above
     proc = subprocess.run([physim_bin, "run", scene, "--resume", partial, "-q", *extra], cwd=tmp_path,
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
-    a, b = rigid_datasets(whole), rigid_datasets(tmp_path / "cut.h5")
-    assert a.keys() == b.keys()
-    differing = [name for name in a if a[name] != b[name]]
-    assert not differing, f"datasets differ after resume: {differing}"
+    assert_same_datasets(whole, tmp_path / "cut.h5")
