@@ -63,11 +63,11 @@ void write_summary(const std::string& target, const std::string& text) {
 
 }  // namespace
 
-const char* adaptive_name(scene::AdaptiveMode mode) {
+const char* adaptive_name(scene::StepControl mode) {
   switch (mode) {
-    case scene::AdaptiveMode::kDoubling: return "doubling";
-    case scene::AdaptiveMode::kEmbedded: return "embedded";
-    case scene::AdaptiveMode::kNone: break;
+    case scene::StepControl::kDoubling: return "doubling";
+    case scene::StepControl::kEmbedded: return "embedded";
+    case scene::StepControl::kFixed: break;
   }
   return "none";
 }
@@ -175,7 +175,7 @@ int run_command(const RunOptions& given) {
   info.scene_sha256 = sha256_hex(scene.source_text);
   info.overrides = scene.overrides;
   info.integrator = settings.integrator;
-  info.adaptive = adaptive_name(scene.solver.adaptive);
+  info.adaptive = adaptive_name(scene.solver.control);
   info.rtol = settings.rtol;
   info.atol = settings.atol;
   info.dt_min = settings.dt_min;
@@ -261,7 +261,7 @@ int run_command(const RunOptions& given) {
       .key("output").value(final_file)
       .key("scene").value(scene.source_path)
       .key("integrator").value(settings.integrator)
-      .key("adaptive").value(adaptive_name(scene.solver.adaptive))
+      .key("adaptive").value(adaptive_name(scene.solver.control))
       .key("dt").value(fixed ? grid.dt_effective : settings.dt)
       .key("threads").value(settings.threads)
       .key("accepted_steps").value(result.stats.accepted_steps)

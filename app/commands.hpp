@@ -89,7 +89,7 @@ int schema_command();
 int integrators_command(bool json);
 
 /// "none", "doubling" or "embedded".
-const char* adaptive_name(scene::AdaptiveMode mode);
+const char* adaptive_name(scene::StepControl mode);
 /// The simulator's settings for a loaded scene; threads 0 means one per hardware thread.
 sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int threads);
 

@@ -18,6 +18,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/core/sha256.hpp"
 #include "physim/core/status.hpp"
+#include "physim/integrators/registry.hpp"
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
 #include "physim/study/error_metrics.hpp"
@@ -287,11 +288,15 @@ int study_command(const StudyOptions& options) {
   }
   request.scene_dt = scene.solver.dt;
   request.sample_interval = 1.0 / scene.output.rate;
-  // As `run` does, implicit_euler refuses scenes with constraints (README "Constraints").
+  // As `run` does, a method without constraint support refuses scenes with constraints.
   for (const study::MethodSpec& method : request.methods) {
-    if (method.integrator == "implicit_euler" && !scene.constraints.empty()) {
-      print_error("--integrators: implicit_euler does not take constraints (its linearisation has no constraint "
-                  "Jacobian, and with explicit constraint forces the energy rises); study explicit methods");
+    const integrators::IntegratorInfo* info = integrators::find_integrator(method.integrator);
+    if (info != nullptr && !info->constraints && !scene.constraints.empty()) {
+      print_error("--integrators: " + method.integrator + " does not take constraints" +
+                  (info->implicit ? " (its linearisation has no constraint Jacobian, and with explicit constraint "
+                                    "forces the energy rises)"
+                                  : "") +
+                  "; study explicit methods");
       return to_int(ExitCode::kUsage);
     }
   }

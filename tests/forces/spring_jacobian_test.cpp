@@ -275,7 +275,9 @@ TEST_CASE("assembled Jacobians of a model: symmetric, negative semidefinite, wit
         abs_d += std::abs(d_springs(3 * i + c, col));
       }
       CHECK(std::abs(sum_k) <= 8.0 * kEps * abs_k);
-      CHECK(std::abs(sum_d) <= 8.0 * kEps * abs_d);
+      // d_springs = d + drag I: the diagonal entry of d rounded the sum of the
+      // spring terms and -drag, so adding drag back leaves up to eps drag.
+      CHECK(std::abs(sum_d) <= 8.0 * kEps * (abs_d + model.drag));
     }
   }
 

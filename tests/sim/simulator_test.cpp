@@ -58,7 +58,7 @@ Recorded run(const scene::SceneDesc& s, sim::RunResult* result = nullptr, int th
 scene::SceneDesc two_mass_oscillator() {
   scene::SceneDesc s;
   s.duration = 2.0;
-  s.solver = {"rk4", 1.0e-3};
+  s.solver = {.integrator = "rk4", .dt = 1.0e-3};
   s.output.rate = 50.0;
   scene::ParticleDesc a, b;
   a.name = "a";
@@ -128,7 +128,7 @@ TEST_CASE("internal forces conserve total momentum to round-off", "[sim]") {
   s.gravitation = scene::GravitationDesc{0.1, 0.05};
   s.coulomb = scene::CoulombDesc{0.1, 0.05};
   s.duration = 0.5;
-  s.solver = {GENERATE(as<std::string>{}, "rk4", "verlet"), 1.0e-3};
+  s.solver = {.integrator = GENERATE(as<std::string>{}, "rk4", "verlet"), .dt = 1.0e-3};
   s.output.rate = 10.0;
   const Recorded r = run(s);
   const Vec3 p0 = r.observables.front().linear_momentum;
@@ -146,7 +146,7 @@ TEST_CASE("1 and 2 threads give bit-identical trajectories", "[sim]") {
   s.gravitation = scene::GravitationDesc{1.0e-3, 0.05};
   s.duration = 0.05;
   s.output.rate = 100.0;
-  s.solver = {"rk4", 2.0e-3};
+  s.solver = {.integrator = "rk4", .dt = 2.0e-3};
   const Recorded one = run(s, nullptr, 1);
   const Recorded two = run(s, nullptr, 2);
   REQUIRE(one.states.size() == two.states.size());
@@ -165,7 +165,7 @@ TEST_CASE("a step beyond the stability limit is refused before the run starts", 
   auto s = two_mass_oscillator();
   // omega = 2000 rad/s with dt = 1e-2: omega dt = 20, far beyond rk4's stability limit (2.8).
   s.springs[0].stiffness = 1.0e6;
-  s.solver = {"rk4", 1.0e-2};
+  s.solver = {.integrator = "rk4", .dt = 1.0e-2};
   s.duration = 100.0;
   s.output.rate = 10.0;
   sim::RunResult result;
@@ -182,7 +182,7 @@ TEST_CASE("the stability check passes steps inside the limit", "[sim]") {
   // rk4 is stable up to omega dt = 2.83: at 2.5 the mode decays, the run completes.
   auto s = two_mass_oscillator();
   s.springs[0].stiffness = 1.0e6;  // omega = 2000 rad/s
-  s.solver = {"rk4", 2.5 / 2000.0};
+  s.solver = {.integrator = "rk4", .dt = 2.5 / 2000.0};
   s.output.rate = 800.0;           // one step per sample
   s.duration = 1.0;
   sim::RunResult result;
@@ -195,7 +195,7 @@ TEST_CASE("a non-finite state stops the run with status failed and exit code 5",
   auto s = test::random_particles(2);
   s.particles[1].position = s.particles[0].position;
   s.gravitation = scene::GravitationDesc{1.0, 0.0};
-  s.solver = {"rk4", 1.0e-3};
+  s.solver = {.integrator = "rk4", .dt = 1.0e-3};
   sim::RunResult result;
   const Recorded r = run(s, &result);
   CHECK(result.status == output::RunStatus::kFailed);
@@ -220,7 +220,7 @@ TEST_CASE("the energy watch stops a collapse that gains energy before it overflo
     p.mass = 1.0;
   }
   s.gravitation = scene::GravitationDesc{1.0, 0.0};
-  s.solver = {"rk4", 1.0e-2};
+  s.solver = {.integrator = "rk4", .dt = 1.0e-2};
   s.output.rate = 10.0;
   s.duration = 5.0;
   sim::RunResult result;

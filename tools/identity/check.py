@@ -23,6 +23,7 @@ import hashlib
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -52,14 +53,18 @@ def digest(path):
 def run_one(binary, scene, label, extra, frames):
     """Runs one scene variant in a scratch directory; returns {relative path: sha256} and the exit code."""
     with tempfile.TemporaryDirectory(prefix="physim-identity-") as scratch:
+        # The scene is named as given on the command line in the output's
+        # provenance: run it as scenes/NAME.yaml from a copy of scenes/, so that
+        # two checkouts in different directories write the same bytes.
         work = pathlib.Path(scratch)
-        cmd = [binary, "run", str(scene), "-o", str(work / "out.h5"), "--quiet", *extra]
+        shutil.copytree(scene.parent, work / "scenes")
+        cmd = [binary, "run", f"scenes/{scene.name}", "-o", "out.h5", "--quiet", *extra]
         if frames:
-            cmd += ["--frames", str(work / "frames")]
+            cmd += ["--frames", "frames"]
         proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
         files = {}
         for path in sorted(work.rglob("*")):
-            if path.is_file():
+            if path.is_file() and path.relative_to(work).parts[0] != "scenes":
                 files[str(path.relative_to(work))] = digest(path)
         return {"exit_code": proc.returncode, "files": files}
 

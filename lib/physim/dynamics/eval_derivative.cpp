@@ -2,22 +2,11 @@
 
 #include <algorithm>
 
-#include "physim/forces/pairwise_force.hpp"
+#include "physim/dynamics/force_kinds.hpp"
 #include "physim/forces/spring_force.hpp"
-#include "physim/forces/uniform_forces.hpp"
 #include "physim/state/state.hpp"
 
 namespace physim::dynamics {
-
-namespace {
-
-/// Below this many springs the serial pass is faster than waking the pool twice
-/// (measured with tools/bench/cloth_bench: a 64 x 64 cloth, 16 002 springs, ran
-/// slower on 2 threads than on 1).
-/// Both passes give the same bits (spring_force.hpp), so this changes no result.
-constexpr Index kParallelSprings = 16384;
-
-}  // namespace
 
 Workspace::Workspace(const Model& model, int threads)
     : force(3, model.particle_count()),
@@ -31,7 +20,7 @@ Workspace::Workspace(const Model& model, int threads)
                                                                   std::move(masses));
   }
   spring_runs = forces::SpringRunKernel(model.springs, model.particle_count());
-  if (pool && !spring_runs.usable() && model.springs.size() >= kParallelSprings) {
+  if (pool && !spring_runs.usable() && model.springs.size() >= forces::kParallelSpringCount) {
     springs = forces::SpringScratch(model.springs, model.particle_count());
   }
 }
@@ -53,34 +42,9 @@ Status add_constraint_forces(const Model& model, const VectorXd& y, Workspace& w
 }
 
 void accumulate_forces(const Model& model, double /*t*/, const VectorXd& y, Workspace& ws) {
-  const ConstParticleView p(model.layout, y);
-  Matrix3Xd& f = ws.force;
-  f.setZero();
-  if (model.has_gravity) forces::accumulate_gravity(model.particles, model.gravity, f);
-  if (model.drag > 0.0) forces::accumulate_drag(model.drag, p.v, f);
-  // The scratch belongs to the model the workspace was made for. Every spring
-  // path gives the serial loop's bits (spring_runs.hpp, spring_force.hpp).
-  if (ws.spring_runs.usable() && ws.spring_runs.built_for(model.springs) &&
-      ws.spring_runs.accumulate(p.x.data(), p.v.data(), f.data(), ws.pool.get())) {
-    // done
-  } else if (ws.pool && model.springs.size() >= kParallelSprings &&
-      ws.springs.active.size() == static_cast<std::size_t>(model.springs.size())) {
-    forces::accumulate_springs_parallel(model.springs, p.x, p.v, f, ws.springs, *ws.pool);
-  } else if (model.springs.size() > 0) {
-    forces::accumulate_springs(model.springs, p.x, p.v, f);
-  }
-  if (model.gravitation) {
-    forces::accumulate_pairwise(*model.gravitation, model.particles.mass, p.x, f, ws.gravitation,
-                                ws.pool.get());
-  }
-  if (model.coulomb) {
-    forces::accumulate_pairwise(*model.coulomb, model.particles.charge, p.x, f, ws.coulomb,
-                                ws.pool.get());
-  }
-  // Rigid bodies: their forces, and those of body springs on particles.
-  if (model.body_count() > 0) {
-    rigid::compute_kinematics(model, y, ws.bodies);
-    rigid::accumulate_body_forces(model, y, ws.bodies, f);
+  ws.force.setZero();
+  for (const ForceKind& kind : force_kinds()) {
+    if (kind.present(model)) kind.accumulate(model, y, ws);
   }
 }
 
@@ -113,9 +77,11 @@ Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd
 }
 
 bool can_fuse_symplectic_euler(const Model& model, const Workspace& ws) {
-  return ws.spring_runs.usable() && ws.spring_runs.built_for(model.springs) && model.body_count() == 0 &&
-         model.constraints.empty() && !model.gravitation && !model.coulomb && !model.collisions &&
-         model.layout.size() == 6 * model.particle_count();
+  for (const ForceKind& kind : force_kinds()) {
+    if (!kind.fused && kind.present(model)) return false;
+  }
+  return ws.spring_runs.usable() && ws.spring_runs.built_for(model.springs) && model.constraints.empty() &&
+         !model.collisions && model.layout.size() == 6 * model.particle_count();
 }
 
 bool fused_symplectic_euler_step(const Model& model, double h, VectorXd& y, Workspace& ws, bool* finite) {

@@ -7,7 +7,8 @@
 namespace physim::dynamics {
 
 /// Total applied force [N] on every particle at state y, into ws.force.
-/// Runs only the force kinds the model has, one call per kind.
+/// Runs only the force kinds the model has, one call per kind, in the order of
+/// force_kinds() (dynamics/force_kinds.hpp).
 void accumulate_forces(const Model& model, double t, const VectorXd& y, Workspace& ws);
 
 /// Adds the constraint forces Q_c = J^T lambda for the applied forces in ws.force
@@ -38,8 +39,9 @@ Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd
                        Workspace& ws);
 
 /// Whether `model` can take fused_symplectic_euler_step(): particles whose
-/// only forces are gravity, drag and springs that form runs
-/// (forces/spring_runs.hpp); no pair forces, constraints, bodies or collisions.
+/// force kinds all allow the fused step (ForceKind::fused: gravity, drag and
+/// springs) and whose springs form runs (forces/spring_runs.hpp); no
+/// constraints, bodies or collisions.
 bool can_fuse_symplectic_euler(const Model& model, const Workspace& ws);
 
 /// One symplectic Euler step, v += h f(x, v)/m then x += h v, with the force

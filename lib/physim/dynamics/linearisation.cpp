@@ -3,9 +3,8 @@
 #include <algorithm>
 
 #include "physim/dynamics/eval_derivative.hpp"
+#include "physim/dynamics/force_kinds.hpp"
 #include "physim/dynamics/workspace.hpp"
-#include "physim/forces/spring_force.hpp"
-#include "physim/forces/uniform_forces.hpp"
 #include "physim/state/state.hpp"
 
 namespace physim::dynamics {
@@ -65,16 +64,14 @@ Status eval_linearisation(const Model& model, double t, const VectorXd& y, Vecto
   force.resize(size);
   force = Eigen::Map<const VectorXd>(ws.force.data(), size);
 
-  // Jacobian triplets of the kinds that have one (see the header for the others).
+  // Jacobian triplets of the kinds that have one; the others enter explicitly
+  // (their force is in `force`, their Jacobian is taken as zero).
   LinearisationScratch& scratch = ws.linearisation;
   scratch.dfdx.triplets.clear();
   scratch.dfdv.triplets.clear();
-  const ConstParticleView p(model.layout, y);
-  if (model.springs.size() > 0) {
-    forces::add_spring_jacobians(model.springs, p.x, scratch.dfdx.triplets, scratch.dfdv.triplets,
-                                 /*clamp_compression=*/true);
+  for (const ForceKind& kind : force_kinds()) {
+    if (kind.jacobian != nullptr && kind.present(model)) kind.jacobian(model, y, ws);
   }
-  if (model.drag > 0.0) forces::add_drag_jacobian(model.drag, n, scratch.dfdv.triplets);
 
   // Into the caller's matrices, reusing their storage once the pattern is known.
   scratch.dfdx.assemble(size, dfdq);

@@ -3,9 +3,7 @@
 #include <cmath>
 
 #include "physim/dynamics/eval_derivative.hpp"
-#include "physim/forces/pairwise_force.hpp"
-#include "physim/forces/spring_force.hpp"
-#include "physim/forces/uniform_forces.hpp"
+#include "physim/dynamics/force_kinds.hpp"
 #include "physim/rigid/body_dynamics.hpp"
 #include "physim/state/state.hpp"
 
@@ -13,39 +11,15 @@ namespace physim::dynamics {
 
 namespace {
 
-/// The potential of each kind present, summed as they come (gravity, springs,
-/// gravitation, Coulomb); `content` gets the sum of their magnitudes.
+/// The potential of each kind present, summed as they come (force_kinds()
+/// order); `content` gets the sum of their magnitudes.
 double potentials(const Model& model, const VectorXd& y, Workspace& ws, double& content) {
-  const ConstParticleView p(model.layout, y);
-  double u = 0.0;
-  content = 0.0;
-  auto add = [&](double part) {
-    u += part;
-    content += std::abs(part);
-  };
-  if (model.has_gravity) add(forces::gravity_potential(model.particles, model.gravity, p.x));
-  if (model.springs.size() > 0) add(forces::spring_potential(model.springs, p.x));
-  if (model.gravitation) {
-    add(forces::pairwise_potential(*model.gravitation, model.particles.mass, p.x, ws.gravitation,
-                                   ws.pool.get()));
+  EnergyTally tally;
+  for (const ForceKind& kind : force_kinds()) {
+    if (kind.potential != nullptr && kind.present(model)) kind.potential(model, y, ws, tally);
   }
-  if (model.coulomb) {
-    add(forces::pairwise_potential(*model.coulomb, model.particles.charge, p.x, ws.coulomb,
-                                   ws.pool.get()));
-  }
-  if (model.body_count() > 0) {
-    // Gravity on the bodies' centres of mass, zero at the origin, and body springs.
-    const ConstBodyView b(model.layout, y);
-    if (model.has_gravity) {
-      double ug = 0.0;
-      for (Index k = 0; k < model.body_count(); ++k) {
-        ug -= model.bodies.mass[static_cast<size_t>(k)] * model.gravity.dot(b.x.col(k));
-      }
-      add(ug);
-    }
-    if (model.body_springs.size() > 0) add(rigid::body_spring_potential(model, y));
-  }
-  return u;
+  content = tally.content;
+  return tally.total;
 }
 
 }  // namespace

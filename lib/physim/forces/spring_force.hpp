@@ -38,6 +38,12 @@ struct SpringScratch {
   SpringScratch(const SpringSet& springs, Index particle_count);
 };
 
+/// Below this many springs the serial pass is faster than waking the pool twice
+/// (measured with tools/bench/cloth_bench: a 64 x 64 cloth, 16 002 springs, ran
+/// slower on 2 threads than on 1). Both passes give the same bits, so this
+/// changes no result.
+inline constexpr Index kParallelSpringCount = 16384;
+
 /// The same sum as accumulate_springs(), bit for bit, on `pool`'s threads: each
 /// spring's force is computed once (in parallel over springs), then every
 /// particle adds the forces of its springs in increasing spring order (in

@@ -28,57 +28,70 @@ std::unique_ptr<Integrator> make_pbd() { return std::make_unique<PositionBasedIn
 std::unique_ptr<Integrator> make_xpbd() { return std::make_unique<PositionBasedIntegrator>("xpbd"); }
 
 // The table, in documented order: general explicit Runge-Kutta methods by order,
-// then the symplectic methods for [q | v] systems.
+// then the symplectic methods for [q | v] systems, the embedded pairs, the
+// implicit method and the position-based ones.
 constexpr std::array kRegistry{
-    IntegratorInfo{"euler", 1, false,
-                   "explicit Euler: 1 evaluation/step, order 1; gains energy on oscillators",
-                   &make<EulerIntegrator>},
-    IntegratorInfo{"midpoint", 2, false,
-                   "explicit midpoint (RK2): 2 evaluations/step, order 2",
-                   &make<MidpointIntegrator>},
-    IntegratorInfo{"rk4", 4, false,
-                   "classical Runge-Kutta: 4 evaluations/step, order 4",
-                   &make<Rk4Integrator>},
-    IntegratorInfo{"symplectic_euler", 1, true,
-                   "symplectic Euler (kick, drift): 1 evaluation/step, order 1, "
-                   "bounded energy error",
-                   &make<SymplecticEulerIntegrator>},
-    IntegratorInfo{"verlet", 2, true,
-                   "velocity Verlet (kick, drift, kick): 1 evaluation/step, order 2, "
-                   "bounded energy error",
-                   &make<VelocityVerletIntegrator>},
+    IntegratorInfo{.name = "euler", .order = 1,
+                   .summary = "explicit Euler: 1 evaluation/step, order 1; gains energy on oscillators",
+                   .make = &make<EulerIntegrator>, .step_doubling = true,
+                   .collisions = true, .constraints = true, .rigid_bodies = true, .state_vectors = 2},
+    IntegratorInfo{.name = "midpoint", .order = 2,
+                   .summary = "explicit midpoint (RK2): 2 evaluations/step, order 2",
+                   .make = &make<MidpointIntegrator>, .step_doubling = true,
+                   .collisions = true, .constraints = true, .rigid_bodies = true, .state_vectors = 3},
+    IntegratorInfo{.name = "rk4", .order = 4,
+                   .summary = "classical Runge-Kutta: 4 evaluations/step, order 4",
+                   .make = &make<Rk4Integrator>, .step_doubling = true,
+                   .collisions = true, .constraints = true, .rigid_bodies = true, .state_vectors = 6},
+    IntegratorInfo{.name = "symplectic_euler", .order = 1,
+                   .summary = "symplectic Euler (kick, drift): 1 evaluation/step, order 1, "
+                              "bounded energy error",
+                   .make = &make<SymplecticEulerIntegrator>, .symplectic = true, .step_doubling = true,
+                   .collisions = true, .constraints = true, .fused_step = true, .state_vectors = 3},
+    IntegratorInfo{.name = "verlet", .order = 2,
+                   .summary = "velocity Verlet (kick, drift, kick): 1 evaluation/step, order 2, "
+                              "bounded energy error",
+                   .make = &make<VelocityVerletIntegrator>, .symplectic = true, .step_doubling = true,
+                   .collisions = true, .constraints = true, .state_vectors = 6},
     // Embedded pairs with Hairer's error control, by order. error_order is the q of
     // the estimate (it scales as h^(q+1)): dop853's combined 5th/3rd-order estimate
     // behaves as q = 7.
-    IntegratorInfo{"heun_euler", 2, false,
-                   "Heun-Euler 2(1): 2 evaluations/step, adaptive, no dense output",
-                   &make<HeunEulerIntegrator>, true, 1, false},
-    IntegratorInfo{"bs32", 3, false,
-                   "Bogacki-Shampine 3(2): 3 evaluations/step (FSAL), adaptive, "
-                   "cubic Hermite dense output",
-                   &make<Bs32Integrator>, true, 2, true},
-    IntegratorInfo{"dopri5", 5, false,
-                   "Dormand-Prince 5(4): 6 evaluations/step (FSAL), adaptive, 4th-order "
-                   "dense output; the general-purpose default",
-                   &make<Dopri5Integrator>, true, 4, true},
-    IntegratorInfo{"dop853", 8, false,
-                   "Dormand-Prince 8(5,3): 12 evaluations/step + 3 for dense output, "
-                   "adaptive, 7th-order dense output; for tight tolerances",
-                   &make<Dop853Integrator>, true, 7, true},
-    // Implicit: needs the [q | v] split and OdeSystem::linearisation.
-    IntegratorInfo{"implicit_euler", 1, false,
-                   "linearised backward Euler (Baraff-Witkin): 1 linearisation + 1 CG solve/step, "
-                   "order 1, stable for any stiffness, damps oscillations",
-                   &make<ImplicitEulerIntegrator>, false, 0, false, true},
-    // Position-based: springs become distance constraints (pbd/).
-    IntegratorInfo{"pbd", 1, false,
-                   "position-based dynamics (Mueller 2007): springs projected as distance constraints; "
-                   "stiffness depends on substeps and iterations",
-                   &make_pbd, false, 0, false, false, true},
-    IntegratorInfo{"xpbd", 1, false,
-                   "extended position-based dynamics (Macklin 2016): springs as compliant constraints, "
-                   "compliance 1/k; stiffness independent of substeps and iterations",
-                   &make_xpbd, false, 0, false, false, true},
+    IntegratorInfo{.name = "heun_euler", .order = 2,
+                   .summary = "Heun-Euler 2(1): 2 evaluations/step, adaptive, no dense output",
+                   .make = &make<HeunEulerIntegrator>, .embedded = true, .error_order = 1,
+                   .collisions = true, .constraints = true, .rigid_bodies = true, .state_vectors = 7},
+    IntegratorInfo{.name = "bs32", .order = 3,
+                   .summary = "Bogacki-Shampine 3(2): 3 evaluations/step (FSAL), adaptive, "
+                              "cubic Hermite dense output",
+                   .make = &make<Bs32Integrator>, .embedded = true, .error_order = 2, .dense_output = true,
+                   .collisions = true, .constraints = true, .rigid_bodies = true, .state_vectors = 10},
+    IntegratorInfo{.name = "dopri5", .order = 5,
+                   .summary = "Dormand-Prince 5(4): 6 evaluations/step (FSAL), adaptive, 4th-order "
+                              "dense output; the general-purpose default",
+                   .make = &make<Dopri5Integrator>, .embedded = true, .error_order = 4, .dense_output = true,
+                   .collisions = true, .constraints = true, .rigid_bodies = true, .state_vectors = 16},
+    IntegratorInfo{.name = "dop853", .order = 8,
+                   .summary = "Dormand-Prince 8(5,3): 12 evaluations/step + 3 for dense output, "
+                              "adaptive, 7th-order dense output; for tight tolerances",
+                   .make = &make<Dop853Integrator>, .embedded = true, .error_order = 7, .dense_output = true,
+                   .collisions = true, .constraints = true, .rigid_bodies = true, .state_vectors = 28},
+    // Implicit: needs the [q | v] split and OdeSystem::linearisation. Contact and
+    // constraint forces are not in its linearisation, so it refuses them.
+    IntegratorInfo{.name = "implicit_euler", .order = 1,
+                   .summary = "linearised backward Euler (Baraff-Witkin): 1 linearisation + 1 CG solve/step, "
+                              "order 1, stable for any stiffness, damps oscillations",
+                   .make = &make<ImplicitEulerIntegrator>, .implicit = true, .state_vectors = 10},
+    // Position-based: springs become distance constraints (pbd/); contacts and
+    // rigid bodies are projected there too.
+    IntegratorInfo{.name = "pbd", .order = 1,
+                   .summary = "position-based dynamics (Mueller 2007): springs projected as distance constraints; "
+                              "stiffness depends on substeps and iterations",
+                   .make = &make_pbd, .position_based = true, .collisions = true, .rigid_bodies = true},
+    IntegratorInfo{.name = "xpbd", .order = 1,
+                   .summary = "extended position-based dynamics (Macklin 2016): springs as compliant constraints, "
+                              "compliance 1/k; stiffness independent of substeps and iterations",
+                   .make = &make_xpbd, .position_based = true, .compliant = true, .collisions = true,
+                   .rigid_bodies = true},
 };
 
 }  // namespace
@@ -92,7 +105,7 @@ const IntegratorInfo* find_integrator(std::string_view name) {
   return nullptr;
 }
 
-std::unique_ptr<Integrator> make_integrator(std::string_view name) {
+const IntegratorInfo& integrator_info(std::string_view name) {
   const IntegratorInfo* info = find_integrator(name);
   if (info == nullptr) {
     std::string known;
@@ -103,7 +116,9 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name) {
     throw std::invalid_argument("unknown integrator '" + std::string(name) + "' (known: " +
                                 known + ")");
   }
-  return info->make();
+  return *info;
 }
+
+std::unique_ptr<Integrator> make_integrator(std::string_view name) { return integrator_info(name).make(); }
 
 }  // namespace physim::integrators

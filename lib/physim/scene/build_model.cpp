@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "physim/collision/geometry.hpp"
+#include "physim/integrators/registry.hpp"
 #include "physim/rigid/mass_properties.hpp"
 
 namespace physim::scene {
@@ -160,7 +161,8 @@ Model build_model(const SceneDesc& scene) {
                                      [](const ParticleDesc& p) { return p.radius > 0.0; });
   // Position-based steps also project radius-0 points against a single sphere
   // (cloth over a ball: pbd/contact_projector), which the event pass does not model.
-  const bool position_based = scene.solver.integrator == "pbd" || scene.solver.integrator == "xpbd";
+  const integrators::IntegratorInfo* method = integrators::find_integrator(scene.solver.integrator);
+  const bool position_based = method != nullptr && method->position_based;
   const bool point_on_sphere = position_based && spheres >= 1 && scene.particles.size() >= 2;
   // A sphere against a rigid body needs the particles' restitution and friction
   // (collision/body_contact_solver.hpp mixes them with the body's).

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "physim/core/format.hpp"
+#include "physim/integrators/registry.hpp"
 #include "physim/scene/rigid_body_reader.hpp"
 #include "physim/scene/typed_item.hpp"
 
@@ -409,21 +410,28 @@ void read_constraints(DiagnosticSink& sink, const Field& field, const std::strin
   // implicit_euler linearises the applied forces only: with the constraint
   // forces explicit, energy rises (README "Constraints", measured on
   // scenes/pendulum.yaml: +12.5 % in 10 s at dt = 1 ms, +144 % at 10 ms).
-  if (list.size() > 0 && desc.solver.integrator == "implicit_euler") {
+  const integrators::IntegratorInfo* method = integrators::find_integrator(desc.solver.integrator);
+  const bool refused = list.size() > 0 && method != nullptr && !method->constraints;
+  if (refused && method->implicit) {
     sink.error(field.key.Mark(), path,
-               "constraints are not supported by solver.integrator = implicit_euler (its linearisation has no "
+               "constraints are not supported by solver.integrator = " + desc.solver.integrator +
+                   " (its linearisation has no "
                "constraint Jacobian, and with explicit constraint forces the energy rises)",
                "use an explicit integrator: dopri5 (the default), dop853 or rk4");
   }
   // pbd and xpbd project their own distance constraints (from springs) and do
   // not evaluate the Lagrange-multiplier forces.
-  if (list.size() > 0 && (desc.solver.integrator == "pbd" || desc.solver.integrator == "xpbd")) {
+  if (refused && method->position_based) {
     sink.error(field.key.Mark(), path,
                "constraints are not supported by solver.integrator = " + desc.solver.integrator +
                    " (position-based steppers project springs as distance constraints and do not solve for "
                    "Lagrange-multiplier forces)",
                "use an explicit integrator (dopri5, the default, or rk4), or express rods as stiff springs and "
                "pins as `fixed: true` particles under " + desc.solver.integrator);
+  } else if (refused && !method->implicit) {
+    sink.error(field.key.Mark(), path,
+               "constraints are not supported by solver.integrator = " + desc.solver.integrator,
+               "use an explicit integrator: dopri5 (the default), dop853 or rk4");
   }
 }
 

@@ -271,7 +271,7 @@ void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDe
   const Field* bodies = top.find("rigid_bodies");
   const integrators::IntegratorInfo* info = integrators::find_integrator(desc.solver.integrator);
   // pbd and xpbd advance bodies themselves (pbd/body_projector.hpp).
-  if (info != nullptr && (info->symplectic || info->implicit) && !info->position_based) {
+  if (info != nullptr && !info->rigid_bodies) {
     const Field* solver = top.find("solver");
     YAML::Mark mark = bodies->mark();
     if (solver != nullptr && solver->value.IsMap() && solver->value["integrator"]) {

@@ -9,39 +9,15 @@
 #include <vector>
 
 #include "physim/core/types.hpp"
+#include "physim/integrators/solver_options.hpp"
 
 namespace physim::scene {
 
 using Vec4d = Eigen::Vector4d;
 
-/// Step-size control of `solver.adaptive`.
-enum class AdaptiveMode {
-  kNone,      ///< fixed steps of dt
-  kDoubling,  ///< step doubling around a fixed-step explicit method
-  kEmbedded,  ///< the method's embedded error estimate
-};
-
-/// Solver settings (`solver:`).
-struct SolverDesc {
-  std::string integrator = "dopri5";  ///< a name from integrators::registry()
-  double dt = 1.0e-3;              ///< [s] fixed step (> 0), rounded down to divide 1/rate;
-                                   ///< adaptive: the first step
-  bool dt_given = false;           ///< the scene (or an override) set dt; the default is rounded silently
-  /// Resolved by the loader: kEmbedded for methods with an embedded pair, else kNone.
-  AdaptiveMode adaptive = AdaptiveMode::kNone;
-  double rtol = 1.0e-6;            ///< relative tolerance (> 0)
-  double atol = 1.0e-9;            ///< absolute tolerance (>= 0)
-  double dt_min = 1.0e-12;         ///< [s] step-size underflow threshold (> 0)
-  double dt_max = std::numeric_limits<double>::infinity();  ///< [s] largest adaptive step (> 0)
-  bool extrapolate = false;        ///< doubling: keep the extrapolated result
-  /// Constraint feedback C'' = -k_s C - k_d C' (solver.constraint_feedback).
-  double constraint_stiffness = 100.0;  ///< k_s [1/s^2] >= 0
-  double constraint_damping = 20.0;     ///< k_d [1/s] >= 0
-  bool constraint_projection = false;   ///< project onto C = 0, C' = 0 after each step
-  int substeps = 1;                ///< pbd/xpbd: substeps per step (>= 1)
-  int iterations = 10;             ///< pbd/xpbd: projection sweeps per substep (>= 1)
-  int contact_iterations = 20;     ///< rigid-body contact: velocity sweeps per step (>= 1)
-};
+/// Solver settings (`solver:`), defaults in integrators/solver_options.hpp.
+using StepControl = integrators::StepControl;
+using SolverDesc = integrators::SolverOptions;
 
 /// The camera of `output.frames.camera`; without eye and target, the
 /// automatic camera (render::auto_camera) with this fov and up.

@@ -228,7 +228,8 @@ void SceneValidator::read_collisions(const Field& field, const std::string& path
   // pbd and xpbd project their contacts (pbd/contact_projector): the keys of
   // the event pass and of penalty contacts would be silently ignored.
   const std::string& integrator = desc_.solver.integrator;
-  if (integrator == "pbd" || integrator == "xpbd") {
+  const integrators::IntegratorInfo* method = integrators::find_integrator(integrator);
+  if (method != nullptr && method->position_based) {
     for (const std::string_view key : {"overshoot", "response", "stiffness", "damping"}) {
       if (const Field* f = r.find(key)) {
         sink_.error(f->key.Mark(), r.path_of(key),
@@ -250,14 +251,15 @@ void SceneValidator::check_collision_scene(const MapReader& top) {
   if (desc_.planes.empty() && !has_spheres) return;
 
   // implicit_euler sees only the linearised applied forces: contact forces are not in it.
-  if (desc_.solver.integrator == "implicit_euler") {
+  const integrators::IntegratorInfo* method = integrators::find_integrator(desc_.solver.integrator);
+  if (method != nullptr && !method->collisions) {
     const Field* solver = top.find("solver");
     YAML::Mark mark = solver != nullptr ? solver->mark() : top.mark();
     if (solver != nullptr && solver->value.IsMap() && solver->value["integrator"]) {
       mark = solver->value["integrator"].Mark();
     }
     sink_.error(mark, "solver.integrator",
-                "implicit_euler does not support collisions (planes or particles with a radius)",
+                desc_.solver.integrator + " does not support collisions (planes or particles with a radius)",
                 "use an explicit method such as dopri5 or rk4, or symplectic_euler with response: penalty");
   }
 
@@ -377,11 +379,11 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
   if (mode_field == nullptr) return;
   adaptive_given_ = true;
   if (mode == "none") {
-    s.adaptive = AdaptiveMode::kNone;
+    s.control = StepControl::kFixed;
   } else if (mode == "doubling") {
-    s.adaptive = AdaptiveMode::kDoubling;
+    s.control = StepControl::kDoubling;
   } else if (mode == "embedded") {
-    s.adaptive = AdaptiveMode::kEmbedded;
+    s.control = StepControl::kEmbedded;
   } else {
     sink_.error(mode_field->mark(), solver.path_of("adaptive"),
                 "unknown step-size control '" + mode + "'" +
@@ -394,12 +396,12 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
   for (const auto& entry : integrators::registry()) {
     if (entry.embedded) embedded_names.push_back(entry.name);
   }
-  if (s.adaptive == AdaptiveMode::kEmbedded && !info->embedded) {
+  if (s.control == StepControl::kEmbedded && !info->embedded) {
     sink_.error(mode_field->mark(), solver.path_of("adaptive"),
                 "integrator '" + name + "' has no embedded error estimate",
                 "use adaptive: doubling with it, or an embedded pair: " +
                     join_names(embedded_names, embedded_names.size()));
-  } else if (s.adaptive == AdaptiveMode::kDoubling && (info->embedded || info->implicit || info->position_based)) {
+  } else if (s.control == StepControl::kDoubling && !info->step_doubling) {
     sink_.error(mode_field->mark(), solver.path_of("adaptive"),
                 "step doubling wraps fixed-step explicit methods, not '" + name + "'",
                 info->embedded ? "use adaptive: embedded with " + name
@@ -410,8 +412,8 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
 void SceneValidator::resolve_default_adaptive() {
   if (adaptive_given_) return;
   const integrators::IntegratorInfo* info = integrators::find_integrator(desc_.solver.integrator);
-  desc_.solver.adaptive =
-      info != nullptr && info->embedded ? AdaptiveMode::kEmbedded : AdaptiveMode::kNone;
+  desc_.solver.control =
+      info != nullptr && info->embedded ? StepControl::kEmbedded : StepControl::kFixed;
 }
 
 void SceneValidator::report_unknown_integrator(const Field& integrator, const std::string& path,

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <limits>
 
+#include "physim/integrators/registry.hpp"
+
 namespace physim::sim {
 namespace {
 
@@ -28,19 +30,10 @@ constexpr double kBytesPerFramePixel = 20.0;
 constexpr double kBytesPerSceneByte = 100.0;
 constexpr double kWriterBytes = 16.0 * 1024 * 1024;
 
-/// State-sized vectors a method keeps (stages, scratch, dense output, caches).
+/// State-sized vectors a method keeps (its registry row; an unknown name: generous).
 double state_vectors(const std::string& integrator) {
-  if (integrator == "euler") return 2;
-  if (integrator == "midpoint") return 3;
-  if (integrator == "rk4") return 6;
-  if (integrator == "symplectic_euler") return 3;
-  if (integrator == "verlet") return 6;
-  if (integrator == "heun_euler") return 7;
-  if (integrator == "bs32") return 10;
-  if (integrator == "dopri5") return 16;
-  if (integrator == "dop853") return 28;
-  if (integrator == "implicit_euler") return 10;
-  return 32;  // an unknown method: generous
+  const integrators::IntegratorInfo* info = integrators::find_integrator(integrator);
+  return info != nullptr ? info->state_vectors : 32;
 }
 
 }  // namespace
@@ -51,7 +44,8 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
   const double vectors = state_vectors(in.integrator) + (in.doubling ? 6.0 : 0.0) + 2.0 /* state, scratch */;
   const double per_particle = 96.0 + 48.0 + 24.0 * (1.0 + (in.pairwise ? in.threads : 0.0));
   double per_spring = 40.0;
-  if (in.integrator == "implicit_euler") per_spring += 36.0 * 3.0 * 12.0 + 36.0 * 8.0;
+  const integrators::IntegratorInfo* method = integrators::find_integrator(in.integrator);
+  if (method != nullptr && method->implicit) per_spring += 36.0 * 3.0 * 12.0 + 36.0 * 8.0;
   e.memory_bytes = kFixedBytes + kWriterBytes + kBytesPerSceneByte * in.scene_bytes + in.particles * per_particle + 8.0 * n * vectors + in.springs * per_spring;
   if (in.frame_pixels > 0.0) e.memory_bytes += kFramesFixedBytes + kBytesPerFramePixel * in.frame_pixels;
 

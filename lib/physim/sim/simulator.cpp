@@ -117,13 +117,13 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   // an adaptive step over free flight could otherwise carry a body far into a
   // plane or another body, so with body contact the adaptive step is capped at solver.dt.
   // Bodies touching planes or each other: one contact solver (collision/body_contact_solver.hpp).
-  // Particles with a radius join it as point masses when there are bodies (issue #7, coupling).
+  // Particles with a radius join it as point masses when there are bodies.
   const bool particle_spheres = std::any_of(model.particles.radius.begin(), model.particles.radius.end(),
                                             [](double r) { return r > 0.0; });
   // Position-based methods project body contacts themselves (pbd/body_projector.hpp).
-  const integrators::IntegratorInfo* method = integrators::find_integrator(settings.integrator);
+  const integrators::IntegratorInfo& method = integrators::integrator_info(settings.integrator);
   const bool body_contact =
-      !(method != nullptr && method->position_based) &&
+      !method.position_based &&
       (model.body_count() > 1 || (model.body_count() > 0 && (!model.planes.empty() || particle_spheres)));
   if (body_contact) body_contacts_ = std::make_unique<collision::BodyContactSolver>(model);
   if (body_contact && settings_.control != StepControl::kFixed) {
@@ -141,52 +141,61 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
     control.dt_max = settings_.dt_max;
   }
   integrator_->set_error_control(control);
-  system_.position_size = model.layout.position_size();
   // Kinematic fixed particles (inv_mass 0, moving) do work on the system.
   const ConstParticleView p(model.layout, state_.y);
   for (Index i = 0; i < model.particle_count(); ++i) {
     if (model.particles.inv_mass[static_cast<size_t>(i)] == 0.0 && !p.v.col(i).isZero(0.0)) watch_energy_ = false;
   }
-  system_.derivative = [this](double t, const VectorXd& y, VectorXd& dydt) {
-    return dynamics::eval_derivative(model_, t, y, dydt, workspace_);
-  };
   // Collisions: contact forces join f(t, y); events are resolved between steps.
   // Position-based methods project their contacts instead (pbd/contact_projector).
-  const integrators::IntegratorInfo* info = integrators::find_integrator(settings.integrator);
-  if (model.collisions && !(info != nullptr && info->position_based)) {
+  if (model.collisions && !method.position_based) {
     events_ = std::make_unique<CollisionEvents>(model);
     const bool adaptive = settings.control != StepControl::kFixed;
     probe_ = std::make_unique<IntegratorProbe>(*integrator_, system_, adaptive && integrator_->has_dense_output(),
                                                adaptive, control);
+  }
+  // Position-based methods: springs become constraints, the rest drives the prediction.
+  if (method.position_based) {
+    position_based_ = std::make_unique<pbd::PositionBasedSystem>(
+        model, method.compliant ? pbd::Method::kXpbd : pbd::Method::kPbd, settings.iterations,
+        settings.threads);
+    auto& stepper = static_cast<integrators::PositionBasedIntegrator&>(*integrator_);
+    stepper.set_substeps(settings.substeps);
+    stepper.set_projector(&position_based_->projector());
+  }
+  bind_system(method);
+}
+
+void Simulator::bind_system(const integrators::IntegratorInfo& method) {
+  system_.position_size = model_.layout.position_size();
+  if (position_based_) {
+    system_.derivative = [this](double t, const VectorXd& y, VectorXd& dydt) {
+      return position_based_->external_derivative(t, y, dydt);
+    };
+  } else if (events_) {
     system_.derivative = [this](double t, const VectorXd& y, VectorXd& dydt) {
       const Status status = dynamics::eval_derivative(model_, t, y, dydt, workspace_);
       events_->add_contact_accelerations(y, dydt);
       return status;
     };
-  }
-  // For implicit methods: force and Jacobians, and which coordinates are fixed.
-  system_.linearisation = [this](double t, const VectorXd& y, VectorXd& force, SparseMatrix& dfdq,
-                                 SparseMatrix& dfdv) {
-    return dynamics::eval_linearisation(model_, t, y, force, dfdq, dfdv, workspace_);
-  };
-  system_.inverse_mass = dynamics::coordinate_inverse_mass(model);
-  // Symplectic Euler on springs, gravity and drag only: the fused step (same bits, fewer passes).
-  if (settings.integrator == "symplectic_euler" && !events_ && dynamics::can_fuse_symplectic_euler(model_, workspace_)) {
-    system_.fused_symplectic_euler = [this](double h, VectorXd& y, bool& finite) {
-      return dynamics::fused_symplectic_euler_step(model_, h, y, workspace_, &finite);
+  } else {
+    system_.derivative = [this](double t, const VectorXd& y, VectorXd& dydt) {
+      return dynamics::eval_derivative(model_, t, y, dydt, workspace_);
     };
   }
-
-  // Position-based methods: springs become constraints, the rest drives the prediction.
-  if (info != nullptr && info->position_based) {
-    position_based_ = std::make_unique<pbd::PositionBasedSystem>(
-        model, settings.integrator == "xpbd" ? pbd::Method::kXpbd : pbd::Method::kPbd, settings.iterations,
-        settings.threads);
-    auto& stepper = static_cast<integrators::PositionBasedIntegrator&>(*integrator_);
-    stepper.set_substeps(settings.substeps);
-    stepper.set_projector(&position_based_->projector());
-    system_.derivative = [this](double t, const VectorXd& y, VectorXd& dydt) {
-      return position_based_->external_derivative(t, y, dydt);
+  // Which coordinates are fixed (implicit and position-based methods skip them).
+  system_.inverse_mass = dynamics::coordinate_inverse_mass(model_);
+  if (method.implicit) {
+    system_.linearisation = [this](double t, const VectorXd& y, VectorXd& force, SparseMatrix& dfdq,
+                                   SparseMatrix& dfdv) {
+      return dynamics::eval_linearisation(model_, t, y, force, dfdq, dfdv, workspace_);
+    };
+  }
+  // A method with a fused whole-step pass, on force kinds that all allow it
+  // (dynamics/force_kinds.cpp): the fused step (same bits, fewer passes).
+  if (method.fused_step && !events_ && dynamics::can_fuse_symplectic_euler(model_, workspace_)) {
+    system_.fused_symplectic_euler = [this](double h, VectorXd& y, bool& finite) {
+      return dynamics::fused_symplectic_euler_step(model_, h, y, workspace_, &finite);
     };
   }
 }
@@ -366,21 +375,9 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
           return result;
         }
       }
-      if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
-      if (resolve_body_contacts(h, row)) integrator_->reset();
-      if (!project_if_asked(result)) return result;
-
-      // The one chokepoint for numerical failure. A step that tested all of y
-      // as it wrote it (the fused pass: no contacts or projection follow it)
-      // spares the second read, which on two threads would pull every row
-      // into this core each step.
-      const bool finite = r.finite_checked == 1 ||
-                          (r.finite_checked == -1 && all_finite(state_.y.data(), static_cast<std::size_t>(state_.y.size())));
-      if (!finite) {
-        fail(result, describe_non_finite(state_.t, step));
-        return result;
-      }
-      if (recorder != nullptr) recorder->solver_row(row);
+      bool bodies_moved = false;
+      if (!finish_step(recorder, h, r.finite_checked, step, row, bodies_moved, result)) return result;
+      if (bodies_moved) integrator_->reset();
     }
     if (!record_sample(recorder, step, state_.t, state_.y, result)) return result;
 
@@ -490,16 +487,9 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
         return result;
       }
     }
-    // The one place where quaternion drift is removed (rigid/body_dynamics.hpp);
-    // f(t, y) reads q / |q| anyway, so the method's cached derivative stays exact.
-    if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
-    if (resolve_body_contacts(row.dt, row)) collided = true;
-    if (!project_if_asked(result)) return result;
-    if (!state_.y.allFinite()) {
-      fail(result, describe_non_finite(state_.t, step));
-      return result;
-    }
-    if (recorder != nullptr) recorder->solver_row(row);
+    bool bodies_moved = false;
+    if (!finish_step(recorder, row.dt, r.finite_checked, step, row, bodies_moved, result)) return result;
+    collided = collided || bodies_moved;
     rejected_in_row = 0;
     evaluations_this_step = 0;
 
@@ -530,6 +520,27 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
   }
   result.stats.final_time = state_.t;
   return result;
+}
+
+bool Simulator::finish_step(Recorder* recorder, double h, int finite_checked, std::int64_t step,
+                            output::SolverRow& row, bool& bodies_moved, RunResult& result) {
+  // The one place where quaternion drift is removed (rigid/body_dynamics.hpp);
+  // f(t, y) reads q / |q| anyway, so the method's cached derivative stays exact.
+  if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
+  bodies_moved = resolve_body_contacts(h, row);
+  if (!project_if_asked(result)) return false;
+  // The one chokepoint for numerical failure. A step that tested all of y as
+  // it wrote it (the fused pass: no contacts or projection follow it) spares
+  // the second read, which on two threads would pull every row into this core
+  // each step.
+  const bool finite = finite_checked == 1 ||
+                      (finite_checked == -1 && all_finite(state_.y.data(), static_cast<std::size_t>(state_.y.size())));
+  if (!finite) {
+    fail(result, describe_non_finite(state_.t, step));
+    return false;
+  }
+  if (recorder != nullptr) recorder->solver_row(row);
+  return true;
 }
 
 bool Simulator::resolve_body_contacts(double h, output::SolverRow& row) {

@@ -11,6 +11,7 @@
 #include "physim/core/status.hpp"
 #include "physim/dynamics/workspace.hpp"
 #include "physim/integrators/integrator.hpp"
+#include "physim/integrators/solver_options.hpp"
 #include "physim/model/model.hpp"
 #include "physim/output/checkpoint_io.hpp"
 #include "physim/sim/checkpoint.hpp"
@@ -24,34 +25,19 @@ class PositionBasedSystem;
 namespace physim::collision {
 class BodyContactSolver;
 }
+namespace physim::integrators {
+struct IntegratorInfo;
+}
 
 namespace physim::sim {
 
-/// How the step size is chosen (the scene's solver.adaptive).
-enum class StepControl {
-  kFixed,     ///< steps of dt, rounded to land on every sample time
-  kDoubling,  ///< step doubling around a fixed-step method
-  kEmbedded,  ///< the method's embedded error estimate
-};
+using StepControl = integrators::StepControl;
 
-struct SimulationSettings {
-  std::string integrator = "rk4";
-  StepControl control = StepControl::kFixed;
-  double dt = 1.0e-3;     ///< [s] fixed step, or the first adaptive step when dt_given
-  bool dt_given = true;   ///< adaptive: false lets the integrator choose the first step (HINIT)
+/// The solver settings (one default each, integrators/solver_options.hpp) and the run's clock.
+struct SimulationSettings : integrators::SolverOptions {
   double rate = 60.0;     ///< [Hz] samples per simulated second
   double duration = 1.0;  ///< [s]
   int threads = 1;        ///< threads for the parallel force kinds (>= 1)
-  double rtol = 1.0e-6;   ///< adaptive: relative tolerance
-  double atol = 1.0e-9;   ///< adaptive: absolute tolerance
-  double dt_min = 1.0e-12;  ///< [s] adaptive: a step below this is a numerical failure
-  double dt_max = std::numeric_limits<double>::infinity();  ///< [s] adaptive: largest step
-  bool extrapolate = false; ///< doubling: local extrapolation
-  int substeps = 1;         ///< pbd/xpbd: substeps per step
-  int iterations = 10;      ///< pbd/xpbd: projection sweeps per substep
-  int contact_iterations = 20;  ///< rigid bodies: contact solver velocity sweeps per step
-  /// adaptive: consecutive rejections before the run fails.
-  int max_consecutive_rejections = 100;
 };
 
 /// Where the sample clock and the step size land, fixed before the run.
@@ -142,12 +128,23 @@ class Simulator {
   }
 
  private:
+  /// The ODE system the integrator sees: the derivative for this model and
+  /// method, the linearisation for implicit methods, the fused step when allowed.
+  void bind_system(const integrators::IntegratorInfo& method);
   RunResult run_fixed(Recorder* recorder, RunResult result);
   RunResult run_adaptive(Recorder* recorder, RunResult result);
   /// Samples (with observables) at time t from state y; counts it in result.
   /// Returns false, with result failed, when the energy watch sees a blow-up.
   bool record_sample(Recorder* recorder, std::int64_t step, double t, const VectorXd& y,
                      RunResult& result);
+  /// What follows every accepted step of length h (after its collision
+  /// events), in both loops: quaternion normalisation, rigid-body contact,
+  /// constraint projection, the finite check (`finite_checked` as in
+  /// StepResult) and the solver row. `bodies_moved`: body contact changed the
+  /// state (the integrator's caches are stale). False, with result failed,
+  /// when the run must stop.
+  bool finish_step(Recorder* recorder, double h, int finite_checked, std::int64_t step, output::SolverRow& row,
+                   bool& bodies_moved, RunResult& result);
   /// The reason a fixed-step run would blow up on its stiffest spring, or "".
   std::string predict_instability() const;
   std::string stiffness_hint_subject() const;

@@ -20,9 +20,6 @@ constexpr std::string_view kDoublingSuffix = "+doubling";
 /// Significant digits kept in the interior values of a range.
 constexpr int kSignificantDigits = 12;
 
-/// Methods that the registry may hold but that do not integrate f(t, y).
-constexpr std::string_view kPositionBased[] = {"pbd", "xpbd"};
-
 std::string format_value(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", value);
@@ -77,8 +74,10 @@ std::vector<std::string_view> registered_names() {
   return names;
 }
 
+/// Methods that the registry holds but that do not integrate f(t, y).
 bool is_position_based(std::string_view name) {
-  return std::find(std::begin(kPositionBased), std::end(kPositionBased), name) != std::end(kPositionBased);
+  const integrators::IntegratorInfo* info = integrators::find_integrator(name);
+  return info != nullptr && info->position_based;
 }
 
 /// The registry entry of `spec`, checked by parse_methods(), or a bug.

@@ -1,0 +1,113 @@
+#include "physim/dynamics/force_kinds.hpp"
+
+#include <array>
+
+#include "physim/forces/pairwise_force.hpp"
+#include "physim/forces/spring_force.hpp"
+#include "physim/forces/uniform_forces.hpp"
+#include "physim/rigid/body_dynamics.hpp"
+#include "physim/state/state.hpp"
+
+namespace physim::dynamics {
+namespace {
+
+// Uniform gravity on particles, f = m g.
+bool has_gravity(const Model& m) { return m.has_gravity; }
+void gravity_force(const Model& m, const VectorXd&, Workspace& ws) {
+  forces::accumulate_gravity(m.particles, m.gravity, ws.force);
+}
+void gravity_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& tally) {
+  tally.add(forces::gravity_potential(m.particles, m.gravity, ConstParticleView(m.layout, y).x));
+}
+
+// Viscous drag, f = -nu v.
+bool has_drag(const Model& m) { return m.drag > 0.0; }
+void drag_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_drag(m.drag, ConstParticleView(m.layout, y).v, ws.force);
+}
+void drag_jacobian(const Model& m, const VectorXd&, Workspace& ws) {
+  forces::add_drag_jacobian(m.drag, m.particle_count(), ws.linearisation.dfdv.triplets);
+}
+
+// Springs and dampers. Every path gives the serial loop's bits (spring_runs.hpp,
+// spring_force.hpp); the scratch belongs to the model the workspace was made for.
+bool has_springs(const Model& m) { return m.springs.size() > 0; }
+void spring_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  const ConstParticleView p(m.layout, y);
+  if (ws.spring_runs.usable() && ws.spring_runs.built_for(m.springs) &&
+      ws.spring_runs.accumulate(p.x.data(), p.v.data(), ws.force.data(), ws.pool.get())) {
+    return;
+  }
+  if (ws.pool && m.springs.size() >= forces::kParallelSpringCount &&
+      ws.springs.active.size() == static_cast<std::size_t>(m.springs.size())) {
+    forces::accumulate_springs_parallel(m.springs, p.x, p.v, ws.force, ws.springs, *ws.pool);
+  } else {
+    forces::accumulate_springs(m.springs, p.x, p.v, ws.force);
+  }
+}
+void spring_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& tally) {
+  tally.add(forces::spring_potential(m.springs, ConstParticleView(m.layout, y).x));
+}
+void spring_jacobian(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::add_spring_jacobians(m.springs, ConstParticleView(m.layout, y).x, ws.linearisation.dfdx.triplets,
+                               ws.linearisation.dfdv.triplets, /*clamp_compression=*/true);
+}
+
+// All-pairs laws: gravitation (the masses) and Coulomb (the charges).
+bool has_gravitation(const Model& m) { return m.gravitation.has_value(); }
+void gravitation_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_pairwise(*m.gravitation, m.particles.mass, ConstParticleView(m.layout, y).x, ws.force,
+                              ws.gravitation, ws.pool.get());
+}
+void gravitation_potential(const Model& m, const VectorXd& y, Workspace& ws, EnergyTally& tally) {
+  tally.add(forces::pairwise_potential(*m.gravitation, m.particles.mass, ConstParticleView(m.layout, y).x,
+                                       ws.gravitation, ws.pool.get()));
+}
+bool has_coulomb(const Model& m) { return m.coulomb.has_value(); }
+void coulomb_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_pairwise(*m.coulomb, m.particles.charge, ConstParticleView(m.layout, y).x, ws.force,
+                              ws.coulomb, ws.pool.get());
+}
+void coulomb_potential(const Model& m, const VectorXd& y, Workspace& ws, EnergyTally& tally) {
+  tally.add(forces::pairwise_potential(*m.coulomb, m.particles.charge, ConstParticleView(m.layout, y).x,
+                                       ws.coulomb, ws.pool.get()));
+}
+
+// Rigid bodies: gravity and damping on them, body springs (also on particles).
+bool has_bodies(const Model& m) { return m.body_count() > 0; }
+void body_forces(const Model& m, const VectorXd& y, Workspace& ws) {
+  rigid::compute_kinematics(m, y, ws.bodies);
+  rigid::accumulate_body_forces(m, y, ws.bodies, ws.force);
+}
+void body_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& tally) {
+  // Gravity on the bodies' centres of mass, zero at the origin, and body springs.
+  if (m.has_gravity) {
+    const ConstBodyView b(m.layout, y);
+    double ug = 0.0;
+    for (Index k = 0; k < m.body_count(); ++k) ug -= m.bodies.mass[static_cast<size_t>(k)] * m.gravity.dot(b.x.col(k));
+    tally.add(ug);
+  }
+  if (m.body_springs.size() > 0) tally.add(rigid::body_spring_potential(m, y));
+}
+
+constexpr std::array kForceKinds{
+    ForceKind{.name = "gravity", .present = &has_gravity, .accumulate = &gravity_force,
+              .potential = &gravity_potential, .fused = true},
+    ForceKind{.name = "drag", .present = &has_drag, .accumulate = &drag_force, .dissipative = true,
+              .jacobian = &drag_jacobian, .fused = true},
+    ForceKind{.name = "springs", .present = &has_springs, .accumulate = &spring_force,
+              .potential = &spring_potential, .jacobian = &spring_jacobian, .fused = true},
+    ForceKind{.name = "gravitation", .present = &has_gravitation, .accumulate = &gravitation_force,
+              .potential = &gravitation_potential},
+    ForceKind{.name = "coulomb", .present = &has_coulomb, .accumulate = &coulomb_force,
+              .potential = &coulomb_potential},
+    // Body dampers do work without a potential; the springs and gravity have one.
+    ForceKind{.name = "rigid_bodies", .present = &has_bodies, .accumulate = &body_forces,
+              .potential = &body_potential, .dissipative = true},
+};
+
+}  // namespace
+
+std::span<const ForceKind> force_kinds() { return kForceKinds; }
+
+}  // namespace physim::dynamics
