@@ -19,6 +19,7 @@
 #include "physim/rigid/body_dynamics.hpp"
 #include "physim/rigid/mass_properties.hpp"
 #include "physim/integrators/step_doubling_integrator.hpp"
+#include "physim/sim/failure_messages.hpp"
 #include "physim/sim/stability.hpp"
 
 namespace physim::sim {
@@ -224,12 +225,8 @@ bool Simulator::record_sample(Recorder* recorder, std::int64_t step, double t, c
   // The energy watch (stability.hpp): a blow-up stops before its sample is written.
   const double gain = observables.total_energy - result.initial_energy;
   if (watch_energy_ && gain > 0.5 * content && content > kEnergyBlowup * initial_energy_content_) {
-    fail(result, "divergence at t = " + format_number(t) + " s: the total energy rose from " +
-                     format_number(result.initial_energy) + " J to " + format_number(observables.total_energy) +
-                     " J with nothing to supply it; hint: " + stiffness_hint() +
-                     (model_.body_count() > 0 ? "reduce solver.dt or use an adaptive method (implicit_euler does not "
-                                                "take rigid bodies)"
-                                              : "reduce solver.dt or use implicit_euler or an adaptive method"));
+    fail(result, failure::divergence(t, result.initial_energy, observables.total_energy, stiffness_hint(),
+                                     model_.body_count() > 0));
     result.stats.final_time = t;
     return false;
   }
@@ -270,8 +267,7 @@ std::string Simulator::describe_component(Index component) const {
 std::string Simulator::stiffness_hint() const {
   const SpringMode mode = stiffest_mode(model_);
   if (mode.spring < 0) return "";
-  return stiffness_hint_subject() + ", has omega = " + format_number(mode.omega) +
-         " rad/s, so explicit methods need dt below about 2/omega = " + format_number(2.0 / mode.omega) + " s; ";
+  return failure::stiffness_hint(stiffness_hint_subject(), mode.omega);
 }
 
 RunResult Simulator::run(Recorder* recorder) {
@@ -283,7 +279,7 @@ RunResult Simulator::run(Recorder* recorder) {
     pending_evaluations_ = probe_->take_evaluations();
     result.stats.rhs_evaluations += pending_evaluations_;
     if (!status.is_ok()) {
-      fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
+      fail(result, failure::at_time(state_.t, status.message()));
       return result;
     }
   }
@@ -313,23 +309,16 @@ std::string Simulator::predict_instability() const {
                        static_cast<double>(grid_.full_intervals + (grid_.final_partial ? 1 : 0));
   const double log10_growth = steps * std::log10(growth);
   if (!(log10_growth > std::log10(kMaxModeGrowth))) return "";
-  std::ostringstream out;
-  out << "unstable step: " << settings_.integrator << " with dt = " << format_number(grid_.dt_effective)
-      << " s amplifies the mode of " << stiffness_hint_subject() << " (omega = " << format_number(mode.omega)
-      << " rad/s, omega*dt = " << format_number(mode.omega * grid_.dt_effective) << ") by "
-      << format_number(growth) << " per step, about 10^" << format_number(std::min(log10_growth, 1e300))
-      << " over the run's " << format_number(steps) << " steps; hint: explicit methods need dt below about 2/omega = "
-      << format_number(2.0 / mode.omega) << " s: reduce solver.dt, use an adaptive method, or implicit_euler";
-  return out.str();
+  return failure::unstable_step(settings_.integrator, grid_.dt_effective, stiffness_hint_subject(), mode.omega, growth,
+                                log10_growth, steps);
 }
 
 std::string Simulator::stiffness_hint_subject() const {
   const SpringMode mode = stiffest_mode(model_);
   const auto s = static_cast<size_t>(mode.spring);
   const int source = model_.spring_source.empty() ? mode.spring : model_.spring_source[s];
-  return "the stiffest spring, springs[" + std::to_string(source) + "] between '" +
-         model_.particle_names[static_cast<size_t>(model_.springs.i[s])] + "' and '" +
-         model_.particle_names[static_cast<size_t>(model_.springs.j[s])] + "'";
+  return failure::stiffest_spring(source, model_.particle_names[static_cast<size_t>(model_.springs.i[s])],
+                                  model_.particle_names[static_cast<size_t>(model_.springs.j[s])]);
 }
 
 RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
@@ -357,7 +346,7 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       const integrators::StepResult r = integrator_->step(system_, t, h, state_.y);
       result.stats.rhs_evaluations += r.rhs_evaluations;
       if (!r.status.is_ok()) {
-        fail(result, "at t = " + format_number(state_.t) + " s: " + r.status.message());
+        fail(result, failure::at_time(state_.t, r.status.message()));
         return result;
       }
       PHYSIM_DEMAND(r.accepted);  // fixed steps are never rejected (see the constructor)
@@ -371,7 +360,7 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
         const Status status = resolve_fixed_step(t_prev, state_.t, row);
         result.stats.rhs_evaluations += row.rhs_evaluations - before;
         if (!status.is_ok()) {
-          fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
+          fail(result, failure::at_time(state_.t, status.message()));
           return result;
         }
       }
@@ -431,7 +420,7 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
     result.stats.rhs_evaluations += r.rhs_evaluations;
     evaluations_this_step += r.rhs_evaluations;
     if (r.status.code() == StatusCode::kFatal) {
-      fail(result, "at t = " + format_number(state_.t) + " s: " + r.status.message());
+      fail(result, failure::at_time(state_.t, r.status.message()));
       return result;
     }
 
@@ -444,17 +433,12 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
       const std::string fastest =
           worst >= 0 ? "; the fastest-changing component is the " + describe_component(worst) : "";
       if (h < settings_.dt_min) {
-        fail(result, "step-size underflow at t = " + format_number(state_.t) + " s: the step fell to " +
-                         format_number(h) + " s, below solver.dt_min = " + format_number(settings_.dt_min) +
-                         " s" + fastest + "; hint: " + stiffness_hint() +
-                         "use implicit_euler for stiff springs, or loosen solver.rtol/atol (now " +
-                         format_number(settings_.rtol) + "/" + format_number(settings_.atol) + ")");
+        fail(result, failure::step_underflow(state_.t, h, settings_.dt_min, fastest, stiffness_hint(), settings_.rtol,
+                                             settings_.atol));
         return result;
       }
       if (rejected_in_row > settings_.max_consecutive_rejections) {
-        fail(result, std::to_string(rejected_in_row) + " consecutive rejected steps at t = " +
-                         format_number(state_.t) + " s (last step " + format_number(h) + " s)" + fastest +
-                         "; hint: " + stiffness_hint() + "use implicit_euler or loosen solver.rtol/atol");
+        fail(result, failure::consecutive_rejections(rejected_in_row, state_.t, h, fastest, stiffness_hint()));
         return result;
       }
       continue;
@@ -475,15 +459,13 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
       const Status status = resolve_collisions(t_prev, t_end - t_prev, collided, row);
       result.stats.rhs_evaluations += row.rhs_evaluations - before;
       if (!status.is_ok()) {
-        fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
+        fail(result, failure::at_time(state_.t, status.message()));
         return result;
       }
       shortened = state_.t < t_end;
       events_in_a_row_ = shortened && state_.t == t_prev ? events_in_a_row_ + 1 : 0;
       if (events_in_a_row_ > kMaxCollisionEvents) {
-        fail(result, "more than " + std::to_string(kMaxCollisionEvents) + " collision events at t = " +
-                         format_number(state_.t) + " s without progress in time; hint: raise "
-                         "collisions.resting_speed so that slow bounces come to rest, or use response: penalty");
+        fail(result, failure::collision_stall(kMaxCollisionEvents, state_.t));
         return result;
       }
     }
@@ -559,7 +541,7 @@ bool Simulator::resolve_body_contacts(double h, output::SolverRow& row) {
 bool Simulator::project_if_asked(RunResult& result) {
   if (!model_.constraints.projection) return true;
   const Status status = dynamics::project_constraints(model_, state_.y, workspace_);
-  if (!status.is_ok()) fail(result, "at t = " + format_number(state_.t) + " s: " + status.message());
+  if (!status.is_ok()) fail(result, failure::at_time(state_.t, status.message()));
   return status.is_ok();
 }
 
@@ -587,9 +569,7 @@ Status Simulator::resolve_fixed_step(double t_prev, double t_end, output::Solver
   Status status;
   for (std::int64_t events = 0; status.is_ok(); ++events) {
     if (events > kMaxCollisionEvents) {
-      status = Status::fatal("more than " + std::to_string(kMaxCollisionEvents) +
-                             " collision events in one step; hint: raise collisions.resting_speed so that "
-                             "slow bounces come to rest, reduce solver.dt, or use response: penalty");
+      status = Status::fatal(failure::collision_events_in_one_step(kMaxCollisionEvents));
       break;
     }
     // Events of (ta, t_end]: none ends the step; one moves the state to its time.
@@ -617,20 +597,11 @@ Status Simulator::resolve_fixed_step(double t_prev, double t_end, output::Solver
 std::string Simulator::describe_non_finite(double t, std::int64_t step) const {
   Index bad = 0;
   while (bad < state_.y.size() && std::isfinite(state_.y[bad])) ++bad;
-  const std::string hint = stiffness_hint();
-  std::ostringstream out;
-  out << "non-finite " << describe_component(bad) << " at t = " << format_number(t) << " s, step "
-      << step << "; hint: " << hint;
-  if (hint.empty() && ((model_.gravitation && model_.gravitation->softening == 0.0) ||
-                                   (model_.coulomb && model_.coulomb->softening == 0.0))) {
-    out << "two particles may have met under an unsoftened 1/r^2 interaction (set interactions[].softening); ";
-  }
-  out << "reduce solver.dt (now " << format_number(settings_.control == StepControl::kFixed ? grid_.dt_effective : settings_.dt)
-      << (model_.body_count() > 0 ? " s) or use an adaptive method (dopri5 sizes its steps to the stiffest spring; "
-                                    "implicit_euler and the symplectic methods do not take rigid bodies)"
-                                  : " s) or use another integrator (implicit_euler is stable for stiff springs; verlet and "
-                                    "symplectic_euler stay bounded on oscillations)");
-  return out.str();
+  const bool unsoftened = (model_.gravitation && model_.gravitation->softening == 0.0) ||
+                          (model_.coulomb && model_.coulomb->softening == 0.0);
+  return failure::non_finite(describe_component(bad), t, step, stiffness_hint(), unsoftened,
+                             settings_.control == StepControl::kFixed ? grid_.dt_effective : settings_.dt,
+                             model_.body_count() > 0);
 }
 
 }  // namespace physim::sim
