@@ -3,7 +3,7 @@ add_executable(physim ${PHYSIM_APP_SOURCES})
 target_compile_options(physim PRIVATE ${PHYSIM_CXX_FLAGS})
 target_link_libraries(physim PRIVATE physim_lib CLI11::CLI11)
 if(PHYSIM_PCH)
-  target_precompile_headers(physim REUSE_FROM physim_lib)  # the same flags: one PCH
+  target_precompile_headers(physim REUSE_FROM physim_lib_core)  # the same flags: one PCH
 endif()
 # Frames come from the render module, loaded at run time from beside the binary
 # (lib/physim/render/render_module.cmake): built whenever physim is.

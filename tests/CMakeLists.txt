@@ -56,6 +56,15 @@ target_compile_options(physim_render_wrong_abi PRIVATE ${PHYSIM_CXX_FLAGS})
 # (tools/sanitize.sh) still has it for the end-to-end tests.
 add_dependencies(physim_tests physim_render_wrong_abi)
 
+# The layering check of lib/CMakeLists.txt: a source of forces/ that includes
+# sim/ is refused with its file and line (and the real tree passed it to build).
+add_test(NAME "layering: a wrong-way include is refused"
+  COMMAND ${CMAKE_COMMAND} -DLAYER=forces "-DALLOWED=model;state;core"
+          -DFILES=${CMAKE_CURRENT_SOURCE_DIR}/data/layering/wrong_way.cpp
+          -DSTAMP=${CMAKE_CURRENT_BINARY_DIR}/wrong_way.checked -P ${PROJECT_SOURCE_DIR}/lib/cmake/check_layer.cmake)
+set_tests_properties("layering: a wrong-way include is refused" PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "wrong_way.cpp:4: error: lib/physim/forces includes physim/sim/")
+
 # End-to-end tests: the real binary driven from Python (pytest, h5py, jsonschema).
 set(PHYSIM_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
     "Python interpreter with pytest, numpy, h5py and jsonschema (tools/setup.sh makes it)")

@@ -47,6 +47,6 @@ target_link_libraries(rigid_bench PRIVATE physim_lib)
 # The library's precompiled header (top CMakeLists.txt, PHYSIM_PCH): the same flags.
 if(PHYSIM_PCH)
   foreach(bench physim_bench adaptive_bench constraint_bench render_bench cloth_bench collision_bench rigid_bench)
-    target_precompile_headers(${bench} REUSE_FROM physim_lib)
+    target_precompile_headers(${bench} REUSE_FROM physim_lib_core)
   endforeach()
 endif()

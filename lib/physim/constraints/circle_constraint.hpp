@@ -7,7 +7,7 @@
 /// On the circle J_1 J_2^T = n.r / R = 0: the rows are orthogonal, and the
 /// sphere row alone gives the course's lambda = (-f.r - m v.v) / (r.r) (per R).
 #include "physim/constraints/constraint_rows.hpp"
-#include "physim/constraints/constraint_set.hpp"
+#include "physim/model/constraint_set.hpp"
 
 namespace physim::constraints {
 

@@ -34,7 +34,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "physim/constraints/constraint_rows.hpp"
-#include "physim/constraints/constraint_set.hpp"
+#include "physim/model/constraint_set.hpp"
 #include "physim/core/sparse.hpp"
 #include "physim/core/status.hpp"
 

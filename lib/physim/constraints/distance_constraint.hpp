@@ -9,7 +9,7 @@
 ///   J' q' = (u.u + d.(omega_a x (omega_a x r_a) - omega_b x (omega_b x r_b))) / L
 /// (r = 0, omega = 0 for particles: the particle formulas.)
 #include "physim/constraints/constraint_rows.hpp"
-#include "physim/constraints/constraint_set.hpp"
+#include "physim/model/constraint_set.hpp"
 
 namespace physim::constraints {
 

@@ -7,7 +7,7 @@
 /// C = p_a - p_b, rows [e^T, (r_a x e)^T | -e^T, -(r_b x e)^T], and the
 /// difference of the two ends' C' and J' q'.
 #include "physim/constraints/constraint_rows.hpp"
-#include "physim/constraints/constraint_set.hpp"
+#include "physim/model/constraint_set.hpp"
 
 namespace physim::constraints {
 

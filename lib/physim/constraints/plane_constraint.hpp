@@ -4,7 +4,7 @@
 /// This is an equality constraint: the particle can neither leave the plane nor
 /// lift off it (contact planes that only push are collisions, issue #7).
 #include "physim/constraints/constraint_rows.hpp"
-#include "physim/constraints/constraint_set.hpp"
+#include "physim/model/constraint_set.hpp"
 
 namespace physim::constraints {
 

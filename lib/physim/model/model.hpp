@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "physim/constraints/constraint_set.hpp"
+#include "physim/model/constraint_set.hpp"
 #include "physim/core/types.hpp"
 #include "physim/state/state.hpp"
 

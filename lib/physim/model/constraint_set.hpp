@@ -1,11 +1,11 @@
 #pragma once
 /// Constraint definitions held by the Model (Witkin & Baraff, "Constrained
 /// dynamics"): implicit constraints C(q) = 0 whose forces Q_c = J^T lambda are
-/// deduced at every derivative evaluation (constraint_solver.hpp).
+/// deduced at every derivative evaluation (constraints/constraint_solver.hpp).
 ///
 /// Each kind is a structure-of-arrays set, and each kind's C, its Jacobian J
 /// and J-dot q-dot live in its own file (pin_, distance_, circle_,
-/// plane_constraint.hpp). Every constraint row touches at most two particles.
+/// plane_constraint.hpp in constraints/). Every constraint row touches at most two particles.
 /// The constraint functions are all written so that C is a length [m]:
 ///   pin       C = x - p                                   (3 rows)
 ///   distance  C = (|x_a - x_b|^2 - L^2) / (2 L)            (1 row; = |d| - L to first order)
