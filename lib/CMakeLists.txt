@@ -131,6 +131,9 @@ if(PHYSIM_FUZZ)
   physim_library_settings(physim_loader_lib)
   target_include_directories(physim_loader_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
   target_link_libraries(physim_loader_lib PRIVATE yaml-cpp ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS})
+  if(PHYSIM_PCH)
+    target_precompile_headers(physim_loader_lib PRIVATE ${PHYSIM_PCH_HEADERS})
+  endif()
 endif()
 
 # The published scene schema is compiled in, so `physim schema` prints exactly
