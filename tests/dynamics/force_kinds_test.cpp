@@ -92,6 +92,16 @@ VectorXd position_forces(const Model& model, const VectorXd& y, dynamics::Worksp
   return f;
 }
 
+/// The scene's initial state with every particle at rest: dampers then do no
+/// work, and the springs' Jacobian (which leaves out the dampers' dependence on
+/// the direction, Baraff & Witkin's approximation, a term proportional to v) is
+/// the exact derivative.
+State at_rest(const scene::SceneDesc& desc, const Model& model) {
+  State state = scene::initial_state(desc, model);
+  state.y.segment(model.layout.velocity_offset(), 3 * model.particle_count()).setZero();
+  return state;
+}
+
 /// The index in y of position coordinate c (particles first, then body centres).
 Index position_index(const Model& model, Index c) {
   const Index n3 = 3 * model.particle_count();
@@ -128,9 +138,7 @@ TEST_CASE("force kinds: a conservative kind's force is minus the gradient of its
     CAPTURE(kind.name);
     const scene::SceneDesc desc = test_models().at(std::string(kind.name))();
     const Model model = scene::build_model(desc);
-    State state = scene::initial_state(desc, model);
-    // At rest, so that dampers (the springs' k_d) do no work and only the conservative part acts.
-    state.y.segment(model.layout.velocity_offset(), 3 * model.particle_count()).setZero();
+    const State state = at_rest(desc, model);
     dynamics::Workspace ws(model, 1);
     const VectorXd f = position_forces(model, state.y, ws);
     // Central differences of the total potential: error h^2 |U'''| / 6 + eps |U| / h.
@@ -157,10 +165,7 @@ TEST_CASE("force kinds: a kind's Jacobian is the derivative of its force", "[for
     CAPTURE(kind.name);
     const scene::SceneDesc desc = test_models().at(std::string(kind.name))();
     const Model model = scene::build_model(desc);
-    State state = scene::initial_state(desc, model);
-    // At rest: the springs' Jacobian leaves out the dampers' dependence on the
-    // direction (Baraff & Witkin's approximation), a term proportional to v.
-    state.y.segment(model.layout.velocity_offset(), 3 * model.particle_count()).setZero();
+    const State state = at_rest(desc, model);
     dynamics::Workspace ws(model, 1);
     VectorXd force;
     SparseMatrix dfdq, dfdv;

@@ -53,24 +53,28 @@ void spring_jacobian(const Model& m, const VectorXd& y, Workspace& ws) {
                                ws.linearisation.dfdv.triplets, /*clamp_compression=*/true);
 }
 
-// All-pairs laws: gravitation (the masses) and Coulomb (the charges).
+// All-pairs laws: gravitation (sources: the masses) and Coulomb (the charges).
+void pair_force(const Model& m, const PairLaw& law, const std::vector<double>& source,
+                forces::PairwiseScratch& scratch, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_pairwise(law, source, ConstParticleView(m.layout, y).x, ws.force, scratch, ws.pool.get());
+}
+double pair_potential(const Model& m, const PairLaw& law, const std::vector<double>& source,
+                      forces::PairwiseScratch& scratch, const VectorXd& y, Workspace& ws) {
+  return forces::pairwise_potential(law, source, ConstParticleView(m.layout, y).x, scratch, ws.pool.get());
+}
 bool has_gravitation(const Model& m) { return m.gravitation.has_value(); }
 void gravitation_force(const Model& m, const VectorXd& y, Workspace& ws) {
-  forces::accumulate_pairwise(*m.gravitation, m.particles.mass, ConstParticleView(m.layout, y).x, ws.force,
-                              ws.gravitation, ws.pool.get());
+  pair_force(m, *m.gravitation, m.particles.mass, ws.gravitation, y, ws);
 }
 void gravitation_potential(const Model& m, const VectorXd& y, Workspace& ws, EnergyTally& tally) {
-  tally.add(forces::pairwise_potential(*m.gravitation, m.particles.mass, ConstParticleView(m.layout, y).x,
-                                       ws.gravitation, ws.pool.get()));
+  tally.add(pair_potential(m, *m.gravitation, m.particles.mass, ws.gravitation, y, ws));
 }
 bool has_coulomb(const Model& m) { return m.coulomb.has_value(); }
 void coulomb_force(const Model& m, const VectorXd& y, Workspace& ws) {
-  forces::accumulate_pairwise(*m.coulomb, m.particles.charge, ConstParticleView(m.layout, y).x, ws.force,
-                              ws.coulomb, ws.pool.get());
+  pair_force(m, *m.coulomb, m.particles.charge, ws.coulomb, y, ws);
 }
 void coulomb_potential(const Model& m, const VectorXd& y, Workspace& ws, EnergyTally& tally) {
-  tally.add(forces::pairwise_potential(*m.coulomb, m.particles.charge, ConstParticleView(m.layout, y).x,
-                                       ws.coulomb, ws.pool.get()));
+  tally.add(pair_potential(m, *m.coulomb, m.particles.charge, ws.coulomb, y, ws));
 }
 
 // Rigid bodies: gravity and damping on them, body springs (also on particles).
