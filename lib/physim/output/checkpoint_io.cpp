@@ -3,18 +3,18 @@
 #include "physim/core/errors.hpp"
 #include "physim/output/checkpoint_group.hpp"
 #include "physim/output/h5_handles.hpp"
+#include "physim/output/h5md_paths.hpp"
 
 namespace physim::output {
 namespace {
 
-constexpr const char* kGroup = "checkpoint";
+/// Names under /physim.
+constexpr const char* kGroup = h5md::leaf(h5md::kCheckpoint);
 /// The previous checkpoint, kept so that the next one can be written where no
 /// flushed metadata points (write_checkpoint_group).
-constexpr const char* kSpareGroup = "checkpoint_spare";
+constexpr const char* kSpareGroup = h5md::leaf(h5md::kCheckpointSpare);
 /// The name /physim/checkpoint has for the moment of the swap.
-constexpr const char* kSwapName = "checkpoint_swap";
-constexpr const char* kClockCandidates[] = {"/particles/points/position/time",
-                                            "/observables/kinetic_energy/time"};
+constexpr const char* kSwapName = h5md::leaf(h5md::kCheckpointSwap);
 
 /// Writes `values` into 1-D dataset `name` under `group`: in place when it
 /// exists with that length, else (re)created.
@@ -54,13 +54,14 @@ void fill_checkpoint_group(hid_t group, const CheckpointRecord& record) {
   h5::set_attribute(group, "rejected_steps", record.rejected_steps);
   h5::set_attribute(group, "rhs_evaluations", record.rhs_evaluations);
   h5::set_attribute(group, "integrator", std::string_view(record.integrator));
-  write_vector(group, "state", record.state);
-  write_vector(group, "integrator_internals", record.integrator_internals);
+  write_vector(group, h5md::kCheckpointState, record.state);
+  write_vector(group, h5md::kCheckpointInternals, record.integrator_internals);
   if (!record.contact_cache.empty()) {
-    write_vector(group, "contact_cache", record.contact_cache);
-  } else if (h5::has_link(group, "contact_cache")) {
+    write_vector(group, h5md::kCheckpointContactCache, record.contact_cache);
+  } else if (h5::has_link(group, h5md::kCheckpointContactCache)) {
     // A reused group must not keep an older record's warm start.
-    h5::check(H5Ldelete(group, "contact_cache", H5P_DEFAULT), "H5Ldelete", "contact_cache");
+    h5::check(H5Ldelete(group, h5md::kCheckpointContactCache, H5P_DEFAULT), "H5Ldelete",
+              h5md::kCheckpointContactCache);
   }
 }
 
@@ -109,7 +110,7 @@ void write_checkpoint_group(hid_t physim, const CheckpointRecord& record) {
 }
 
 CheckpointRecord read_checkpoint_group(hid_t physim) {
-  h5::Group group(h5::check_id(H5Gopen2(physim, kGroup, H5P_DEFAULT), "H5Gopen2", "/physim/checkpoint"));
+  h5::Group group(h5::check_id(H5Gopen2(physim, kGroup, H5P_DEFAULT), "H5Gopen2", h5md::kCheckpoint));
   CheckpointRecord c;
   c.time = h5::read_double_attribute(group, "time");
   c.h_next = h5::read_double_attribute(group, "h_next");
@@ -123,9 +124,11 @@ CheckpointRecord read_checkpoint_group(hid_t physim) {
   c.rejected_steps = h5::read_int_attribute(group, "rejected_steps");
   c.rhs_evaluations = h5::read_int_attribute(group, "rhs_evaluations");
   c.integrator = h5::read_string_attribute(group, "integrator");
-  c.state = h5::read_doubles(group, "state");
-  c.integrator_internals = h5::read_doubles(group, "integrator_internals");
-  if (h5::has_link(group, "contact_cache")) c.contact_cache = h5::read_doubles(group, "contact_cache");
+  c.state = h5::read_doubles(group, h5md::kCheckpointState);
+  c.integrator_internals = h5::read_doubles(group, h5md::kCheckpointInternals);
+  if (h5::has_link(group, h5md::kCheckpointContactCache)) {
+    c.contact_cache = h5::read_doubles(group, h5md::kCheckpointContactCache);
+  }
   return c;
 }
 
@@ -139,23 +142,25 @@ ResumePoint read_resume_point(const std::string& path) {
 
   ResumePoint point;
   try {
-    if (!h5::has_link(file, "/physim") || !h5::has_link(file, "/parameters")) {
+    if (!h5::has_link(file, h5md::kPhysim) || !h5::has_link(file, h5md::kParameters)) {
       throw IoError("cannot read '" + path + "': not a physim trajectory (no /physim group)");
     }
-    h5::Group physim(h5::check_id(H5Gopen2(file, "/physim", H5P_DEFAULT), "H5Gopen2", "/physim"));
-    h5::Group parameters(h5::check_id(H5Gopen2(file, "/parameters", H5P_DEFAULT), "H5Gopen2", "/parameters"));
+    h5::Group physim(h5::check_id(H5Gopen2(file, h5md::kPhysim, H5P_DEFAULT), "H5Gopen2", h5md::kPhysim));
+    h5::Group parameters(
+        h5::check_id(H5Gopen2(file, h5md::kParameters, H5P_DEFAULT), "H5Gopen2", h5md::kParameters));
     point.status = h5::read_string_attribute(physim, "status");
     point.scene_sha256 = h5::read_string_attribute(parameters, "scene_sha256");
     point.overrides = h5::read_string_array_attribute(parameters, "overrides");
     point.physim_version = h5::read_string_attribute(parameters, "physim_version");
     point.compiler = h5::read_string_attribute(parameters, "compiler");
-    for (const char* clock : kClockCandidates) {
+    for (const h5md::Element* element : h5md::kClockElements) {
+      const char* clock = element->time;
       if (h5::has_link(file, clock)) {
         point.file_sample_rows = rows_of(file, clock);
         break;
       }
     }
-    point.file_solver_rows = rows_of(file, "/physim/solver/time");
+    point.file_solver_rows = rows_of(file, h5md::kSolverTime);
 
     if (!h5::has_link(physim, kGroup)) return point;
     point.checkpoint = read_checkpoint_group(physim);

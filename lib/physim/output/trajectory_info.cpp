@@ -5,15 +5,11 @@
 
 #include "physim/core/errors.hpp"
 #include "physim/output/h5_handles.hpp"
+#include "physim/output/h5md_paths.hpp"
 #include "physim/output/trajectory_writer.hpp"
 
 namespace physim::output {
 namespace {
-
-/// Where the sample clock lives: with the positions, or with the first
-/// observable when the scene has no particles (see TrajectoryWriter).
-constexpr const char* kClockCandidates[] = {"/particles/points/position/time",
-                                            "/observables/kinetic_energy/time"};
 
 herr_t collect_group(hid_t, const char* name, const H5O_info_t* object, void* data) {
   if (object->type == H5O_TYPE_GROUP) {
@@ -34,7 +30,7 @@ std::int64_t row_count(hid_t file, const char* path) {
 
 void read_summary(hid_t file, TrajectoryInfo& info) {
   // How the run ended.
-  h5::Group physim(h5::check_id(H5Gopen2(file, "/physim", H5P_DEFAULT), "H5Gopen2", "/physim"));
+  h5::Group physim(h5::check_id(H5Gopen2(file, h5md::kPhysim, H5P_DEFAULT), "H5Gopen2", h5md::kPhysim));
   info.status = h5::read_string_attribute(physim, "status");
   info.exit_code = static_cast<int>(h5::read_int_attribute(physim, "exit_code"));
   info.failure_reason = h5::read_string_attribute(physim, "failure_reason");
@@ -43,8 +39,8 @@ void read_summary(hid_t file, TrajectoryInfo& info) {
   info.rhs_evaluations = h5::read_int_attribute(physim, "rhs_evaluations");
 
   // Provenance.
-  if (h5::has_link(file, "/parameters")) {
-    h5::Group parameters(h5::check_id(H5Gopen2(file, "/parameters", H5P_DEFAULT), "H5Gopen2", "/parameters"));
+  if (h5::has_link(file, h5md::kParameters)) {
+    h5::Group parameters(h5::check_id(H5Gopen2(file, h5md::kParameters, H5P_DEFAULT), "H5Gopen2", h5md::kParameters));
     info.scene_name = h5::read_string_attribute(parameters, "scene_name");
     info.scene_sha256 = h5::read_string_attribute(parameters, "scene_sha256");
     info.integrator = h5::read_string_attribute(parameters, "integrator");
@@ -53,10 +49,11 @@ void read_summary(hid_t file, TrajectoryInfo& info) {
   }
 
   // Sizes and the sampled time span.
-  info.particle_count = row_count(file, "/particles/points/mass");
-  info.spring_count = row_count(file, "/connectivity/springs");
-  info.triangle_count = row_count(file, "/connectivity/triangles");
-  for (const char* clock : kClockCandidates) {
+  info.particle_count = row_count(file, h5md::kPointsMass);
+  info.spring_count = row_count(file, h5md::kSprings);
+  info.triangle_count = row_count(file, h5md::kTriangles);
+  for (const h5md::Element* element : h5md::kClockElements) {
+    const char* clock = element->time;
     if (!h5::has_link(file, clock)) continue;
     info.sample_count = row_count(file, clock);
     if (info.sample_count > 0) {
@@ -69,14 +66,14 @@ void read_summary(hid_t file, TrajectoryInfo& info) {
   // A run that never finished has zero totals in /physim: count the solver
   // log instead, as far as it reached the file.
   if (info.status == "running") {
-    const char* kSolverTime = "/physim/solver/time";
-    info.accepted_steps = row_count(file, kSolverTime);
+    info.accepted_steps = row_count(file, h5md::kSolverTime);
     info.final_time = info.last_time;
     if (info.accepted_steps > 0) {
       info.final_time = std::max(info.final_time,
-                                 h5::read_double_at(file, kSolverTime, static_cast<hsize_t>(info.accepted_steps - 1)));
+                                 h5::read_double_at(file, h5md::kSolverTime,
+                                                    static_cast<hsize_t>(info.accepted_steps - 1)));
       double rhs_total = 0.0;
-      for (const double rhs : h5::read_doubles(file, "/physim/solver/rhs_evaluations")) rhs_total += rhs;
+      for (const double rhs : h5::read_doubles(file, h5md::kSolverRhsEvaluations)) rhs_total += rhs;
       info.rhs_evaluations = static_cast<std::int64_t>(rhs_total);
     }
   }
@@ -100,7 +97,7 @@ TrajectoryInfo read_trajectory_info(const std::string& path) {
   h5::File file(id);
 
   try {
-    if (!h5::has_link(file, "/physim")) {
+    if (!h5::has_link(file, h5md::kPhysim)) {
       throw IoError("cannot read '" + path + "': not a physim trajectory (no /physim group)");
     }
     read_summary(file, info);

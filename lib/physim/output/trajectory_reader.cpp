@@ -4,19 +4,11 @@
 
 #include "physim/core/errors.hpp"
 #include "physim/output/h5_handles.hpp"
+#include "physim/output/h5md_paths.hpp"
 
 namespace physim::output {
 
 namespace {
-
-constexpr const char* kPositionValue = "/particles/points/position/value";
-constexpr const char* kVelocityValue = "/particles/points/velocity/value";
-constexpr const char* kPositionTime = "/particles/points/position/time";
-constexpr const char* kObservableTime = "/observables/kinetic_energy/time";
-constexpr const char* kBodyPositionValue = "/particles/rigid_bodies/position/value";
-constexpr const char* kBodyVelocityValue = "/particles/rigid_bodies/velocity/value";
-constexpr const char* kBodyOrientationValue = "/particles/rigid_bodies/orientation/value";
-constexpr const char* kBodyPositionTime = "/particles/rigid_bodies/position/time";
 
 /// Reads sample `i` (a [1][N][R] slab) of the [T][N][R] dataset `path` into `out` (R x N).
 template <int R>
@@ -47,44 +39,45 @@ TrajectoryReader::TrajectoryReader(const std::string& path) : impl_(std::make_un
   impl_->file = h5::File(id);
   const hid_t file = impl_->file;
   try {
-    if (!h5::has_link(file, "/physim") || !h5::has_link(file, "/parameters")) {
+    if (!h5::has_link(file, h5md::kPhysim) || !h5::has_link(file, h5md::kParameters)) {
       throw IoError("cannot read '" + path + "': not a physim trajectory (no /physim or /parameters group)");
     }
-    h5::Group parameters(h5::check_id(H5Gopen2(file, "/parameters", H5P_DEFAULT), "H5Gopen2", "/parameters"));
+    h5::Group parameters(h5::check_id(H5Gopen2(file, h5md::kParameters, H5P_DEFAULT), "H5Gopen2", h5md::kParameters));
     scene_yaml_ = h5::read_string_attribute(parameters, "scene_yaml");
     scene_path_ = h5::read_string_attribute(parameters, "scene_path");
     scene_sha256_ = h5::read_string_attribute(parameters, "scene_sha256");
     overrides_ = h5::read_string_array_attribute(parameters, "overrides");
 
     // The clock, and N from the positions' shape.
-    if (h5::has_link(file, kPositionValue)) {
-      const std::vector<hsize_t> dims = h5::dataset_dims(file, kPositionValue);
-      if (dims.size() != 3 || dims[2] != 3 || !h5::has_link(file, kVelocityValue)) {
-        throw IoError("cannot read '" + path + "': " + kPositionValue + " is not a [T][N][3] dataset with velocities");
+    if (h5::has_link(file, h5md::kPointsPosition.value)) {
+      const std::vector<hsize_t> dims = h5::dataset_dims(file, h5md::kPointsPosition.value);
+      if (dims.size() != 3 || dims[2] != 3 || !h5::has_link(file, h5md::kPointsVelocity.value)) {
+        throw IoError("cannot read '" + path + "': " + h5md::kPointsPosition.value.c_str() +
+                      " is not a [T][N][3] dataset with velocities");
       }
       particle_count_ = static_cast<Index>(dims[1]);
-      times_ = h5::read_doubles(file, kPositionTime);
+      times_ = h5::read_doubles(file, h5md::kPointsPosition.time);
       // A .partial file may have the clock one flush ahead of the values.
       if (times_.size() > dims[0]) times_.resize(static_cast<std::size_t>(dims[0]));
-    } else if (h5::has_link(file, kBodyPositionTime)) {
-      times_ = h5::read_doubles(file, kBodyPositionTime);
-    } else if (h5::has_link(file, kObservableTime)) {
-      times_ = h5::read_doubles(file, kObservableTime);
+    } else if (h5::has_link(file, h5md::kBodiesPosition.time)) {
+      times_ = h5::read_doubles(file, h5md::kBodiesPosition.time);
+    } else if (h5::has_link(file, h5md::kKineticEnergy.time)) {
+      times_ = h5::read_doubles(file, h5md::kKineticEnergy.time);
     } else {
-      throw IoError("cannot read '" + path + "': it holds no samples (no " + std::string(kPositionTime) + ")");
+      throw IoError("cannot read '" + path + "': it holds no samples (no " + h5md::kPointsPosition.time.c_str() + ")");
     }
     // Rigid bodies: B from their positions' shape; every body element has as
     // many rows as the clock (the writer appends the body row first).
-    if (h5::has_link(file, kBodyPositionValue)) {
-      const std::vector<hsize_t> dims = h5::dataset_dims(file, kBodyPositionValue);
-      const std::vector<hsize_t> q_dims = h5::dataset_dims(file, kBodyOrientationValue);
+    if (h5::has_link(file, h5md::kBodiesPosition.value)) {
+      const std::vector<hsize_t> dims = h5::dataset_dims(file, h5md::kBodiesPosition.value);
+      const std::vector<hsize_t> q_dims = h5::dataset_dims(file, h5md::kBodiesOrientation.value);
       if (dims.size() != 3 || dims[2] != 3 || q_dims.size() != 3 || q_dims[2] != 4 || q_dims[1] != dims[1] ||
-          !h5::has_link(file, kBodyVelocityValue)) {
-        throw IoError("cannot read '" + path + "': " + kBodyPositionValue +
+          !h5::has_link(file, h5md::kBodiesVelocity.value)) {
+        throw IoError("cannot read '" + path + "': " + h5md::kBodiesPosition.value.c_str() +
                       " and its orientation are not [T][B][3] and [T][B][4] datasets with velocities");
       }
       body_count_ = static_cast<Index>(dims[1]);
-      const hsize_t rows = std::min({dims[0], q_dims[0], h5::dataset_dims(file, kBodyVelocityValue).at(0)});
+      const hsize_t rows = std::min({dims[0], q_dims[0], h5::dataset_dims(file, h5md::kBodiesVelocity.value).at(0)});
       if (times_.size() > rows) times_.resize(static_cast<std::size_t>(rows));
     }
   } catch (const h5::H5CallError& error) {
@@ -96,8 +89,8 @@ TrajectoryReader::~TrajectoryReader() = default;
 
 void TrajectoryReader::read_sample(std::size_t i, Matrix3Xd& x, Matrix3Xd& v) const {
   try {
-    read_slab(impl_->file, kPositionValue, i, particle_count_, x);
-    read_slab(impl_->file, kVelocityValue, i, particle_count_, v);
+    read_slab(impl_->file, h5md::kPointsPosition.value, i, particle_count_, x);
+    read_slab(impl_->file, h5md::kPointsVelocity.value, i, particle_count_, v);
   } catch (const h5::H5CallError& error) {
     throw IoError("cannot read sample " + std::to_string(i) + " of '" + path_ + "': " + error.what());
   }
@@ -106,9 +99,9 @@ void TrajectoryReader::read_sample(std::size_t i, Matrix3Xd& x, Matrix3Xd& v) co
 void TrajectoryReader::read_body_sample(std::size_t i, Matrix3Xd& x, Matrix3Xd& v,
                                         Eigen::Matrix<double, 4, Eigen::Dynamic>& q) const {
   try {
-    read_slab(impl_->file, kBodyPositionValue, i, body_count_, x);
-    read_slab(impl_->file, kBodyVelocityValue, i, body_count_, v);
-    read_slab(impl_->file, kBodyOrientationValue, i, body_count_, q);
+    read_slab(impl_->file, h5md::kBodiesPosition.value, i, body_count_, x);
+    read_slab(impl_->file, h5md::kBodiesVelocity.value, i, body_count_, v);
+    read_slab(impl_->file, h5md::kBodiesOrientation.value, i, body_count_, q);
   } catch (const h5::H5CallError& error) {
     throw IoError("cannot read rigid-body sample " + std::to_string(i) + " of '" + path_ + "': " + error.what());
   }

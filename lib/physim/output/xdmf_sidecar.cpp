@@ -8,22 +8,23 @@
 
 #include "physim/core/errors.hpp"
 #include "physim/output/h5_handles.hpp"
+#include "physim/output/h5md_paths.hpp"
 
 namespace physim::output {
 namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPosition = "/particles/points/position/value";
-constexpr const char* kVelocity = "/particles/points/velocity/value";
-constexpr const char* kTime = "/particles/points/position/time";
-constexpr const char* kSprings = "/connectivity/springs";
-constexpr const char* kTriangles = "/connectivity/triangles";
-constexpr const char* kBodyPosition = "/particles/rigid_bodies/position/value";
-constexpr const char* kBodyVelocity = "/particles/rigid_bodies/velocity/value";
-constexpr const char* kBodyOrientation = "/particles/rigid_bodies/orientation/value";
-constexpr const char* kBodyAngularVelocity = "/particles/rigid_bodies/angular_velocity/value";
-constexpr const char* kBodyTime = "/particles/rigid_bodies/position/time";
+constexpr const char* kPosition = h5md::kPointsPosition.value;
+constexpr const char* kVelocity = h5md::kPointsVelocity.value;
+constexpr const char* kTime = h5md::kPointsPosition.time;
+constexpr const char* kSprings = h5md::kSprings;
+constexpr const char* kTriangles = h5md::kTriangles;
+constexpr const char* kBodyPosition = h5md::kBodiesPosition.value;
+constexpr const char* kBodyVelocity = h5md::kBodiesVelocity.value;
+constexpr const char* kBodyOrientation = h5md::kBodiesOrientation.value;
+constexpr const char* kBodyAngularVelocity = h5md::kBodiesAngularVelocity.value;
+constexpr const char* kBodyTime = h5md::kBodiesPosition.time;
 
 /// 17 significant digits: reads back as the same double (XDMF readers parse it with strtod).
 std::string exact(double value) {
@@ -71,7 +72,7 @@ Contents read_contents(const std::string& h5_path) {
     if (h5::has_link(file, kTriangles)) {
       c.triangles = static_cast<std::int64_t>(h5::dataset_dims(file, kTriangles).at(0));
     }
-    for (const char* name : {"/particles/points/mass", "/particles/points/radius", "/particles/points/charge"}) {
+    for (const char* name : {h5md::kPointsMass, h5md::kPointsRadius, h5md::kPointsCharge}) {
       if (h5::has_link(file, name)) c.scalars.push_back(name);
     }
   } catch (const h5::H5CallError& error) {

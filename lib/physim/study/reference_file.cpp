@@ -10,14 +10,16 @@
 
 #include "physim/core/errors.hpp"
 #include "physim/output/h5_handles.hpp"
+#include "physim/output/h5md_paths.hpp"
 
 namespace physim::study {
 
 namespace {
 
-constexpr const char* kPositionTime = "/particles/points/position/time";
-constexpr const char* kPositionValue = "/particles/points/position/value";
-constexpr const char* kVelocityValue = "/particles/points/velocity/value";
+namespace h5md = output::h5md;
+constexpr const char* kPositionTime = h5md::kPointsPosition.time;
+constexpr const char* kPositionValue = h5md::kPointsPosition.value;
+constexpr const char* kVelocityValue = h5md::kPointsVelocity.value;
 
 std::string format_value(double value) {
   char buffer[32];
@@ -50,7 +52,7 @@ void read_points(hid_t file, const char* path, Index first_row, Eigen::MatrixXd&
 
 void read_file(hid_t file, ReferenceFile& reference) {
   namespace h5 = output::h5;
-  for (const char* required : {"/physim", "/parameters", kPositionTime, kPositionValue, kVelocityValue}) {
+  for (const char* required : {h5md::kPhysim, h5md::kParameters, kPositionTime, kPositionValue, kVelocityValue}) {
     if (!h5::has_link(file, required)) {
       throw IoError("cannot use '" + reference.path + "' as a reference: it has no " + required +
                     " (write one with `physim run SCENE -o " + reference.path + "`)");
@@ -58,9 +60,10 @@ void read_file(hid_t file, ReferenceFile& reference) {
   }
 
   // How the run ended, and what it was.
-  h5::Group physim(h5::check_id(H5Gopen2(file, "/physim", H5P_DEFAULT), "H5Gopen2", "/physim"));
+  h5::Group physim(h5::check_id(H5Gopen2(file, h5md::kPhysim, H5P_DEFAULT), "H5Gopen2", h5md::kPhysim));
   reference.status = h5::read_string_attribute(physim, "status");
-  h5::Group parameters(h5::check_id(H5Gopen2(file, "/parameters", H5P_DEFAULT), "H5Gopen2", "/parameters"));
+  h5::Group parameters(
+      h5::check_id(H5Gopen2(file, h5md::kParameters, H5P_DEFAULT), "H5Gopen2", h5md::kParameters));
   reference.scene_sha256 = h5::read_string_attribute(parameters, "scene_sha256");
   reference.overrides = h5::read_string_array_attribute(parameters, "overrides");
   reference.integrator = h5::read_string_attribute(parameters, "integrator");
