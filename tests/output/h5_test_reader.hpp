@@ -213,6 +213,20 @@ class Reader {
     H5Oclose(target);
     return path;
   }
+  /// One path of every dataset in the file (an object with several hard links
+  /// is listed once, under the first of its names in name order).
+  std::vector<std::string> dataset_paths() const {
+    std::vector<std::string> paths;
+    const auto collect = [](hid_t, const char* name, const H5O_info_t* object, void* data) -> herr_t {
+      auto* out = static_cast<std::vector<std::string>*>(data);
+      if (object->type == H5O_TYPE_DATASET) out->push_back(std::string("/") + name);
+      return 0;
+    };
+    if (H5Ovisit2(file_, H5_INDEX_NAME, H5_ITER_INC, collect, &paths, H5O_INFO_BASIC) < 0) {
+      throw std::runtime_error("cannot visit the file");
+    }
+    return paths;
+  }
   /// HDF5 object address: two paths name the same object when equal.
   haddr_t address(const std::string& path) const {
     H5O_info_t info{};

@@ -55,6 +55,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <system_error>
 
 #include "physim/core/assert.hpp"
@@ -65,6 +66,8 @@
 #include "physim/output/crash_safe_flush.hpp"
 #include "physim/output/h5_handles.hpp"
 #include "physim/output/h5_series.hpp"
+#include "physim/output/h5md_paths.hpp"
+#include "physim/output/series_table.hpp"
 
 namespace physim::output {
 namespace {
@@ -117,6 +120,32 @@ h5::PropertyList file_access_list() {
   return fapl;
 }
 
+/// A series' element type in the file (little-endian) and in memory (native).
+hid_t file_type(ElementType type) {
+  switch (type) {
+    case ElementType::kFloat64: return H5T_IEEE_F64LE;
+    case ElementType::kInt32: return H5T_STD_I32LE;
+    case ElementType::kInt64: return H5T_STD_I64LE;
+  }
+  PHYSIM_DEMAND(false);
+  return H5I_INVALID_HID;
+}
+
+hid_t memory_type(ElementType type) {
+  switch (type) {
+    case ElementType::kFloat64: return H5T_NATIVE_DOUBLE;
+    case ElementType::kInt32: return H5T_NATIVE_INT32;
+    case ElementType::kInt64: return H5T_NATIVE_INT64;
+  }
+  PHYSIM_DEMAND(false);
+  return H5I_INVALID_HID;
+}
+
+/// Opens the existing group at absolute `path`.
+h5::Group open_group(hid_t file, const char* path) {
+  return h5::Group(h5::check_id(H5Gopen2(file, path, H5P_DEFAULT), "H5Gopen2", path));
+}
+
 }  // namespace
 
 const char* to_string(RunStatus status) {
@@ -150,6 +179,7 @@ struct TrajectoryWriter::Impl {
   }
   Index particle_count = 0;
   Index body_count = 0;
+  SeriesContents contents;  ///< what the scene has: which series write_layout() creates
   std::size_t sample_rows = 0;  ///< expected samples, for chunk sizes
   std::size_t solver_rows = 0;  ///< expected solver rows, for chunk sizes
   Clock::time_point last_flush;
@@ -159,29 +189,29 @@ struct TrajectoryWriter::Impl {
   h5::Group physim;
   std::string clock_path;  ///< element group holding the real step and time
 
-  // Time series, in the order write_sample() appends to them. Absent when the
-  // scene lacks what they describe (no particles: no position or velocity).
-  // CAUTION: a series added here must also be reopened in reopen_file(), or a
-  // resumed run (--resume) stops appending to it.
-  std::optional<h5::SeriesDataset> step, time, position, velocity;
-  std::optional<h5::SeriesDataset> kinetic_energy, potential_energy, total_energy;
-  std::optional<h5::SeriesDataset> linear_momentum, angular_momentum;
-  std::optional<h5::SeriesDataset> constraint_violation;  ///< only with constraints
-  std::optional<h5::SeriesDataset> solver_time, solver_dt, solver_error, solver_rejected,
-      solver_rhs;
-  // Collisions only.
-  std::optional<h5::SeriesDataset> contact_count, solver_impulse, solver_impulses;
-  // Rigid bodies only.
-  std::optional<h5::SeriesDataset> body_position, body_orientation, body_velocity, body_angular_velocity;
+  // The sample clock (step, time), owned by the first element created, and
+  // every series of series_table(), by row index; a series the scene lacks
+  // (no particles: no position or velocity) stays empty.
+  std::optional<h5::SeriesDataset> step, time;
+  std::vector<std::optional<h5::SeriesDataset>> datasets =
+      std::vector<std::optional<h5::SeriesDataset>>(series_table().size());
 
+  /// Visits the clock, then every present series in table order.
   template <typename Visit>
   void for_each_series(Visit&& visit) {
-    for (auto* series : {&step, &time, &position, &velocity, &kinetic_energy, &potential_energy,
-                         &total_energy, &linear_momentum, &angular_momentum, &constraint_violation, &solver_time,
-                         &solver_dt, &solver_error, &solver_rejected, &solver_rhs, &contact_count,
-                         &solver_impulse, &solver_impulses, &body_position, &body_orientation,
-                         &body_velocity, &body_angular_velocity}) {
-      if (series->has_value()) visit(**series);
+    for (auto* clock : {&step, &time}) {
+      if (clock->has_value()) visit(**clock);
+    }
+    for (std::optional<h5::SeriesDataset>& dataset : datasets) {
+      if (dataset.has_value()) visit(*dataset);
+    }
+  }
+
+  /// Appends one row to every present series of `source`, in table order.
+  void append_rows(Source source, const RowInput& input) {
+    const std::span<const SeriesRow> table = series_table();
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      if (table[i].source == source && datasets[i].has_value()) datasets[i]->append(table[i].row(input));
     }
   }
 
@@ -190,13 +220,13 @@ struct TrajectoryWriter::Impl {
   void write_layout(const RunInfo& info, const ParticleTopology& topology);
   void write_particles(const ParticleTopology& topology);
   void write_bodies(const RigidBodyTopology& bodies);
-  void write_observables(const RunInfo& info, bool constraints);
+  void write_observables();
   void write_run_groups(const RunInfo& info);
-  void add_element(hid_t parent, const char* name, const std::vector<hsize_t>& row_shape,
-                   const char* unit, std::optional<h5::SeriesDataset>& value,
-                   hid_t file_type = H5T_IEEE_F64LE, hid_t memory_type = H5T_NATIVE_DOUBLE);
-  void add_solver_column(hid_t parent, const char* name, hid_t file_type, hid_t memory_type,
-                         const char* unit, std::optional<h5::SeriesDataset>& column);
+  /// Creates, under `parent` (the group at absolute path `group`), every
+  /// series of that group the scene has, in table order.
+  void add_series(hid_t parent, const char* group);
+  void add_element(hid_t parent, const SeriesRow& row, std::optional<h5::SeriesDataset>& value);
+  void add_solver_column(hid_t parent, const SeriesRow& row, std::optional<h5::SeriesDataset>& column);
   void write_pending_rows() {
     for_each_series([](h5::SeriesDataset& series) { series.write_pending(); });
   }
@@ -238,158 +268,165 @@ void TrajectoryWriter::Impl::create_file() {
   });
 }
 
-void TrajectoryWriter::Impl::add_element(hid_t parent, const char* name,
-                                         const std::vector<hsize_t>& row_shape, const char* unit,
-                                         std::optional<h5::SeriesDataset>& value, hid_t file_type,
-                                         hid_t memory_type) {
-  h5::Group group = h5::create_group(parent, name);
+void TrajectoryWriter::Impl::add_series(hid_t parent, const char* group) {
+  const std::span<const SeriesRow> table = series_table();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const SeriesRow& row = table[i];
+    if (h5md::parent_of(row.path) != group || !present(row.presence, contents)) continue;
+    if (on_sample_clock(row)) {
+      add_element(parent, row, datasets[i]);
+    } else {
+      add_solver_column(parent, row, datasets[i]);
+    }
+  }
+}
+
+void TrajectoryWriter::Impl::add_element(hid_t parent, const SeriesRow& row, std::optional<h5::SeriesDataset>& value) {
+  h5::Group group = h5::create_group(parent, h5md::leaf(row.path));
 
   // The first element owns step and time; the others hard-link them, as H5MD
   // allows for elements sampled at equal times.
   if (clock_path.empty()) {
     clock_path = h5::object_path(group);
-    step.emplace(group, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, std::vector<hsize_t>{},
+    step.emplace(group, h5md::kStep, H5T_STD_I64LE, H5T_NATIVE_INT64, std::vector<hsize_t>{},
                  h5::series_chunk_shape({}, sizeof(std::int64_t), sample_rows));
-    time.emplace(group, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{},
+    time.emplace(group, h5md::kTime, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{},
                  h5::series_chunk_shape({}, sizeof(double), sample_rows));
     h5::set_attribute(time->id(), "unit", std::string_view("s"));
   } else {
-    for (const char* shared : {"step", "time"}) {
+    for (const char* shared : {h5md::kStep, h5md::kTime}) {
       const std::string target = clock_path + "/" + shared;
       h5::check(H5Lcreate_hard(file, target.c_str(), group, shared, H5P_DEFAULT, H5P_DEFAULT),
                 "H5Lcreate_hard", target);
     }
   }
 
-  value.emplace(group, "value", file_type, memory_type, row_shape,
-                h5::series_chunk_shape(row_shape, H5Tget_size(memory_type), sample_rows));
-  if (unit != nullptr) h5::set_attribute(value->id(), "unit", std::string_view(unit));
+  // [objects][components] per sample, either axis absent when it has no length.
+  std::vector<hsize_t> row_shape;
+  if (row.extent == Extent::kPerParticle) row_shape.push_back(static_cast<hsize_t>(particle_count));
+  if (row.extent == Extent::kPerBody) row_shape.push_back(static_cast<hsize_t>(body_count));
+  if (row.components > 0) row_shape.push_back(static_cast<hsize_t>(row.components));
+
+  const hid_t memory = memory_type(row.type);
+  value.emplace(group, h5md::kValue, file_type(row.type), memory, row_shape,
+                h5::series_chunk_shape(row_shape, H5Tget_size(memory), sample_rows));
+  if (row.unit != nullptr) h5::set_attribute(value->id(), "unit", std::string_view(row.unit));
+  if (row.note_name != nullptr) h5::set_attribute(value->id(), row.note_name, std::string_view(row.note));
 }
 
-void TrajectoryWriter::Impl::add_solver_column(hid_t parent, const char* name, hid_t file_type,
-                                               hid_t memory_type, const char* unit,
+void TrajectoryWriter::Impl::add_solver_column(hid_t parent, const SeriesRow& row,
                                                std::optional<h5::SeriesDataset>& column) {
-  column.emplace(parent, name, file_type, memory_type, std::vector<hsize_t>{},
-                 h5::series_chunk_shape({}, H5Tget_size(memory_type), solver_rows));
-  if (unit != nullptr) h5::set_attribute(column->id(), "unit", std::string_view(unit));
+  PHYSIM_DEMAND(row.extent == Extent::kOne && row.components == 0);
+  const hid_t memory = memory_type(row.type);
+  column.emplace(parent, h5md::leaf(row.path), file_type(row.type), memory, std::vector<hsize_t>{},
+                 h5::series_chunk_shape({}, H5Tget_size(memory), solver_rows));
+  if (row.unit != nullptr) h5::set_attribute(column->id(), "unit", std::string_view(row.unit));
+  if (row.note_name != nullptr) h5::set_attribute(column->id(), row.note_name, std::string_view(row.note));
 }
 
 void TrajectoryWriter::Impl::write_layout(const RunInfo& info, const ParticleTopology& topology) {
+  contents = {.particles = particle_count > 0, .bodies = body_count > 0,
+              .constraints = topology.has_constraints, .collisions = info.collisions};
+
   // /h5md: specification version and provenance, fixed-length strings as H5MD asks.
   {
-    h5::Group h5md = h5::create_group(file, "h5md");
-    h5::set_attribute(h5md, "version", std::vector<std::int32_t>{1, 1});
-    h5::Group author = h5::create_group(h5md, "author");
+    h5::Group spec = h5::create_group(file, h5md::leaf(h5md::kH5md));
+    h5::set_attribute(spec, "version", std::vector<std::int32_t>{1, 1});
+    h5::Group author = h5::create_group(spec, h5md::leaf(h5md::kH5mdAuthor));
     h5::set_fixed_string_attribute(author, "name", "physim");
-    h5::Group creator = h5::create_group(h5md, "creator");
+    h5::Group creator = h5::create_group(spec, h5md::leaf(h5md::kH5mdCreator));
     h5::set_fixed_string_attribute(creator, "name", "physim");
     h5::set_fixed_string_attribute(creator, "version", kVersion);
   }
   if (particle_count > 0) write_particles(topology);
   if (body_count > 0) write_bodies(topology.bodies);
-  write_observables(info, topology.has_constraints);
+  write_observables();
   write_run_groups(info);
 }
 
 void TrajectoryWriter::Impl::write_bodies(const RigidBodyTopology& bodies) {
   const auto b = static_cast<hsize_t>(body_count);
-  h5::Group particles = particle_count > 0
-                            ? h5::Group(h5::check_id(H5Gopen2(file, "particles", H5P_DEFAULT), "H5Gopen2", "particles"))
-                            : h5::create_group(file, "particles");
-  h5::Group group = h5::create_group(particles, "rigid_bodies");
+  h5::Group particles = particle_count > 0 ? open_group(file, h5md::kParticles)
+                                           : h5::create_group(file, h5md::leaf(h5md::kParticles));
+  h5::Group group = h5::create_group(particles, h5md::leaf(h5md::kBodies));
   {
-    h5::Group box = h5::create_group(group, "box");
+    h5::Group box = h5::create_group(group, h5md::leaf(h5md::kBodiesBox));
     h5::set_attribute(box, "dimension", std::int32_t{3});
     h5::set_fixed_string_attribute(box, "boundary", std::vector<std::string>{"none", "none", "none"});
   }
-  add_element(group, "position", {b, 3}, "m", body_position);
-  add_element(group, "orientation", {b, 4}, nullptr, body_orientation);
-  h5::set_attribute(body_orientation->id(), "components", std::string_view("w x y z"));
-  add_element(group, "velocity", {b, 3}, "m s-1", body_velocity);
-  add_element(group, "angular_velocity", {b, 3}, "rad s-1", body_angular_velocity);
-  h5::Dataset mass = h5::write_fixed_dataset(group, "mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {b}, bodies.mass.data());
+  add_series(group, h5md::kBodies);
+  h5::Dataset mass = h5::write_fixed_dataset(group, h5md::leaf(h5md::kBodiesMass), H5T_IEEE_F64LE,
+                                             H5T_NATIVE_DOUBLE, {b}, bodies.mass.data());
   h5::set_attribute(mass, "unit", std::string_view("kg"));
-  h5::Dataset inertia = h5::write_fixed_dataset(group, "inertia", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {b, 3, 3},
-                                                bodies.inertia.data());
+  h5::Dataset inertia = h5::write_fixed_dataset(group, h5md::leaf(h5md::kBodiesInertia), H5T_IEEE_F64LE,
+                                                H5T_NATIVE_DOUBLE, {b, 3, 3}, bodies.inertia.data());
   h5::set_attribute(inertia, "unit", std::string_view("kg m2"));
-  h5::write_string_dataset(group, "name", bodies.names);
-  h5::write_string_dataset(group, "shape", bodies.shape);
-  h5::Dataset size = h5::write_fixed_dataset(group, "size", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {b, 3},
-                                             bodies.size.data());
+  h5::write_string_dataset(group, h5md::leaf(h5md::kBodiesName), bodies.names);
+  h5::write_string_dataset(group, h5md::leaf(h5md::kBodiesShape), bodies.shape);
+  h5::Dataset size = h5::write_fixed_dataset(group, h5md::leaf(h5md::kBodiesSize), H5T_IEEE_F64LE,
+                                             H5T_NATIVE_DOUBLE, {b, 3}, bodies.size.data());
   h5::set_attribute(size, "unit", std::string_view("m"));
 }
 
 void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
   const auto n = static_cast<hsize_t>(particle_count);
-  h5::Group particles = h5::create_group(file, "particles");
-  h5::Group points = h5::create_group(particles, "points");
+  h5::Group particles = h5::create_group(file, h5md::leaf(h5md::kParticles));
+  h5::Group points = h5::create_group(particles, h5md::leaf(h5md::kPoints));
 
   // The box H5MD requires: three open dimensions.
   {
-    h5::Group box = h5::create_group(points, "box");
+    h5::Group box = h5::create_group(points, h5md::leaf(h5md::kPointsBox));
     h5::set_attribute(box, "dimension", std::int32_t{3});
     h5::set_fixed_string_attribute(box, "boundary", std::vector<std::string>{"none", "none", "none"});
   }
 
   // Trajectories.
-  add_element(points, "position", {n, 3}, "m", position);
-  add_element(points, "velocity", {n, 3}, "m s-1", velocity);
+  add_series(points, h5md::kPoints);
 
   // Time-independent particle data; radius and charge only when used.
   {
-    h5::Dataset mass = h5::write_fixed_dataset(points, "mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                                               {n}, topology.mass.data());
+    h5::Dataset mass = h5::write_fixed_dataset(points, h5md::leaf(h5md::kPointsMass), H5T_IEEE_F64LE,
+                                               H5T_NATIVE_DOUBLE, {n}, topology.mass.data());
     h5::set_attribute(mass, "unit", std::string_view("kg"));
   }
-  h5::write_string_dataset(points, "name", topology.names);
+  h5::write_string_dataset(points, h5md::leaf(h5md::kPointsName), topology.names);
   if (std::any_of(topology.radius.begin(), topology.radius.end(), [](double r) { return r > 0.0; })) {
-    h5::Dataset radius = h5::write_fixed_dataset(points, "radius", H5T_IEEE_F64LE,
+    h5::Dataset radius = h5::write_fixed_dataset(points, h5md::leaf(h5md::kPointsRadius), H5T_IEEE_F64LE,
                                                  H5T_NATIVE_DOUBLE, {n}, topology.radius.data());
     h5::set_attribute(radius, "unit", std::string_view("m"));
   }
   if (topology.has_charge) {
-    h5::Dataset charge = h5::write_fixed_dataset(points, "charge", H5T_IEEE_F64LE,
+    h5::Dataset charge = h5::write_fixed_dataset(points, h5md::leaf(h5md::kPointsCharge), H5T_IEEE_F64LE,
                                                  H5T_NATIVE_DOUBLE, {n}, topology.charge.data());
     h5::set_attribute(charge, "unit", std::string_view("C"));
   }
 
   // Springs and triangles as H5MD tuples, referring to the particle group.
   if (!topology.springs.empty() || !topology.triangles.empty()) {
-    h5::Group connectivity = h5::create_group(file, "connectivity");
+    h5::Group connectivity = h5::create_group(file, h5md::leaf(h5md::kConnectivity));
     if (!topology.springs.empty()) {
       h5::Dataset springs = h5::write_fixed_dataset(
-          connectivity, "springs", H5T_STD_I32LE, H5T_NATIVE_INT32,
+          connectivity, h5md::leaf(h5md::kSprings), H5T_STD_I32LE, H5T_NATIVE_INT32,
           {static_cast<hsize_t>(topology.springs.size()), 2}, topology.springs.data());
-      h5::set_reference_attribute(springs, "particles_group", "/particles/points");
+      h5::set_reference_attribute(springs, "particles_group", h5md::kPoints);
     }
     if (!topology.triangles.empty()) {
       h5::Dataset triangles = h5::write_fixed_dataset(
-          connectivity, "triangles", H5T_STD_I32LE, H5T_NATIVE_INT32,
+          connectivity, h5md::leaf(h5md::kTriangles), H5T_STD_I32LE, H5T_NATIVE_INT32,
           {static_cast<hsize_t>(topology.triangles.size()), 3}, topology.triangles.data());
-      h5::set_reference_attribute(triangles, "particles_group", "/particles/points");
+      h5::set_reference_attribute(triangles, "particles_group", h5md::kPoints);
     }
   }
 }
 
-void TrajectoryWriter::Impl::write_observables(const RunInfo& info, bool constraints) {
-  h5::Group observables = h5::create_group(file, "observables");
-  add_element(observables, "kinetic_energy", {}, "J", kinetic_energy);
-  add_element(observables, "potential_energy", {}, "J", potential_energy);
-  add_element(observables, "total_energy", {}, "J", total_energy);
-  add_element(observables, "linear_momentum", {3}, "kg m s-1", linear_momentum);
-  add_element(observables, "angular_momentum", {3}, "kg m2 s-1", angular_momentum);
-  if (constraints) {
-    // Two columns of different units: max |C| [m], max |C'| [m/s].
-    add_element(observables, "constraint_violation", {2}, "m, m s-1", constraint_violation);
-  }
-  if (info.collisions) {
-    add_element(observables, "contact_count", {}, nullptr, contact_count, H5T_STD_I32LE, H5T_NATIVE_INT32);
-  }
+void TrajectoryWriter::Impl::write_observables() {
+  h5::Group observables = h5::create_group(file, h5md::leaf(h5md::kObservables));
+  add_series(observables, h5md::kObservables);
 }
 
 void TrajectoryWriter::Impl::write_run_groups(const RunInfo& info) {
   // /physim: how the run ended (rewritten by finish()) and the solver log.
-  physim = h5::create_group(file, "physim");
+  physim = h5::create_group(file, h5md::leaf(h5md::kPhysim));
   h5::set_attribute(physim, "status", std::string_view(to_string(RunStatus::kRunning)));
   h5::set_attribute(physim, "exit_code", std::int32_t{0});
   h5::set_attribute(physim, "failure_reason", std::string_view());
@@ -398,22 +435,12 @@ void TrajectoryWriter::Impl::write_run_groups(const RunInfo& info) {
   h5::set_attribute(physim, "rejected_steps", std::int64_t{0});
   h5::set_attribute(physim, "rhs_evaluations", std::int64_t{0});
   {
-    h5::Group solver = h5::create_group(physim, "solver");
-    add_solver_column(solver, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, "s", solver_time);
-    add_solver_column(solver, "dt", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, "s", solver_dt);
-    add_solver_column(solver, "error_estimate", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, nullptr,
-                      solver_error);
-    add_solver_column(solver, "rejected", H5T_STD_I32LE, H5T_NATIVE_INT32, nullptr, solver_rejected);
-    add_solver_column(solver, "rhs_evaluations", H5T_STD_I32LE, H5T_NATIVE_INT32, nullptr,
-                      solver_rhs);
-    if (info.collisions) {
-      add_solver_column(solver, "impulse", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, "N s", solver_impulse);
-      add_solver_column(solver, "impulses", H5T_STD_I32LE, H5T_NATIVE_INT32, nullptr, solver_impulses);
-    }
+    h5::Group solver = h5::create_group(physim, h5md::leaf(h5md::kSolver));
+    add_series(solver, h5md::kSolver);
   }
 
   // /parameters: the exact scene text and how this binary was built.
-  h5::Group parameters = h5::create_group(file, "parameters");
+  h5::Group parameters = h5::create_group(file, h5md::leaf(h5md::kParameters));
   h5::set_attribute(parameters, "scene_yaml", std::string_view(info.scene_text));
   h5::set_attribute(parameters, "scene_sha256",
                     std::string_view(info.scene_sha256.empty() ? sha256_hex(info.scene_text)
@@ -507,20 +534,9 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
   PHYSIM_DEMAND(impl.file.valid());
   PHYSIM_DEMAND(position.cols() == impl.particle_count && velocity.cols() == impl.particle_count);
   impl.guard("write", [&] {
-    // A 3 x N column-major matrix is already the row-major [N][3] row.
     impl.step->append(&step);
     impl.time->append(&t);
-    if (impl.position) {
-      impl.position->append(position.data());
-      impl.velocity->append(velocity.data());
-    }
-    impl.kinetic_energy->append(&observables.kinetic_energy);
-    impl.potential_energy->append(&observables.potential_energy);
-    impl.total_energy->append(&observables.total_energy);
-    impl.linear_momentum->append(observables.linear_momentum.data());
-    impl.angular_momentum->append(observables.angular_momentum.data());
-    if (impl.constraint_violation) impl.constraint_violation->append(observables.constraint_violation.data());
-    if (impl.contact_count) impl.contact_count->append(&observables.contact_count);
+    impl.append_rows(Source::kSample, {.position = &position, .velocity = &velocity, .observables = &observables});
   });
 }
 
@@ -529,28 +545,13 @@ void TrajectoryWriter::write_body_sample(const RigidBodySample& sample) {
   PHYSIM_DEMAND(impl.file.valid() && impl.body_count > 0);
   PHYSIM_DEMAND(sample.position.cols() == impl.body_count && sample.orientation.cols() == impl.body_count &&
                 sample.velocity.cols() == impl.body_count && sample.angular_velocity.cols() == impl.body_count);
-  guarded("write", impl.partial_path, [&] {
-    impl.body_position->append(sample.position.data());
-    impl.body_orientation->append(sample.orientation.data());
-    impl.body_velocity->append(sample.velocity.data());
-    impl.body_angular_velocity->append(sample.angular_velocity.data());
-  });
+  impl.guard("write", [&] { impl.append_rows(Source::kBodySample, {.bodies = &sample}); });
 }
 
 void TrajectoryWriter::write_solver_row(const SolverRow& row) {
   Impl& impl = *impl_;
   PHYSIM_DEMAND(impl.file.valid());
-  impl.guard("write", [&] {
-    impl.solver_time->append(&row.time);
-    impl.solver_dt->append(&row.dt);
-    impl.solver_error->append(&row.error_estimate);
-    impl.solver_rejected->append(&row.rejected);
-    impl.solver_rhs->append(&row.rhs_evaluations);
-    if (impl.solver_impulse) {
-      impl.solver_impulse->append(&row.impulse);
-      impl.solver_impulses->append(&row.impulses);
-    }
-  });
+  impl.guard("write", [&] { impl.append_rows(Source::kSolverRow, {.solver = &row}); });
 }
 
 void TrajectoryWriter::flush_if_due() {
@@ -623,48 +624,34 @@ void TrajectoryWriter::Impl::reopen_file(const ResumeRows& rows) {
     file = h5::File(id);
   });
   guarded("resume", partial_path, [&] {
-    physim = h5::Group(h5::check_id(H5Gopen2(file, "/physim", H5P_DEFAULT), "H5Gopen2", "/physim"));
+    physim = open_group(file, h5md::kPhysim);
+    const std::span<const SeriesRow> table = series_table();
+
+    // The clock belongs to the first element write_layout() created: the first
+    // element of the table in the file (points, else bodies, else observables).
     const auto samples = static_cast<hsize_t>(rows.sample_rows);
     const auto steps = static_cast<hsize_t>(rows.solver_rows);
-    const bool has_particles = h5::has_link(file, "/particles/points/position");
-    const bool has_bodies = h5::has_link(file, "/particles/rigid_bodies/position");
-    // The first element written holds the real step and time (add_element): points, else bodies.
-    clock_path = has_particles ? "/particles/points/position"
-                 : has_bodies  ? "/particles/rigid_bodies/position"
-                               : "/observables/kinetic_energy";
-    step.emplace(file, (clock_path + "/step").c_str(), H5T_NATIVE_INT64, samples);
-    time.emplace(file, (clock_path + "/time").c_str(), H5T_NATIVE_DOUBLE, samples);
-    if (has_particles) {
-      position.emplace(file, "/particles/points/position/value", H5T_NATIVE_DOUBLE, samples);
-      velocity.emplace(file, "/particles/points/velocity/value", H5T_NATIVE_DOUBLE, samples);
-      particle_count = static_cast<Index>(h5::dataset_dims(file, "/particles/points/mass").at(0));
+    for (const SeriesRow& row : table) {
+      if (on_sample_clock(row) && h5::has_link(file, value_path(row))) {
+        clock_path = row.path;
+        break;
+      }
     }
-    kinetic_energy.emplace(file, "/observables/kinetic_energy/value", H5T_NATIVE_DOUBLE, samples);
-    potential_energy.emplace(file, "/observables/potential_energy/value", H5T_NATIVE_DOUBLE, samples);
-    total_energy.emplace(file, "/observables/total_energy/value", H5T_NATIVE_DOUBLE, samples);
-    linear_momentum.emplace(file, "/observables/linear_momentum/value", H5T_NATIVE_DOUBLE, samples);
-    angular_momentum.emplace(file, "/observables/angular_momentum/value", H5T_NATIVE_DOUBLE, samples);
-    solver_time.emplace(file, "/physim/solver/time", H5T_NATIVE_DOUBLE, steps);
-    solver_dt.emplace(file, "/physim/solver/dt", H5T_NATIVE_DOUBLE, steps);
-    solver_error.emplace(file, "/physim/solver/error_estimate", H5T_NATIVE_DOUBLE, steps);
-    solver_rejected.emplace(file, "/physim/solver/rejected", H5T_NATIVE_INT32, steps);
-    solver_rhs.emplace(file, "/physim/solver/rhs_evaluations", H5T_NATIVE_INT32, steps);
-    // The series only some scenes have.
-    if (has_bodies) {
-      body_count = static_cast<Index>(h5::dataset_dims(file, "/particles/rigid_bodies/mass").at(0));
-      body_position.emplace(file, "/particles/rigid_bodies/position/value", H5T_NATIVE_DOUBLE, samples);
-      body_orientation.emplace(file, "/particles/rigid_bodies/orientation/value", H5T_NATIVE_DOUBLE, samples);
-      body_velocity.emplace(file, "/particles/rigid_bodies/velocity/value", H5T_NATIVE_DOUBLE, samples);
-      body_angular_velocity.emplace(file, "/particles/rigid_bodies/angular_velocity/value", H5T_NATIVE_DOUBLE,
-                                    samples);
+    if (clock_path.empty()) throw h5::H5CallError("it holds no sample clock (no element of the series table)");
+    step.emplace(file, h5md::Path(clock_path.c_str(), h5md::kStep), H5T_NATIVE_INT64, samples);
+    time.emplace(file, h5md::Path(clock_path.c_str(), h5md::kTime), H5T_NATIVE_DOUBLE, samples);
+
+    // Every series the file has, cut back to the checkpoint's rows of its clock.
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      const h5md::Path path = value_path(table[i]);
+      if (!h5::has_link(file, path)) continue;
+      datasets[i].emplace(file, path, memory_type(table[i].type), on_sample_clock(table[i]) ? samples : steps);
     }
-    if (h5::has_link(file, "/observables/constraint_violation")) {
-      constraint_violation.emplace(file, "/observables/constraint_violation/value", H5T_NATIVE_DOUBLE, samples);
+    if (h5::has_link(file, h5md::kPointsMass)) {
+      particle_count = static_cast<Index>(h5::dataset_dims(file, h5md::kPointsMass).at(0));
     }
-    if (h5::has_link(file, "/observables/contact_count")) {
-      contact_count.emplace(file, "/observables/contact_count/value", H5T_NATIVE_INT32, samples);
-      solver_impulse.emplace(file, "/physim/solver/impulse", H5T_NATIVE_DOUBLE, steps);
-      solver_impulses.emplace(file, "/physim/solver/impulses", H5T_NATIVE_INT32, steps);
+    if (h5::has_link(file, h5md::kBodiesMass)) {
+      body_count = static_cast<Index>(h5::dataset_dims(file, h5md::kBodiesMass).at(0));
     }
 
     h5::set_attribute(physim, "status", std::string_view(to_string(RunStatus::kRunning)));

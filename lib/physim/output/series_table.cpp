@@ -1,0 +1,103 @@
+#include "physim/output/series_table.hpp"
+
+#include <iterator>
+
+#include "physim/output/h5md_paths.hpp"
+
+namespace physim::output {
+namespace {
+
+using In = RowInput;
+
+constexpr SeriesRow kSeriesTable[] = {
+    // /particles/points: positions and velocities, 3 x N per sample (a column-major
+    // 3 x N matrix is already the row-major [N][3] row).
+    {.path = h5md::kPointsPosition.path, .extent = Extent::kPerParticle, .components = 3, .unit = "m",
+     .presence = Presence::kParticles, .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return in.position->data(); }},
+    {.path = h5md::kPointsVelocity.path, .extent = Extent::kPerParticle, .components = 3, .unit = "m s-1",
+     .presence = Presence::kParticles, .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return in.velocity->data(); }},
+
+    // /particles/rigid_bodies: centre of mass, orientation, velocities.
+    {.path = h5md::kBodiesPosition.path, .extent = Extent::kPerBody, .components = 3, .unit = "m",
+     .presence = Presence::kBodies, .source = Source::kBodySample,
+     .row = [](const In& in) -> const void* { return in.bodies->position.data(); }},
+    {.path = h5md::kBodiesOrientation.path, .extent = Extent::kPerBody, .components = 4, .unit = nullptr,
+     .note_name = "components", .note = "w x y z", .presence = Presence::kBodies, .source = Source::kBodySample,
+     .row = [](const In& in) -> const void* { return in.bodies->orientation.data(); }},
+    {.path = h5md::kBodiesVelocity.path, .extent = Extent::kPerBody, .components = 3, .unit = "m s-1",
+     .presence = Presence::kBodies, .source = Source::kBodySample,
+     .row = [](const In& in) -> const void* { return in.bodies->velocity.data(); }},
+    {.path = h5md::kBodiesAngularVelocity.path, .extent = Extent::kPerBody, .components = 3, .unit = "rad s-1",
+     .presence = Presence::kBodies, .source = Source::kBodySample,
+     .row = [](const In& in) -> const void* { return in.bodies->angular_velocity.data(); }},
+
+    // /observables: one value or vector per sample.
+    {.path = h5md::kKineticEnergy.path, .unit = "J", .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return &in.observables->kinetic_energy; }},
+    {.path = h5md::kPotentialEnergy.path, .unit = "J", .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return &in.observables->potential_energy; }},
+    {.path = h5md::kTotalEnergy.path, .unit = "J", .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return &in.observables->total_energy; }},
+    {.path = h5md::kLinearMomentum.path, .components = 3, .unit = "kg m s-1", .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return in.observables->linear_momentum.data(); }},
+    {.path = h5md::kAngularMomentum.path, .components = 3, .unit = "kg m2 s-1", .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return in.observables->angular_momentum.data(); }},
+    // Two columns of different units: max |C| [m], max |C'| [m/s].
+    {.path = h5md::kConstraintViolation.path, .components = 2, .unit = "m, m s-1", .presence = Presence::kConstraints,
+     .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return in.observables->constraint_violation.data(); }},
+    {.path = h5md::kContactCount.path, .type = ElementType::kInt32, .presence = Presence::kCollisions,
+     .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return &in.observables->contact_count; }},
+
+    // /physim/solver: one row per accepted step.
+    {.path = h5md::kSolverTime, .unit = "s", .source = Source::kSolverRow,
+     .row = [](const In& in) -> const void* { return &in.solver->time; }},
+    {.path = h5md::kSolverDt, .unit = "s", .source = Source::kSolverRow,
+     .row = [](const In& in) -> const void* { return &in.solver->dt; }},
+    {.path = h5md::kSolverErrorEstimate, .source = Source::kSolverRow,
+     .row = [](const In& in) -> const void* { return &in.solver->error_estimate; }},
+    {.path = h5md::kSolverRejected, .type = ElementType::kInt32, .source = Source::kSolverRow,
+     .row = [](const In& in) -> const void* { return &in.solver->rejected; }},
+    {.path = h5md::kSolverRhsEvaluations, .type = ElementType::kInt32, .source = Source::kSolverRow,
+     .row = [](const In& in) -> const void* { return &in.solver->rhs_evaluations; }},
+    {.path = h5md::kSolverImpulse, .unit = "N s", .presence = Presence::kCollisions, .source = Source::kSolverRow,
+     .row = [](const In& in) -> const void* { return &in.solver->impulse; }},
+    {.path = h5md::kSolverImpulses, .type = ElementType::kInt32, .presence = Presence::kCollisions,
+     .source = Source::kSolverRow,
+     .row = [](const In& in) -> const void* { return &in.solver->impulses; }},
+};
+
+// A row without a path or without its bytes cannot be written or reopened.
+constexpr bool every_row_has_path_and_bytes() {
+  for (const SeriesRow& row : kSeriesTable) {
+    if (row.path == nullptr || row.path[0] != '/' || row.row == nullptr) return false;
+    if ((row.note_name == nullptr) != (row.note == nullptr)) return false;
+  }
+  return true;
+}
+static_assert(every_row_has_path_and_bytes(),
+              "every series row needs an absolute path, its row bytes, and a note with its name (or neither)");
+
+}  // namespace
+
+std::span<const SeriesRow> series_table() { return {std::begin(kSeriesTable), std::end(kSeriesTable)}; }
+
+bool present(Presence presence, const SeriesContents& contents) {
+  switch (presence) {
+    case Presence::kAlways: return true;
+    case Presence::kParticles: return contents.particles;
+    case Presence::kBodies: return contents.bodies;
+    case Presence::kConstraints: return contents.constraints;
+    case Presence::kCollisions: return contents.collisions;
+  }
+  return false;
+}
+
+h5md::Path value_path(const SeriesRow& row) {
+  return on_sample_clock(row) ? h5md::Path(row.path, h5md::kValue) : h5md::Path(row.path);
+}
+
+}  // namespace physim::output
