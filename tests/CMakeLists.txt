@@ -74,7 +74,7 @@ if(EXISTS ${PHYSIM_PYTHON})
   # run outlasting everything else (the long pole of the sanitized suite). Each
   # has its own pytest --basetemp, so concurrent sessions never clean up each
   # other's temporary directories. COST: seconds measured under the sanitizers
-  # (README "Continuous integration"); ctest starts the costliest first.
+  # (tests/README.md "Continuous integration"); ctest starts the costliest first.
   # --durations=10: the slowest tests of each file in the log.
   set(PHYSIM_E2E_COSTS
     test_run.py=185 test_render_resume.py=80 test_rigid_bodies.py=70 test_checkpoint.py=40

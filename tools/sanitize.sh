@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # The sanitizer and fuzzing pass; tools/test.sh (and so CI) runs it after the
-# Release suite. README "Hostile input" has what it does and its timings.
+# Release suite. tests/README.md "Sanitizers and fuzzing" has what it does and its timings.
 #  1. g++ with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, line tables
 #     only: the cheapest build that still names file:line in a report) into
 #     build-sanitize/: only what the tests need (no benchmarks), then the
 #     whole test suite against it with PHYSIM_SANITIZED=1 (Catch2 and the
 #     end-to-end tests; the few that scale their work down or skip under the
-#     sanitizers say why, listed in README "Tests"). The same compiler as the
+#     sanitizers say why, listed in tests/README.md). The same compiler as the
 #     normal build, so the bit-for-bit tests compare what they compare there.
 #  2. clang (libFuzzer) with the same sanitizers into build-fuzz/, only the
 #     target tools/fuzz/scene_loader_fuzz.cpp and the part of the library it
@@ -35,7 +35,7 @@ jobs="$(nproc)"
 
 sanitizers="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 # -O1 -g1: cheaper to compile than -O2 -g, and the compile is most of this
-# pass's time (README "Hostile input"); line tables are enough for file:line in
+# pass's time (tests/README.md "Sanitizers and fuzzing"); line tables are enough for file:line in
 # a report. The arithmetic is the same IEEE arithmetic (-ffp-contract=off, no
 # -ffast-math); only the speed differs.
 flags="-O1 -g1 $sanitizers"

@@ -1,4 +1,4 @@
-// Particles with a radius against rigid bodies (issue #7, coupling): the
+// Particles with a radius against rigid bodies (coupling): the
 // particle is a sphere and a solver body with inverse mass 1/m and no inertia in
 // the one body contact solver (collision/body_contact_solver.hpp), so the
 // impulse acts on both.

@@ -1,4 +1,4 @@
-// soft_body particle_radius (issue #7): the generated lattice particles are
+// soft_body particle_radius: the generated lattice particles are
 // spheres, like cloth and rope particles with a radius. Under rk4 they collide
 // two-way with rigid bodies (the body contact solver) and with planes and each
 // other (the event pass); under xpbd the planes and particle spheres are

@@ -1,5 +1,5 @@
 """End-to-end: I/O faults end with exit code 4, a clear message, and never a
-file that claims to be complete (README "Output faults").
+file that claims to be complete (app/README.md "Output faults").
 
 A full disk and a read-only directory need a small tmpfs: the tests mount one
 when they run as root and mount(8) works (a privileged container, a CI VM);

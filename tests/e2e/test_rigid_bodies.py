@@ -144,7 +144,7 @@ def test_study_refuses_rigid_bodies_rather_than_measuring_nothing(physim_bin, so
 
 
 def test_frames_of_a_rigid_scene_are_written(physim_bin, source_dir, tmp_path):
-    # Bodies are not drawn yet (README "Rigid bodies"), but a run with frames works.
+    # A run with bodies and frames works.
     proc = subprocess.run([physim_bin, "run", source_dir / "scenes" / "crate_ball_spring.yaml", "-o", tmp_path / "o.h5",
                            "--frames", tmp_path / "frames", "--quiet", "--set", "duration=0.2"],
                           capture_output=True, text=True, timeout=120)

@@ -1,4 +1,4 @@
-// Rigid bodies under pbd / xpbd (issue #7, coupling; pbd/body_projector.hpp):
+// Rigid bodies under pbd / xpbd (pbd/body_projector.hpp):
 // Müller et al. 2020's substepped XPBD for bodies, contacts with planes,
 // particle spheres and other bodies as hard inequality constraints.
 #include <catch2/catch.hpp>

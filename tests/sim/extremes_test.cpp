@@ -1,4 +1,4 @@
-// Stability at the extremes (issue #3): stiffness 1 to 1e9 N/m with masses of
+// Stability at the extremes: stiffness 1 to 1e9 N/m with masses of
 // 1e-6 and 1e6 kg in one scene, steps from 1e-9 to 1 s, runs of up to 10^6
 // steps, for every registered integrator. Each run must either give an answer
 // within the error its method promises, or fail cleanly: exit code 5, nothing

@@ -4,7 +4,7 @@
 /// environment). There the code runs 10 to 30 times slower and every fork() of
 /// the test process costs about 6 ms (the page tables of ASan's shadow memory),
 /// so the few tests that would take minutes run a shorter version of themselves
-/// or leave out a part, each saying why at the place (README "Tests").
+/// or leave out a part, each saying why at the place (tests/README.md).
 #include <cstdlib>
 
 namespace physim::test {

@@ -1,4 +1,4 @@
-// Adaptive-method benchmarks (issue #3): physim's dopri5 and dop853 driven the way
+// Adaptive-method benchmarks: physim's dopri5 and dop853 driven the way
 // Hairer's codes drive themselves, on an eccentric Kepler orbit and a softened
 // 20-body problem, for the work-per-accuracy comparison with SciPy's DOP codes
 // (tools/bench/hairer_compare.py runs those and joins the tables), and wall time

@@ -41,7 +41,7 @@ except ImportError:  # the run_adaptive script installs it; say so plainly other
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 DEFAULT_BENCH = REPO / "build-bench" / "tools" / "bench" / "adaptive_bench"
-# 5% agreement target of issue #3 for the evaluation counts.
+# 5% agreement target for the evaluation counts.
 COUNT_TARGET = 0.05
 
 

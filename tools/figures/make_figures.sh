@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the work-precision diagrams of README "Choosing an integrator":
+# Regenerates the work-precision diagrams of app/README.md "Choosing an integrator":
 # tools/figures/{eccentric_orbit,stiff_spring_chain}.{csv,png}.
 #
 # Each scene gets one reference trajectory (dop853 at rtol = atol = 1e-14,

@@ -1,7 +1,7 @@
 #pragma once
 /// The contact solver of rigid bodies: body-plane and body-body contacts in one
 /// projected Gauss-Seidel (sequential impulses), warm-started across steps, then
-/// nonlinear Gauss-Seidel position iterations (issue #6, second landing).
+/// nonlinear Gauss-Seidel position iterations.
 ///
 /// Called by the Simulator after every accepted step (after the quaternion
 /// renormalisation), on the state the integrator produced:
@@ -49,7 +49,7 @@
 /// contacts mix the bodies' `restitution` and `friction` as the particles do,
 /// e = max(e_a, e_b), mu = sqrt(mu_a mu_b).
 ///
-/// Particles with a radius (issue #7, coupling) take part as solver bodies
+/// Particles with a radius take part as solver bodies
 /// B + i: a sphere of the particle's radius at its position, inverse mass 1/m
 /// (0 for a fixed particle), zero inverse inertia, identity rotation, so the
 /// same rows, sweeps and position iterations push both the body and the
@@ -77,7 +77,7 @@ namespace physim::collision {
 /// (g h^2/2 = 2e-5 m) by fifty times.
 inline constexpr double kContactMargin = 1.0e-3;
 /// Penetration [m] the position iterations leave alone, so a resting contact
-/// stays a contact (and warm-starts) from step to step. See README "Rigid
+/// stays a contact (and warm-starts) from step to step. See scenes/README.md "Rigid
 /// bodies" for the measurement behind 2e-5 m.
 inline constexpr double kLinearSlop = 2.0e-5;
 /// Fraction of the remaining penetration removed per position iteration.
@@ -85,7 +85,7 @@ inline constexpr double kPositionFraction = 0.5;
 /// Largest correction [m] of one position iteration (deep overlaps at start-up
 /// are pushed apart over several steps, not in one jump).
 inline constexpr double kMaxCorrection = 0.05;
-/// Position iterations per step (2: see README "Rigid bodies" for the
+/// Position iterations per step (2: see scenes/README.md "Rigid bodies" for the
 /// measurements of 1, 2, 4 and 10 on the ten-box stack).
 inline constexpr int kPositionIterations = 2;
 /// A contact without a feature match warm-starts from the nearest point of the

@@ -1,6 +1,6 @@
 #pragma once
 /// Narrow phase between two rigid bodies: the contact manifold of a pair of
-/// shapes at given poses (issue #6, body-body contact).
+/// shapes at given poses.
 ///
 /// Every shape is reduced to one of three primitives: a sphere (centre, radius),
 /// a capsule (segment, radius) or a box (half extents). A cylinder becomes the

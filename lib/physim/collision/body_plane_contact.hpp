@@ -1,8 +1,7 @@
 #pragma once
 /// Rigid bodies against planes: the support points that can touch a plane, and
 /// the bounce threshold. The contacts themselves are resolved, together with
-/// body-body contacts, by collision/body_contact_solver.hpp (second landing of
-/// issue #6; the first landing's separate plane solver is gone).
+/// body-body contacts, by collision/body_contact_solver.hpp.
 /// Support points: sphere 1 (centre - r n), box 8 vertices, capsule its two cap
 /// centres - r n, cylinder four rim points of each end disc (from the deepest).
 #include "physim/model/model.hpp"

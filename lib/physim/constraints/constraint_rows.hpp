@@ -46,7 +46,7 @@ struct RowValues {
   }
 };
 
-/// The rigid bodies seen by the kinds (README "Constraints", body attachments):
+/// The rigid bodies seen by the kinds (scenes/README.md "Constraints", body attachments):
 /// centres of mass, velocities, angular velocities and angular momenta, 3 x B,
 /// and the rotations R(q / |q|).
 struct BodyKinematics {

@@ -2,7 +2,7 @@
 /// Plane: a particle sliding (bilaterally, without friction) on the plane
 /// through p with unit normal n. C = n.(x - p), J = n^T, C' = n.v, J' q' = 0.
 /// This is an equality constraint: the particle can neither leave the plane nor
-/// lift off it (contact planes that only push are collisions, issue #7).
+/// lift off it (contact planes that only push are collisions).
 #include "physim/constraints/constraint_rows.hpp"
 #include "physim/model/constraint_set.hpp"
 

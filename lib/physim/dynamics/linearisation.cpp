@@ -58,7 +58,7 @@ Status eval_linearisation(const Model& model, double t, const VectorXd& y, Vecto
   const Index size = 3 * n;
 
   // The total force of every kind present: the same force eval_derivative uses.
-  // Constraint forces enter explicitly, without a Jacobian (README, "Constraints").
+  // Constraint forces enter explicitly, without a Jacobian (scenes/README.md "Constraints").
   accumulate_forces(model, t, y, ws);
   if (Status status = add_constraint_forces(model, y, ws); !status.is_ok()) return status;
   force.resize(size);

@@ -12,7 +12,7 @@
 ///                        implicit method then resolves its time scales (close
 ///                        encounters) no better than explicit Euler would.
 ///   constraint forces    f only (Q_c = J^T lambda for the applied force at y): the
-///                        multipliers are treated explicitly, see README "Constraints".
+///                        multipliers are treated explicitly, see scenes/README.md "Constraints".
 /// The Jacobians are symmetric and, with the compression clamp, negative
 /// semidefinite: what conjugate gradients needs.
 #include <vector>

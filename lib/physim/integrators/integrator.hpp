@@ -89,7 +89,7 @@ class Integrator {
   /// first-same-as-last). Call after changing y outside step().
   virtual void reset() {}
 
-  // --- Adaptive methods (issue #3). Fixed-step methods keep the defaults. ---
+  // --- Adaptive methods. Fixed-step methods keep the defaults. ---
 
   /// True when step() estimates its error and may reject (accepted = false,
   /// h_next smaller); h_next is then the controller's proposal.
@@ -117,7 +117,7 @@ class Integrator {
   /// step, or -1 when unknown (names "the fastest component" on underflow).
   virtual Index worst_component() const { return -1; }
 
-  // --- Checkpoints (issue #9). Stateless methods keep the defaults. ---
+  // --- Checkpoints. Stateless methods keep the defaults. ---
 
   /// Appends what the next step depends on beyond (t, y): controller memory, a
   /// cached first stage, a warm start. restore_internals() on a fresh instance of

@@ -43,7 +43,7 @@ struct RigidBodyTopology {
   std::vector<double> mass;                    ///< [kg]
   std::vector<std::array<double, 9>> inertia;  ///< body-frame inertia [kg m^2], row-major 3x3
   std::vector<std::string> shape;              ///< sphere | box | capsule | cylinder
-  std::vector<std::array<double, 3>> size;     ///< [m] shape dimensions (README "Rigid bodies")
+  std::vector<std::array<double, 3>> size;     ///< [m] shape dimensions (scenes/README.md "Rigid bodies")
   std::size_t size_of() const { return mass.size(); }
 };
 

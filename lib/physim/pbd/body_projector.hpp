@@ -1,5 +1,5 @@
 #pragma once
-/// Rigid bodies in position-based steps (issue #7, coupling): Müller, Macklin,
+/// Rigid bodies in position-based steps: Müller, Macklin,
 /// Chentanez, Jeschke & Kim 2020, "Detailed Rigid Body Simulation with Extended
 /// Position Based Dynamics" (SCA 2020), Algorithm 2, with our `substeps` and
 /// `iterations`. Built by DistanceProjector only when the model has bodies.

@@ -1,6 +1,6 @@
 #pragma once
 /// Contacts of position-based steps: planes and particle spheres as inequality
-/// constraints inside the projection (issue #7, coupling), instead of the
+/// constraints inside the projection, instead of the
 /// event-based pass of sim/collision_events, which needs a smooth trajectory
 /// between steps that a projection does not have.
 ///

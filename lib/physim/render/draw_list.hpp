@@ -1,8 +1,8 @@
 #pragma once
 /// What one frame shows, as plain primitives in world coordinates [m]. The
 /// renderer knows nothing of particles or springs: scene_geometry.hpp turns a
-/// Model and positions into a DrawList. New kinds of objects (rigid bodies,
-/// issue #6) add a primitive here and a pass in renderer.cpp.
+/// Model and positions into a DrawList. A new kind of object adds a primitive
+/// here and a pass in renderer.cpp.
 #include <array>
 #include <cstdint>
 #include <vector>

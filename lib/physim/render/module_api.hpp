@@ -4,7 +4,7 @@
 /// lives in the module, which `physim` loads with dlopen only when a run or
 /// `physim render` asks for frames. Without frames, the process maps none of
 /// those libraries (measured: they cost 12-20 ms and 46 MB of resident memory
-/// at start-up, README "Performance").
+/// at start-up, tools/bench/README.md).
 ///
 /// The module exports one C symbol, kModuleEntryName, a function returning a
 /// ModuleTable. The loader (module_loader.hpp) checks the table's ABI version

@@ -82,7 +82,7 @@ bool encode_into(Sink* sink, const Image* image, png_text* text, int text_count,
 PngEncoding frame_png_encoding() {
   // zlib level 1 with the Sub filter on every row: 2.7-4.6x faster to encode
   // than level 6 with libpng's adaptive filters, for 11-33% more bytes, on the
-  // render_bench frames (README "Frames"). Sub suits rendered images: smooth
+  // render_bench frames (scenes/README.md "Frames"). Sub suits rendered images: smooth
   // gradients along rows become runs of small differences.
   return PngEncoding{1, false, PngEncoding::Filter::kSub};
 }

@@ -408,7 +408,7 @@ void read_constraints(DiagnosticSink& sink, const Field& field, const std::strin
   }
 
   // implicit_euler linearises the applied forces only: with the constraint
-  // forces explicit, energy rises (README "Constraints", measured on
+  // forces explicit, energy rises (scenes/README.md "Constraints", measured on
   // scenes/pendulum.yaml: +12.5 % in 10 s at dt = 1 ms, +144 % at 10 ms).
   const integrators::IntegratorInfo* method = integrators::find_integrator(desc.solver.integrator);
   const bool refused = list.size() > 0 && method != nullptr && !method->constraints;

@@ -137,7 +137,7 @@ struct ConstraintDesc {
 /// The shapes of `rigid_bodies[k].shape`.
 enum class BodyShapeDesc { kSphere, kBox, kCapsule, kCylinder };
 
-/// One rigid body (`rigid_bodies[k]`), see rigid/ and README "Rigid bodies".
+/// One rigid body (`rigid_bodies[k]`), see rigid/ and scenes/README.md "Rigid bodies".
 struct RigidBodyDesc {
   std::string name;                 ///< unique among bodies; default "body<index>"
   BodyShapeDesc shape = BodyShapeDesc::kSphere;

@@ -1,5 +1,5 @@
 #pragma once
-/// Checkpoints and interruption of a run (issue #9).
+/// Checkpoints and interruption of a run.
 ///
 /// A checkpoint is taken at a boundary where everything written so far is
 /// final: after a sample, for fixed steps (a sample time is a step's end), and
