@@ -14,6 +14,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/core/format.hpp"
 #include "physim/core/sha256.hpp"
+#include "physim/sim/run_records.hpp"
 #include "physim/sim/scene_settings.hpp"
 #include "physim/core/status.hpp"
 #include "physim/core/thread_pool.hpp"
@@ -62,15 +63,6 @@ void write_summary(const std::string& target, const std::string& text) {
 }
 
 }  // namespace
-
-const char* adaptive_name(scene::StepControl mode) {
-  switch (mode) {
-    case scene::StepControl::kDoubling: return "doubling";
-    case scene::StepControl::kEmbedded: return "embedded";
-    case scene::StepControl::kFixed: break;
-  }
-  return "none";
-}
 
 sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int threads) {
   return sim::settings_from_scene(scene, resolve_thread_count(threads));
@@ -168,35 +160,8 @@ int run_command(const RunOptions& given) {
     }
   }
   simulator.set_checkpoint_policy({options.checkpoint_every, install_interrupt_handlers()});
-  output::RunInfo info;
-  info.scene_name = scene.name;
-  info.scene_path = scene.source_path;
-  info.scene_text = scene.source_text;
-  info.scene_sha256 = sha256_hex(scene.source_text);
-  info.overrides = scene.overrides;
-  info.integrator = settings.integrator;
-  info.adaptive = adaptive_name(scene.solver.control);
-  info.rtol = settings.rtol;
-  info.atol = settings.atol;
-  info.dt_min = settings.dt_min;
-  info.dt_max = settings.dt_max;
-  info.dt = fixed ? grid.dt_effective : (settings.dt_given ? settings.dt : 0.0);
-  info.rate = settings.rate;
-  info.duration = settings.duration;
-  info.collisions = model.collisions.has_value();
-
-  output::ParticleTopology topology;
-  topology.names = model.particle_names;
-  topology.mass = model.particles.mass;
-  topology.radius = model.particles.radius;
-  topology.charge = model.particles.charge;
-  for (const double q : model.particles.charge) topology.has_charge = topology.has_charge || q != 0.0;
-  topology.has_constraints = !model.constraints.empty();
-  for (Index k = 0; k < model.springs.size(); ++k) {
-    topology.springs.push_back({model.springs.i[static_cast<size_t>(k)], model.springs.j[static_cast<size_t>(k)]});
-  }
-  for (const auto& tri : model.triangles) topology.triangles.push_back({tri[0], tri[1], tri[2]});
-  sim::add_body_topology(model, topology);
+  const output::RunInfo info = sim::run_info(scene, model, settings, grid);
+  const output::ParticleTopology topology = sim::particle_topology(model);
 
   sim::RunResult result;
   std::string final_file;
@@ -261,7 +226,7 @@ int run_command(const RunOptions& given) {
       .key("output").value(final_file)
       .key("scene").value(scene.source_path)
       .key("integrator").value(settings.integrator)
-      .key("adaptive").value(adaptive_name(scene.solver.control))
+      .key("adaptive").value(sim::step_control_name(scene.solver.control))
       .key("dt").value(fixed ? grid.dt_effective : settings.dt)
       .key("threads").value(settings.threads)
       .key("accepted_steps").value(result.stats.accepted_steps)

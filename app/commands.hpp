@@ -88,8 +88,6 @@ int info_command(const std::string& path, bool json);
 int schema_command();
 int integrators_command(bool json);
 
-/// "none", "doubling" or "embedded".
-const char* adaptive_name(scene::StepControl mode);
 /// The simulator's settings for a loaded scene; threads 0 means one per hardware thread.
 sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int threads);
 

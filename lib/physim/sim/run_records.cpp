@@ -1,0 +1,58 @@
+#include "physim/sim/run_records.hpp"
+
+#include "physim/core/sha256.hpp"
+
+namespace physim::sim {
+
+std::string_view step_control_name(StepControl control) {
+  switch (control) {
+    case StepControl::kDoubling: return "doubling";
+    case StepControl::kEmbedded: return "embedded";
+    case StepControl::kFixed: break;
+  }
+  return "none";
+}
+
+double reported_dt(const SimulationSettings& settings, const TimeGrid& grid) {
+  if (settings.control == StepControl::kFixed) return grid.dt_effective;
+  return settings.dt_given ? settings.dt : 0.0;
+}
+
+output::RunInfo run_info(const scene::SceneDesc& scene, const Model& model, const SimulationSettings& settings,
+                         const TimeGrid& grid) {
+  output::RunInfo info;
+  info.scene_name = scene.name;
+  info.scene_path = scene.source_path;
+  info.scene_text = scene.source_text;
+  info.scene_sha256 = sha256_hex(scene.source_text);
+  info.overrides = scene.overrides;
+  info.integrator = settings.integrator;
+  info.adaptive = std::string(step_control_name(scene.solver.control));
+  info.rtol = settings.rtol;
+  info.atol = settings.atol;
+  info.dt_min = settings.dt_min;
+  info.dt_max = settings.dt_max;
+  info.dt = reported_dt(settings, grid);
+  info.rate = settings.rate;
+  info.duration = settings.duration;
+  info.collisions = model.collisions.has_value();
+  return info;
+}
+
+output::ParticleTopology particle_topology(const Model& model) {
+  output::ParticleTopology topology;
+  topology.names = model.particle_names;
+  topology.mass = model.particles.mass;
+  topology.radius = model.particles.radius;
+  topology.charge = model.particles.charge;
+  for (const double q : model.particles.charge) topology.has_charge = topology.has_charge || q != 0.0;
+  topology.has_constraints = !model.constraints.empty();
+  for (Index k = 0; k < model.springs.size(); ++k) {
+    topology.springs.push_back({model.springs.i[static_cast<size_t>(k)], model.springs.j[static_cast<size_t>(k)]});
+  }
+  for (const auto& tri : model.triangles) topology.triangles.push_back({tri[0], tri[1], tri[2]});
+  add_body_topology(model, topology);
+  return topology;
+}
+
+}  // namespace physim::sim
