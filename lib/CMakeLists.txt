@@ -36,15 +36,16 @@ set_target_properties(physim_lib PROPERTIES OUTPUT_NAME physim)
 
 # The fuzzing build (PHYSIM_FUZZ, tools/sanitize.sh) links the scene loader and
 # the model builder alone: a library of only the folders and files that their
-# link pulls in (31 of the 79 sources, of which the link takes 30: scene/,
-# integrators/ for the registry, the errors, mass properties and the
-# body-plane contact; README "Continuous integration"), so that clang
-# compiles those instead of the whole engine. A dependency added outside these
-# shows up as an undefined reference at the fuzz target's link: add its file here.
+# link pulls in (40 of the 91 sources: scene/, integrators/ for the registry,
+# the errors, the shape table and mass properties, the body-plane contact and
+# the shape-pair table with its contact primitives; tests/README.md "Continuous
+# integration"), so that clang compiles those instead of the whole engine. A
+# dependency added outside these shows up as an undefined reference at the fuzz
+# target's link: add its file here.
 if(PHYSIM_FUZZ)
   set(PHYSIM_LOADER_SOURCES ${PHYSIM_LIB_SOURCES})
   list(FILTER PHYSIM_LOADER_SOURCES INCLUDE REGEX
-       "/physim/(scene|integrators)/|/physim/core/errors\\.cpp$|/physim/rigid/mass_properties\\.cpp$|/physim/collision/body_plane_contact\\.cpp$")
+       "/physim/(scene|integrators)/|/physim/core/errors\\.cpp$|/physim/rigid/(mass_properties|shape_table|shape_mesh|[a-z_]+_shape)\\.cpp$|/physim/collision/(body_plane_contact|shape_pairs|contact_primitives)\\.cpp$")
   add_library(physim_loader_lib STATIC ${PHYSIM_LOADER_SOURCES})
   physim_library_settings(physim_loader_lib)
 endif()

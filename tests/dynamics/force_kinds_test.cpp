@@ -59,7 +59,7 @@ const std::map<std::string, std::function<scene::SceneDesc()>>& test_models() {
       {"rigid_bodies", [] {
          return particles_with([](scene::SceneDesc& d) {
            scene::RigidBodyDesc body;
-           body.shape = scene::BodyShapeDesc::kBox;
+           body.shape = BodyShape::kBox;
            body.size = Vec3(0.2, 0.3, 0.4);
            body.mass = 2.0;
            body.position = Vec3(3.0, 1.0, -2.0);

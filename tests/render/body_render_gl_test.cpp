@@ -1,14 +1,13 @@
-// Rigid bodies in frames: the shape meshes are closed and outward, and a body
-// lands on the pixels the camera math predicts, turned by its orientation.
+// Rigid bodies in frames: a body lands on the pixels the camera math predicts,
+// turned by its orientation, and casts its blob shadow. (The meshes themselves
+// are checked with the shape table, tests/rigid/shape_table_test.cpp.)
 #include <catch2/catch.hpp>
 
 #include <array>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <utility>
 
-#include "physim/render/body_meshes.hpp"
 #include "physim/render/frame_writer.hpp"
 #include "physim/render/palette.hpp"
 
@@ -56,7 +55,7 @@ struct BodyShot {
   FrameState state;
   BodyShot(const ShapeSize& body, const Vec3& x, const Eigen::Vector4d& q, int w, int h)
       : settings(front_settings(w, h)) {
-    geometry.bodies = {body};
+    geometry.bodies = {body_geometry(body)};
     state.x.resize(3, 0);
     state.body_x = x;
     state.body_q = q;
@@ -84,62 +83,7 @@ std::pair<int, int> pixel(const Eigen::Vector2d& p) {
   return {static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y()))};
 }
 
-/// The signed volume of a closed mesh (divergence theorem), > 0 when outward.
-double signed_volume(const BodyMesh& mesh) {
-  double v = 0.0;
-  for (const auto& t : mesh.triangles) {
-    const Vec3 a = mesh.vertices.col(t[0]), b = mesh.vertices.col(t[1]), c = mesh.vertices.col(t[2]);
-    v += a.dot(b.cross(c)) / 6.0;
-  }
-  return v;
-}
-
 }  // namespace
-
-TEST_CASE("body meshes are closed, consistently outward and hold the shape's volume", "[render]") {
-  // An inscribed tessellation: every vertex lies on the surface, every facet
-  // within cos(pi/32) of it along each of at most three directions (segments,
-  // rings), so cos(pi/32)^6 V <= V_mesh <= V for the round shapes (3% band).
-  const double inscribed = std::pow(std::cos(kPi / kBodySegments), 6);
-  const double r = 0.3, l = 0.8;
-  const std::pair<ShapeSize, double> cases[] = {
-      {shape(BodyShape::kBox, {0.4, 0.3, 0.2}), 0.4 * 0.3 * 0.2},
-      {shape(BodyShape::kSphere, {r, 0, 0}), 4.0 / 3.0 * kPi * r * r * r},
-      {shape(BodyShape::kCylinder, {r, l, 0}), kPi * r * r * l},
-      {shape(BodyShape::kCapsule, {r, l, 0}), kPi * r * r * l + 4.0 / 3.0 * kPi * r * r * r},
-  };
-  for (const auto& [body, volume] : cases) {
-    const BodyMesh mesh = body_mesh(body);
-    // Closed and consistent: every directed edge once, and its reverse once.
-    // Edges are compared by their end positions (faces that are shaded flat
-    // have their own copies of shared corners; the copies are computed by the
-    // same expressions, so they are equal as doubles).
-    using Point = std::array<double, 3>;
-    const auto point = [&](int i) { return Point{mesh.vertices(0, i), mesh.vertices(1, i), mesh.vertices(2, i)}; };
-    std::map<std::pair<Point, Point>, int> edges;
-    for (const auto& t : mesh.triangles) {
-      for (int e = 0; e < 3; ++e) ++edges[{point(t[e]), point(t[(e + 1) % 3])}];
-    }
-    for (const auto& [edge, count] : edges) {
-      REQUIRE(count == 1);
-      REQUIRE(edges.count({edge.second, edge.first}) == 1);
-    }
-    const double v = signed_volume(mesh);
-    if (body.shape == BodyShape::kBox) {
-      CHECK(v == Approx(volume).epsilon(1e-12));
-    } else {
-      CHECK(v <= volume);
-      CHECK(v >= inscribed * volume);
-    }
-    // Bounding radius holds every vertex; it is attained (to round-off) by some.
-    double far = 0.0;
-    for (Index k = 0; k < mesh.vertices.cols(); ++k) far = std::max(far, mesh.vertices.col(k).norm());
-    CHECK(far <= bounding_radius(body) * (1.0 + 1e-12));
-    CHECK(far >= bounding_radius(body) * inscribed);
-    // The blob shadow's radius is that of the sphere of the same volume.
-    CHECK(4.0 / 3.0 * kPi * std::pow(shadow_radius(body), 3) == Approx(volume).epsilon(1e-12));
-  }
-}
 
 TEST_CASE("a box turned 45 degrees about the line of sight shows a diamond", "[render]") {
   // A 2 m cube at the origin turned by 45 degrees about y (the view axis): its

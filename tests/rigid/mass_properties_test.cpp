@@ -56,7 +56,7 @@ constexpr int kIntervals = 200000;
 
 TEST_CASE("sphere volume and inertia match the integrated solid", "[rigid]") {
   const double r = 0.3, m = 2.0;
-  const ShapeSize s{Shape::kSphere, Vec3(r, 0, 0)};
+  const ShapeSize s{BodyShape::kSphere, Vec3(r, 0, 0)};
   const Integrated q = integrate_discs([r](double z) { return std::sqrt(std::max(0.0, r * r - z * z)); }, -r, r, kIntervals);
   CHECK(std::abs(volume(s) - q.volume) / q.volume < kQuadratureTolerance);
   const Eigen::Matrix3d i = inertia(s, m);
@@ -66,7 +66,7 @@ TEST_CASE("sphere volume and inertia match the integrated solid", "[rigid]") {
 
 TEST_CASE("cylinder volume and inertia match the integrated solid", "[rigid]") {
   const double r = 0.2, h = 0.9, m = 3.0;
-  const ShapeSize s{Shape::kCylinder, Vec3(r, h, 0)};
+  const ShapeSize s{BodyShape::kCylinder, Vec3(r, h, 0)};
   const Integrated q = integrate_discs([r](double) { return r; }, -h / 2, h / 2, 1000);
   CHECK(std::abs(volume(s) - q.volume) / q.volume < kQuadratureTolerance);
   CHECK(relative_error(inertia(s, m).diagonal(), q.inertia * m / q.volume) < kQuadratureTolerance);
@@ -74,7 +74,7 @@ TEST_CASE("cylinder volume and inertia match the integrated solid", "[rigid]") {
 
 TEST_CASE("capsule volume and inertia match the integrated solid", "[rigid]") {
   const double r = 0.15, h = 0.6, m = 1.5;
-  const ShapeSize s{Shape::kCapsule, Vec3(r, h, 0)};
+  const ShapeSize s{BodyShape::kCapsule, Vec3(r, h, 0)};
   auto profile = [r, h](double z) {
     const double beyond = std::max(0.0, std::abs(z) - h / 2);  // distance into a cap
     return std::sqrt(std::max(0.0, r * r - beyond * beyond));
@@ -89,13 +89,13 @@ TEST_CASE("capsule volume and inertia match the integrated solid", "[rigid]") {
   CHECK(std::abs(volume(s) - v) / v < kQuadratureTolerance);
   CHECK(relative_error(inertia(s, m).diagonal(), i * m / v) < kQuadratureTolerance);
   // A capsule of zero length is a sphere.
-  const ShapeSize ball{Shape::kCapsule, Vec3(r, 0, 0)};
-  CHECK(relative_error(inertia(ball, m).diagonal(), inertia({Shape::kSphere, Vec3(r, 0, 0)}, m).diagonal()) < 1e-15);
+  const ShapeSize ball{BodyShape::kCapsule, Vec3(r, 0, 0)};
+  CHECK(relative_error(inertia(ball, m).diagonal(), inertia({BodyShape::kSphere, Vec3(r, 0, 0)}, m).diagonal()) < 1e-15);
 }
 
 TEST_CASE("box inertia matches the integrated solid", "[rigid]") {
   const double a = 1.0, b = 0.5, c = 0.25, m = 4.0;
-  const ShapeSize s{Shape::kBox, Vec3(a, b, c)};
+  const ShapeSize s{BodyShape::kBox, Vec3(a, b, c)};
   // Slices along z of a rectangle a x b: I_xx = dm (b^2/12 + z^2), I_yy = dm (a^2/12 + z^2),
   // I_zz = dm (a^2 + b^2)/12; the integrand is a polynomial of degree 2, so Simpson is exact.
   Vec3 i = Vec3::Zero();
@@ -114,10 +114,10 @@ TEST_CASE("box inertia matches the integrated solid", "[rigid]") {
 TEST_CASE("parallel axis: two half boxes make the whole box", "[rigid]") {
   // A box [a, b, c] is two boxes [a/2, b, c] of half the mass, centred at +-a/4 on x.
   const double a = 1.2, b = 0.7, c = 0.4, m = 6.0;
-  const Eigen::Matrix3d half = inertia({Shape::kBox, Vec3(a / 2, b, c)}, m / 2);
+  const Eigen::Matrix3d half = inertia({BodyShape::kBox, Vec3(a / 2, b, c)}, m / 2);
   const Eigen::Matrix3d sum = parallel_axis(half, m / 2, Vec3(a / 4, 0, 0)) + parallel_axis(half, m / 2, Vec3(-a / 4, 0, 0));
   // Rounding only: a few ulps of entries of order m a^2.
-  CHECK((sum - inertia({Shape::kBox, Vec3(a, b, c)}, m)).cwiseAbs().maxCoeff() < 1e-14 * m * a * a);
+  CHECK((sum - inertia({BodyShape::kBox, Vec3(a, b, c)}, m)).cwiseAbs().maxCoeff() < 1e-14 * m * a * a);
   // Off-diagonal terms of a diagonal offset: -m d_x d_y.
   const Eigen::Matrix3d shifted = parallel_axis(Eigen::Matrix3d::Zero(), 2.0, Vec3(1, 2, 0));
   CHECK(shifted(0, 1) == -4.0);
@@ -125,12 +125,12 @@ TEST_CASE("parallel axis: two half boxes make the whole box", "[rigid]") {
 }
 
 TEST_CASE("inertia_defect accepts tensors of bodies and refuses the rest", "[rigid]") {
-  CHECK(inertia_defect(inertia({Shape::kBox, Vec3(1, 2, 3)}, 1.0)).empty());
+  CHECK(inertia_defect(inertia({BodyShape::kBox, Vec3(1, 2, 3)}, 1.0)).empty());
   // A rotated tensor is still a body's.
   const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-  CHECK(inertia_defect(r * inertia({Shape::kCylinder, Vec3(0.1, 2, 0)}, 1.0) * r.transpose()).empty());
+  CHECK(inertia_defect(r * inertia({BodyShape::kCylinder, Vec3(0.1, 2, 0)}, 1.0) * r.transpose()).empty());
   // A thin rod is the triangle inequality's limit I1 + I2 = I3 (here I_xx + I_yy vs I_zz of a flat plate).
-  CHECK(inertia_defect(inertia({Shape::kBox, Vec3(1, 1, 0.0)}, 1.0)).empty());
+  CHECK(inertia_defect(inertia({BodyShape::kBox, Vec3(1, 1, 0.0)}, 1.0)).empty());
   Eigen::Matrix3d bad = Eigen::Matrix3d::Identity();
   bad(0, 1) = 0.1;
   CHECK(inertia_defect(bad) == "it is not symmetric");

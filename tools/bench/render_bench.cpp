@@ -78,7 +78,7 @@ Case body_pile() {
   const BodyShape kinds[4] = {BodyShape::kBox, BodyShape::kSphere, BodyShape::kCapsule, BodyShape::kCylinder};
   const Vec3 sizes[4] = {Vec3(0.2, 0.15, 0.1), Vec3(0.06, 0, 0), Vec3(0.04, 0.15, 0), Vec3(0.04, 0.15, 0)};
   for (int k = 0; k < 100; ++k) {
-    c.geometry.bodies.push_back(ShapeSize{kinds[k % 4], sizes[k % 4]});
+    c.geometry.bodies.push_back(body_geometry(ShapeSize{kinds[k % 4], sizes[k % 4]}));
     c.state.body_x.col(k) = Vec3(0.25 * (k % 5) + 0.03 * (k / 25), 0.25 * ((k / 5) % 5), 0.1 + 0.22 * (k / 25));
     const Vec3 axis = Vec3(std::sin(k), std::cos(2.0 * k), 1.0).normalized();
     const double angle = 0.37 * k;

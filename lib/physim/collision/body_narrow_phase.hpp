@@ -1,37 +1,11 @@
 #pragma once
 /// Narrow phase between two rigid bodies: the contact manifold of a pair of
-/// shapes at given poses (issue #6, body-body contact).
-///
-/// Every shape is reduced to one of three primitives: a sphere (centre, radius),
-/// a capsule (segment, radius) or a box (half extents). A cylinder becomes the
-/// largest primitive inside it: the capsule of its radius and overall length
-/// when it is at least as long as wide (length >= 2 r), else the square prism of
-/// side r sqrt(2) and its length. Inscribed, so it never reports a contact the
-/// cylinder would not have; the price is a gap of up to r (1 - 1/sqrt(2)) at the
-/// rim of a flat cylinder and rounded ends of a long one (a documented
-/// approximation; against planes the cylinder is exact, body_plane_contact.hpp).
-///
-/// Pairs:
-///  - sphere-sphere, capsule-sphere, capsule-capsule: closest points of the
-///    centres / segments (Ericson, Real-Time Collision Detection 5.1.9), one
-///    point; two (the ends of the overlap) for parallel capsules;
-///  - box-sphere: the closest point of the box to the centre, or the face of
-///    least penetration when the centre is inside;
-///  - box-box: the separating-axis test on the 15 axes (3 + 3 face normals, 9
-///    edge cross products) on the relative pose (Gottschalk's OBB test); face
-///    axes are preferred unless an edge axis separates more by a tolerance
-///    (kFaceBias), and A's faces over B's, so the manifold does not flicker
-///    between equally good axes of a resting box. A face axis clips the
-///    incident face (the face of the other box most anti-parallel to the
-///    reference normal) against the reference face's side planes
-///    (Sutherland-Hodgman) and keeps up to four of the points below the
-///    reference face (deepest, farthest from it, largest triangle, largest
-///    quadrilateral); an edge axis gives one point, midway between the closest
-///    points of the two edges;
-///  - box-capsule: spheres of the capsule's radius on the segment against the
-///    box, at the segment's closest point to the box and, when that touches a
-///    face, at the two ends of the part of the segment over that face (so a
-///    capsule lying on a box has two points).
+/// shapes at given poses. Each pair of shapes has its function in the pair
+/// table (collision/shape_pairs.hpp, as Box2D registers one function per pair of
+/// shape types); the functions put their shapes into the primitives of
+/// collision/contact_primitives.hpp (sphere, capsule, box), whose routines
+/// compute the points. A scene whose bodies could meet in a pair without a
+/// function is refused at load time, so collide_shapes() always finds one.
 ///
 /// Each point carries its world position (midway between the two surfaces), the
 /// normal from A to B, the depth (> 0 penetrating, < 0 a gap, reported down to
@@ -71,10 +45,12 @@ struct ContactPoint {
 };
 
 /// The contact points of A and B whose depth is > -margin, into out[0..3];
-/// returns how many (0 to kMaxManifoldPoints).
+/// returns how many (0 to kMaxManifoldPoints). Feature ids are distinct within
+/// the manifold. The pair of shapes must have a function (shape_pairs.hpp).
 int collide_shapes(const ShapePose& a, const ShapePose& b, double margin, ContactPoint* out);
 
-/// Half extents [m] of the world axis-aligned box around a shape at a pose.
+/// Half extents [m] of the world axis-aligned box around a shape at a pose
+/// (the shape's row, rigid/shape_table.hpp).
 Vec3 shape_half_extents(const ShapePose& pose);
 
 /// Closest points of segments [p1, q1] and [p2, q2]: parameters s, t in [0, 1]

@@ -1,11 +1,10 @@
 #pragma once
-/// Rigid bodies against planes: the support points that can touch a plane, and
-/// the bounce threshold. The contacts themselves are resolved, together with
-/// body-body contacts, by collision/body_contact_solver.hpp (second landing of
-/// issue #6; the first landing's separate plane solver is gone).
-/// Support points: sphere 1 (centre - r n), box 8 vertices, capsule its two cap
-/// centres - r n, cylinder four rim points of each end disc (from the deepest).
+/// Rigid bodies against planes: the support points that can touch a plane (each
+/// shape's row, rigid/shape_table.hpp), and the bounce threshold. The contacts
+/// themselves are resolved, together with body-body contacts, by
+/// collision/body_contact_solver.hpp.
 #include "physim/model/model.hpp"
+#include "physim/rigid/shape_table.hpp"
 
 namespace physim::collision {
 
@@ -19,7 +18,7 @@ namespace physim::collision {
 inline constexpr double kBodyBounceSpeed = 0.05;
 
 /// Support points [m] of body `k` at y that can touch a plane of normal `n`;
-/// returns how many were written into `points` (at most 8).
+/// returns how many were written into `points` (at most rigid::kMaxSupportPoints).
 int support_points(const Model& model, const VectorXd& y, Index k, const Vec3& n, Vec3* points);
 
 }  // namespace physim::collision

@@ -8,6 +8,7 @@
 
 #include "physim/constraints/constraint_set.hpp"
 #include "physim/core/types.hpp"
+#include "physim/model/body_shape.hpp"
 #include "physim/state/state.hpp"
 
 namespace physim {
@@ -79,30 +80,13 @@ struct CollisionModel {
   std::vector<double> friction;
 };
 
-/// The shapes of rigid bodies (rigid/mass_properties.hpp gives their mass properties).
-enum class BodyShape { kSphere, kBox, kCapsule, kCylinder };
-
-/// A body's shape and its dimensions [m]:
-///  - sphere: radius = size[0];
-///  - box: full edge lengths along body x, y, z = size[0], size[1], size[2];
-///  - cylinder: radius = size[0], full length along body z = size[1];
-///  - capsule: radius = size[0], length of the cylindrical part along body z =
-///    size[1] (each hemispherical cap adds a radius, so the overall length is
-///    size[1] + 2 size[0]).
-/// Unused entries are 0. The body frame has its origin at the centre of mass and
-/// the shape's symmetry axes as its axes.
-struct ShapeSize {
-  BodyShape shape = BodyShape::kSphere;
-  Vec3 size = Vec3::Zero();
-};
-
 /// Rigid bodies (rigid/), one entry per body; present only when the scene has them.
 struct RigidBodySet {
   std::vector<double> mass;                      ///< M [kg] > 0
   std::vector<double> inv_mass;                  ///< 1/M [1/kg]
   std::vector<Eigen::Matrix3d> inertia;          ///< I_body [kg m^2] about the centre of mass
   std::vector<Eigen::Matrix3d> inv_inertia;      ///< I_body^-1
-  std::vector<ShapeSize> shape;           ///< shape and dimensions (output, later contact)
+  std::vector<ShapeSize> shape;                  ///< shape and dimensions (rigid/shape_table.hpp)
   std::vector<double> linear_damping;            ///< c_v [N s/m]: F = -c_v v
   std::vector<double> angular_damping;           ///< c_w [N m s]: tau = -c_w omega
   std::vector<double> restitution;               ///< body-body contact e in [0, 1]

@@ -15,6 +15,7 @@
 #include "physim/model/model.hpp"
 #include "physim/render/camera.hpp"
 #include "physim/render/draw_list.hpp"
+#include "physim/rigid/shape_table.hpp"
 
 namespace physim::render {
 
@@ -27,6 +28,17 @@ struct RenderSettings {
   int samples = 2;
 };
 
+/// A rigid body as frames draw it, from its shape's row (rigid/shape_table.hpp):
+/// the render module itself knows no shapes.
+struct BodyGeometry {
+  rigid::ShapeMesh mesh;         ///< [m] body frame: p_world = R(q) p_body + x
+  double bounding_radius = 0.0;  ///< [m] about the centre of mass (the automatic camera's bounds)
+  double shadow_radius = 0.0;    ///< [m] the blob shadow: the sphere of the same volume
+};
+
+/// The BodyGeometry of a body of shape `shape`.
+BodyGeometry body_geometry(const ShapeSize& shape);
+
 /// What a frame draws besides positions, fixed for the run.
 struct SceneGeometry {
   std::vector<double> radius;                 ///< [m] per particle; 0: a point
@@ -37,8 +49,8 @@ struct SceneGeometry {
   std::vector<int> markers;
   bool markers_listed = false;
   std::vector<RenderPlane> planes;
-  /// Rigid bodies, one entry per body (model.hpp's ShapeSize: shape and dimensions).
-  std::vector<ShapeSize> bodies;
+  /// Rigid bodies, one entry per body.
+  std::vector<BodyGeometry> bodies;
 };
 
 /// The geometry of a Model: radii, springs, cloth triangles, collision planes

@@ -5,9 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <Eigen/Geometry>
+
 #include "physim/core/errors.hpp"
 #include "physim/core/version.hpp"
-#include "physim/render/body_meshes.hpp"
 #include "physim/render/png_writer.hpp"
 
 namespace physim::render {
@@ -30,7 +31,7 @@ Bounds initial_bounds(const SceneGeometry& geometry, const FrameState& first) {
   }
   for (Index k = 0; k < first.body_x.cols(); ++k) {
     const auto i = static_cast<std::size_t>(k);
-    bounds.add(first.body_x.col(k), i < geometry.bodies.size() ? bounding_radius(geometry.bodies[i]) : 0.0);
+    bounds.add(first.body_x.col(k), i < geometry.bodies.size() ? geometry.bodies[i].bounding_radius : 0.0);
   }
   for (const RenderPlane& plane : geometry.planes) {
     if (!plane.finite) continue;
@@ -47,6 +48,12 @@ CameraDesc choose_camera(const FrameSettings& settings, const Bounds& bounds) {
   if (settings.camera) return *settings.camera;
   const double aspect = static_cast<double>(settings.image.width) / settings.image.height;
   return auto_camera(bounds, settings.fov_deg, settings.up, aspect);
+}
+
+/// Rotation matrix (body to world) of a quaternion (w, x, y, z), normalised first.
+Eigen::Matrix3d rotation(const Eigen::Vector4d& q) {
+  const Eigen::Vector4d u = q.normalized();
+  return Eigen::Quaterniond(u[0], u[1], u[2], u[3]).toRotationMatrix();
 }
 
 std::string format_time(double t) {
@@ -84,7 +91,6 @@ FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const Frame
   const double far = 3.0 * stage_.plane_extent + distance;
   camera_ = Camera(desc, aspect, near, far);
   point_radius_ = kPointRadiusFraction * radius;
-  for (const ShapeSize& shape : geometry_.bodies) body_meshes_.push_back(body_mesh(shape));
 
   std::error_code ec;
   std::filesystem::create_directories(settings_.dir, ec);
@@ -125,19 +131,19 @@ void FrameWriter::fill_draw_list(const FrameState& state) {
 void FrameWriter::fill_bodies(const FrameState& state) {
   // All bodies as one solid mesh (one draw call): each body's mesh rotated and
   // moved into the world.
-  const Index bodies = std::min<Index>(state.body_x.cols(), static_cast<Index>(body_meshes_.size()));
+  const Index bodies = std::min<Index>(state.body_x.cols(), static_cast<Index>(geometry_.bodies.size()));
   list_.solids.clear();
   list_.casters.centers.resize(3, bodies);
   list_.casters.radius.resize(static_cast<std::size_t>(bodies));
   if (bodies == 0) return;
   Index vertices = 0;
-  for (Index k = 0; k < bodies; ++k) vertices += body_meshes_[static_cast<std::size_t>(k)].vertices.cols();
+  for (Index k = 0; k < bodies; ++k) vertices += geometry_.bodies[static_cast<std::size_t>(k)].mesh.vertices.cols();
   SolidMesh solid;
   solid.vertices.resize(3, vertices);
   Index offset = 0;
   for (Index k = 0; k < bodies; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    const BodyMesh& mesh = body_meshes_[i];
+    const rigid::ShapeMesh& mesh = geometry_.bodies[i].mesh;
     const Eigen::Matrix3d r = rotation(state.body_q.col(k));
     const Vec3 c = state.body_x.col(k);
     for (Index v = 0; v < mesh.vertices.cols(); ++v) solid.vertices.col(offset + v) = r * mesh.vertices.col(v) + c;
@@ -147,7 +153,7 @@ void FrameWriter::fill_bodies(const FrameState& state) {
     }
     offset += mesh.vertices.cols();
     list_.casters.centers.col(k) = c;
-    list_.casters.radius[i] = shadow_radius(geometry_.bodies[i]);
+    list_.casters.radius[i] = geometry_.bodies[i].shadow_radius;
   }
   list_.solids.push_back(std::move(solid));
 }

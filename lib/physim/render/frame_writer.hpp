@@ -9,7 +9,6 @@
 #include <utility>
 #include <vector>
 
-#include "physim/render/body_meshes.hpp"
 #include "physim/render/camera.hpp"
 #include "physim/render/draw_list.hpp"
 #include "physim/render/frame_setup.hpp"
@@ -70,7 +69,6 @@ class FrameWriter {
   Camera camera_;
   Stage stage_;
   double point_radius_ = 0.0;
-  std::vector<BodyMesh> body_meshes_;  // body frame, one per body
   DrawList list_;
   std::int64_t frames_written_ = 0;
 };

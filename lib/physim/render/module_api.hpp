@@ -20,7 +20,7 @@
 namespace physim::render {
 
 /// Bumped whenever ModuleTable, FrameSink or a type in frame_setup.hpp changes.
-inline constexpr std::uint32_t kModuleAbiVersion = 1;
+inline constexpr std::uint32_t kModuleAbiVersion = 2;
 
 /// The exported entry point's name and type.
 inline constexpr const char* kModuleEntryName = "physim_render_module_v1";
@@ -64,7 +64,7 @@ inline constexpr std::uint64_t module_layout_fingerprint() {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the sizes
   for (const std::size_t size : {sizeof(SceneGeometry), sizeof(FrameSettings), sizeof(FrameState),
                                  sizeof(FrameRequest), sizeof(ModuleError), sizeof(std::string),
-                                 sizeof(Matrix3Xd), sizeof(RenderPlane), sizeof(ShapeSize), sizeof(CameraDesc)}) {
+                                 sizeof(Matrix3Xd), sizeof(RenderPlane), sizeof(BodyGeometry), sizeof(CameraDesc)}) {
     h = (h ^ static_cast<std::uint64_t>(size)) * 1099511628211ull;
   }
   return h;

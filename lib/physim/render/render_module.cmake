@@ -9,9 +9,9 @@
 #
 # Sources of render/ listed here are left out of physim_lib (lib/CMakeLists.txt).
 set(PHYSIM_RENDER_GL_SOURCES
-  body_meshes.cpp camera.cpp frame_writer.cpp osmesa_context.cpp png_writer.cpp renderer.cpp shaders.cpp)
+  camera.cpp frame_writer.cpp osmesa_context.cpp png_writer.cpp renderer.cpp shaders.cpp)
 set(PHYSIM_RENDER_MODULE_REGEX
-    "/physim/render/(body_meshes|camera|frame_writer|osmesa_context|png_writer|renderer|shaders|module_entry)\\.cpp$")
+    "/physim/render/(camera|frame_writer|osmesa_context|png_writer|renderer|shaders|module_entry)\\.cpp$")
 
 function(add_render_module_targets)
   find_package(PkgConfig REQUIRED)

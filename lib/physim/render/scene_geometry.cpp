@@ -2,7 +2,16 @@
 // handed to the render module with each sequence of frames.
 #include "physim/render/frame_setup.hpp"
 
+#include "physim/rigid/shape_table.hpp"
+
 namespace physim::render {
+
+BodyGeometry body_geometry(const ShapeSize& shape) {
+  const rigid::ShapeInfo& info = rigid::shape_info(shape.shape);
+  return BodyGeometry{.mesh = info.mesh(shape.size),
+                      .bounding_radius = info.bounding_radius(shape.size),
+                      .shadow_radius = rigid::equal_volume_radius(shape)};
+}
 
 SceneGeometry scene_geometry(const Model& model) {
   SceneGeometry geometry;
@@ -38,7 +47,7 @@ SceneGeometry scene_geometry(const Model& model) {
     shape.half_v = plane.half_v;
     geometry.planes.push_back(shape);
   }
-  geometry.bodies = model.bodies.shape;
+  for (const ShapeSize& shape : model.bodies.shape) geometry.bodies.push_back(body_geometry(shape));
   return geometry;
 }
 

@@ -3,73 +3,17 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <cmath>
-#include <numbers>
+
+#include "physim/rigid/shape_table.hpp"
 
 namespace physim::rigid {
 
-std::string_view to_string(Shape shape) {
-  switch (shape) {
-    case Shape::kSphere: return "sphere";
-    case Shape::kBox: return "box";
-    case Shape::kCapsule: return "capsule";
-    case Shape::kCylinder: return "cylinder";
-  }
-  return "sphere";
-}
+std::string_view to_string(BodyShape shape) { return shape_info(shape).name; }
 
-namespace {
-
-constexpr double kPi = std::numbers::pi;
-
-double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
-double cylinder_volume(double r, double h) { return kPi * r * r * h; }
-
-}  // namespace
-
-double volume(const ShapeSize& s) {
-  const double r = s.size[0];
-  switch (s.shape) {
-    case Shape::kSphere: return sphere_volume(r);
-    case Shape::kBox: return s.size[0] * s.size[1] * s.size[2];
-    case Shape::kCylinder: return cylinder_volume(r, s.size[1]);
-    case Shape::kCapsule: return cylinder_volume(r, s.size[1]) + sphere_volume(r);
-  }
-  return 0.0;
-}
+double volume(const ShapeSize& s) { return shape_info(s.shape).volume(s.size); }
 
 Matrix3d inertia(const ShapeSize& s, double mass) {
-  const double r = s.size[0];
-  Vec3 d = Vec3::Zero();
-  switch (s.shape) {
-    case Shape::kSphere:
-      d.setConstant(0.4 * mass * r * r);
-      break;
-    case Shape::kBox: {
-      const Vec3 e2 = s.size.cwiseProduct(s.size);
-      d = mass / 12.0 * Vec3(e2[1] + e2[2], e2[0] + e2[2], e2[0] + e2[1]);
-      break;
-    }
-    case Shape::kCylinder: {
-      const double h = s.size[1];
-      const double axial = 0.5 * mass * r * r;
-      const double transverse = mass * (3.0 * r * r + h * h) / 12.0;
-      d = Vec3(transverse, transverse, axial);
-      break;
-    }
-    case Shape::kCapsule: {
-      const double h = s.size[1];
-      const double v_c = cylinder_volume(r, h);
-      const double v_s = sphere_volume(r);
-      const double m_c = mass * v_c / (v_c + v_s);
-      const double m_s = mass * v_s / (v_c + v_s);
-      const double axial = 0.5 * m_c * r * r + 0.4 * m_s * r * r;
-      const double transverse =
-          m_c * (h * h / 12.0 + r * r / 4.0) + m_s * (0.4 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0);
-      d = Vec3(transverse, transverse, axial);
-      break;
-    }
-  }
+  const Vec3 d = shape_info(s.shape).inertia(s.size, mass);
   return d.asDiagonal();
 }
 

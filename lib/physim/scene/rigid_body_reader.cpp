@@ -6,19 +6,34 @@
 
 #include "physim/collision/body_plane_contact.hpp"
 #include "physim/collision/geometry.hpp"
+#include "physim/collision/shape_pairs.hpp"
 #include "physim/core/format.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/rigid/mass_properties.hpp"
+#include "physim/rigid/shape_table.hpp"
 #include "physim/scene/did_you_mean.hpp"
 
 namespace physim::scene {
 
 namespace {
 
-constexpr std::string_view kShapeNames[] = {"sphere", "box", "capsule", "cylinder"};
+ShapeSize shape_size(const RigidBodyDesc& b) { return {b.shape, b.size}; }
 
-ShapeSize shape_size(const RigidBodyDesc& b) {
-  return {static_cast<BodyShape>(b.shape), b.size};
+/// The shapes' names, in table order.
+std::vector<std::string_view> shape_names() {
+  std::vector<std::string_view> names;
+  for (const rigid::ShapeInfo& info : rigid::shape_table()) names.push_back(info.name);
+  return names;
+}
+
+/// "a, b or c".
+std::string either_of(const std::vector<std::string_view>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) out += i + 1 == names.size() ? " or " : ", ";
+    out += names[i];
+  }
+  return out;
 }
 
 std::string format_list(const double* v, int n) {
@@ -91,38 +106,30 @@ bool read_inertia(DiagnosticSink& sink, const MapReader& r, Eigen::Matrix3d& out
   return true;
 }
 
-/// One body into `b`; `placed`: its position and orientation are valid.
-void read_body(DiagnosticSink& sink, MapReader& r, RigidBodyDesc& b, bool& placed) {
+/// One body into `b`; `shape_ok`: its shape is known; `placed`: its position
+/// and orientation are valid.
+void read_body(DiagnosticSink& sink, MapReader& r, RigidBodyDesc& b, bool& shape_ok, bool& placed) {
   r.string("name", b.name);
 
   // The shape chooses what `size` holds.
   std::string shape;
-  bool shape_ok = false;
+  shape_ok = false;
   if (r.string("shape", shape) && r.find("shape") != nullptr) {
-    const auto it = std::find(std::begin(kShapeNames), std::end(kShapeNames), shape);
-    if (it == std::end(kShapeNames)) {
-      const std::vector<std::string_view> names(std::begin(kShapeNames), std::end(kShapeNames));
+    const rigid::ShapeInfo* info = rigid::find_shape(shape);
+    if (info == nullptr) {
+      const std::vector<std::string_view> names = shape_names();
       sink.error(r.find("shape")->mark(), r.path_of("shape"),
-                 "unknown shape '" + shape + "'" + did_you_mean(shape, names), "use sphere, box, capsule or cylinder");
+                 "unknown shape '" + shape + "'" + did_you_mean(shape, names), "use " + either_of(names));
     } else {
-      b.shape = static_cast<BodyShapeDesc>(it - std::begin(kShapeNames));
+      b.shape = info->shape;
       shape_ok = true;
     }
   }
   bool size_ok = false;
   if (shape_ok && r.find("size") != nullptr) {
-    switch (b.shape) {
-      case BodyShapeDesc::kSphere:
-        size_ok = r.number("size", Bound::kPositive, b.size[0]);
-        break;
-      case BodyShapeDesc::kBox:
-        size_ok = r.numbers("size", 3, Bound::kPositive, b.size.data());
-        break;
-      case BodyShapeDesc::kCapsule:
-      case BodyShapeDesc::kCylinder:
-        size_ok = r.numbers("size", 2, Bound::kPositive, b.size.data());
-        break;
-    }
+    const int count = rigid::shape_info(b.shape).size_count;
+    size_ok = count == 1 ? r.number("size", Bound::kPositive, b.size[0])
+                         : r.numbers("size", count, Bound::kPositive, b.size.data());
   }
 
   // Exactly one of mass and density.
@@ -208,13 +215,13 @@ void read_rigid_bodies(DiagnosticSink& sink, const Field& field, const std::stri
     const std::string item_path = indexed(path, k);
     RigidBodyDesc b;
     b.name = "body" + std::to_string(k);
-    bool placed = false;
+    bool shape_ok = false, placed = false;
     if (!item.IsMap()) {
       sink.error(item.Mark(), item_path, "expected a rigid body mapping, got " + describe(item),
                  "write each body as `- {name: crate, shape: box, size: [1, 1, 1], mass: 1, position: [0, 0, 1]}`");
     } else {
       MapReader r(sink, item, item_path, kRigidBodyKeys);
-      read_body(sink, r, b, placed);
+      read_body(sink, r, b, shape_ok, placed);
       const Field* name_field = r.find("name");
       const auto [it, inserted] = index.by_name.emplace(b.name, k);
       if (!inserted) {
@@ -225,6 +232,7 @@ void read_rigid_bodies(DiagnosticSink& sink, const Field& field, const std::stri
       }
     }
     desc.rigid_bodies.push_back(std::move(b));
+    index.shape_ok.push_back(shape_ok);
     index.position_ok.push_back(placed);
   }
 }
@@ -266,6 +274,59 @@ int read_body_end(DiagnosticSink& sink, const YAML::Node& end, const std::string
   return anchor_ok ? body : -1;
 }
 
+void check_shape_pairs(DiagnosticSink& sink, const YAML::Node& bodies, const SceneDesc& desc, const BodyIndex& index,
+                       const collision::ShapePairTable& pairs) {
+  // Every two bodies may meet, and every body meets the particles with a radius
+  // (collision/body_contact_solver.hpp, pbd/body_projector.hpp). Each pair of
+  // shapes is reported once, at the first body that completes it.
+  const bool particle_spheres = std::any_of(desc.particles.begin(), desc.particles.end(),
+                                            [](const ParticleDesc& p) { return p.radius > 0.0; });
+  constexpr auto kShapes = static_cast<std::size_t>(kBodyShapeCount);
+  std::array<int, kShapes> first_of{};  // the first body of each shape, or -1
+  first_of.fill(-1);
+  std::array<std::array<bool, kShapes>, kShapes> reported{};
+  auto name_of = [](BodyShape shape) { return std::string(rigid::shape_info(shape).name); };
+  auto partners = [&](BodyShape shape) {
+    std::vector<std::string_view> names;
+    for (const rigid::ShapeInfo& info : rigid::shape_table()) {
+      if (pairs.has(info.shape, shape)) names.push_back(info.name);
+    }
+    return names.empty() ? std::string("none") : either_of(names);
+  };
+  for (std::size_t k = 0; k < desc.rigid_bodies.size() && k < bodies.size(); ++k) {
+    if (k >= index.shape_ok.size() || !index.shape_ok[k]) continue;
+    const RigidBodyDesc& b = desc.rigid_bodies[k];
+    const auto s = static_cast<std::size_t>(b.shape);
+    const YAML::Node item = bodies[k];
+    const YAML::Mark mark = item.IsMap() && item["shape"] ? item["shape"].Mark() : item.Mark();
+    const std::string path = indexed("rigid_bodies", k) + ".shape";
+    const auto sphere = static_cast<std::size_t>(BodyShape::kSphere);
+    if (particle_spheres && !pairs.has(b.shape, BodyShape::kSphere) && !reported[s][sphere]) {
+      reported[s][sphere] = reported[sphere][s] = true;
+      sink.error(mark, path,
+                 "rigid body '" + b.name + "' (" + name_of(b.shape) +
+                     ") meets the particles with a radius, but the narrow phase has no function for the pair (" +
+                     name_of(b.shape) + ", sphere) (collision/shape_pairs.cpp)",
+                 "sphere collides with " + partners(BodyShape::kSphere));
+    }
+    for (std::size_t t = 0; t < kShapes; ++t) {
+      const int other = first_of[t];
+      if (other < 0 || reported[s][t]) continue;
+      const auto shape = static_cast<BodyShape>(t);
+      if (pairs.has(shape, b.shape)) continue;
+      reported[s][t] = reported[t][s] = true;
+      const auto o = static_cast<std::size_t>(other);
+      sink.error(mark, path,
+                 "rigid bodies '" + desc.rigid_bodies[o].name + "' (" + name_of(shape) + ", " +
+                     indexed("rigid_bodies", o) + ") and '" + b.name + "' (" + name_of(b.shape) +
+                     ") may meet, but the narrow phase has no function for the pair (" + name_of(shape) + ", " +
+                     name_of(b.shape) + ") (collision/shape_pairs.cpp)",
+                 name_of(shape) + " collides with " + partners(shape));
+    }
+    if (first_of[s] < 0) first_of[s] = static_cast<int>(k);
+  }
+}
+
 void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDesc& desc, const BodyIndex& index) {
   if (desc.rigid_bodies.empty()) return;
   const Field* bodies = top.find("rigid_bodies");
@@ -283,15 +344,16 @@ void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDe
                "use a first-order method (euler, midpoint, rk4, heun_euler, bs32, dopri5 or dop853) or a "
                "position-based one (pbd or xpbd)");
   }
+  if (!bodies->value.IsSequence()) return;
+  check_shape_pairs(sink, bodies->value, desc, index, collision::shape_pair_table());
   // Particle spheres meet bodies in the body contact solver (collision/body_contact_solver.hpp).
   // No body starts inside a plane.
-  if (!bodies->value.IsSequence()) return;
   for (std::size_t k = 0; k < desc.rigid_bodies.size(); ++k) {
     const RigidBodyDesc& b = desc.rigid_bodies[k];
     if (k >= index.position_ok.size() || !index.position_ok[k] || !(b.size[0] > 0.0)) continue;
     Model one;
     one.layout.body_count = 1;
-    one.bodies.shape.push_back({static_cast<BodyShape>(b.shape), b.size});
+    one.bodies.shape.push_back(shape_size(b));
     VectorXd y(13);
     BodyView view(one.layout, y);
     view.x.col(0) = b.position;
@@ -301,7 +363,7 @@ void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDe
       if (!(std::abs(plane.normal.norm() - 1.0) < 1e-12)) continue;  // reported by the plane reader
       const Plane shape = collision::make_plane(plane.point, plane.normal, 0.0, 0.0, plane.finite, plane.size_u,
                                                 plane.size_v, plane.axis);
-      std::array<Vec3, 8> points;
+      std::array<Vec3, rigid::kMaxSupportPoints> points;
       const int count = collision::support_points(one, y, 0, shape.normal, points.data());
       double deepest = 0.0;
       for (int c = 0; c < count; ++c) {

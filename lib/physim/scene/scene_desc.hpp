@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "physim/core/types.hpp"
+#include "physim/model/body_shape.hpp"
 #include "physim/integrators/solver_options.hpp"
 
 namespace physim::scene {
@@ -134,14 +135,11 @@ struct ConstraintDesc {
   Vec3 other_anchor = Vec3::Zero();
 };
 
-/// The shapes of `rigid_bodies[k].shape`.
-enum class BodyShapeDesc { kSphere, kBox, kCapsule, kCylinder };
-
 /// One rigid body (`rigid_bodies[k]`), see rigid/ and README "Rigid bodies".
 struct RigidBodyDesc {
   std::string name;                 ///< unique among bodies; default "body<index>"
-  BodyShapeDesc shape = BodyShapeDesc::kSphere;
-  Vec3 size = Vec3::Zero();         ///< [m] sphere: radius; box: edges; capsule/cylinder: radius, length
+  BodyShape shape = BodyShape::kSphere;  ///< its row in rigid/shape_table.cpp
+  Vec3 size = Vec3::Zero();         ///< [m] as the shape's row reads `size` (unused entries 0)
   double mass = 0.0;                ///< [kg] > 0, given or density x volume
   std::optional<Eigen::Matrix3d> inertia;  ///< [kg m^2] explicit body-frame inertia; default from the shape
   Vec3 position = Vec3::Zero();     ///< [m] centre of mass, required
