@@ -145,6 +145,8 @@ TEST_CASE("shape table: volume and inertia match each shape's closed form", "[ri
     CAPTURE(info.name);
     const auto form = closed_forms().find(info.name);
     REQUIRE(form != closed_forms().end());  // a new shape: add its closed forms above
+    REQUIRE(info.volume != nullptr);
+    REQUIRE(info.inertia != nullptr);
     const Vec3 size = sample_size(info);
     const ShapeSize shape{info.shape, size};
     CHECK(volume(shape) == Approx(form->second.volume(size)).epsilon(1e-13));
@@ -162,6 +164,8 @@ TEST_CASE("shape table: volume and inertia match each shape's closed form", "[ri
 TEST_CASE("shape table: every mesh is closed, outward and holds the shape's volume", "[rigid]") {
   for (const ShapeInfo& info : shape_table()) {
     CAPTURE(info.name);
+    REQUIRE(info.mesh != nullptr);
+    REQUIRE(info.volume != nullptr);
     const Vec3 size = sample_size(info);
     const ShapeMesh mesh = info.mesh(size);
     REQUIRE(mesh.vertices.cols() > 0);
@@ -197,6 +201,10 @@ TEST_CASE("shape table: every mesh is closed, outward and holds the shape's volu
 TEST_CASE("shape table: bounding radius, world box and support points agree with the mesh", "[rigid]") {
   for (const ShapeInfo& info : shape_table()) {
     CAPTURE(info.name);
+    REQUIRE(info.mesh != nullptr);
+    REQUIRE(info.bounding_radius != nullptr);
+    REQUIRE(info.world_half_extents != nullptr);
+    REQUIRE(info.support_points != nullptr);
     const Vec3 size = sample_size(info);
     const ShapeMesh mesh = info.mesh(size);
     const double radius = info.bounding_radius(size);
