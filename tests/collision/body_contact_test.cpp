@@ -57,7 +57,7 @@ double deepest_penetration(const Model& model, const VectorXd& y) {
       for (int k = 0; k < n; ++k) deepest = std::max(deepest, points[static_cast<std::size_t>(k)].depth);
     }
     for (const Plane& plane : model.planes) {
-      std::array<Vec3, 8> support;
+      std::array<Vec3, rigid::kMaxSupportPoints> support;
       const int n = support_points(model, y, a, plane.normal, support.data());
       for (int k = 0; k < n; ++k) deepest = std::max(deepest, -plane.normal.dot(support[static_cast<std::size_t>(k)] - plane.point));
     }

@@ -108,7 +108,7 @@ TEST_CASE("dropped bodies come to rest on the floor without sinking", "[rigid][c
     const double sink = kLinearSlop + 0.5 * 9.81 * 1e-6;
     const Sample& last = out.samples.back();
     for (Index k = 0; k < s.model->body_count(); ++k) {
-      std::array<Vec3, 8> points;
+      std::array<Vec3, rigid::kMaxSupportPoints> points;
       const int count = support_points(*s.model, last.y, k, Vec3::UnitZ(), points.data());
       double lowest = 1e9;
       for (int c = 0; c < count; ++c) lowest = std::min(lowest, points[static_cast<std::size_t>(c)].z());

@@ -161,7 +161,7 @@ void BodyContactSolver::find_contacts(const VectorXd& y, double h, double bounce
     for (int k = 0; k < bodies; ++k) {
       const Vec3 half = 0.5 * (hi_.col(k) - lo_.col(k));
       if (n.dot(poses_[static_cast<std::size_t>(k)].x - plane.point) - half.dot(n.cwiseAbs()) > kContactMargin) continue;
-      std::array<Vec3, 8> support;
+      std::array<Vec3, rigid::kMaxSupportPoints> support;
       const int count = support_points(model_, y, k, n, support.data());
       const std::uint64_t pair = (static_cast<std::uint64_t>(p) << 32) | static_cast<std::uint64_t>(plane_count_ + k);
       for (int s = 0; s < count; ++s) {

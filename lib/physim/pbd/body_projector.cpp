@@ -187,7 +187,7 @@ void BodyProjector::find_contacts(const double* x_start, const double* p, const 
     for (int k = 0; k < bodies_; ++k) {
       const Vec3 half = 0.5 * (hi_.col(k) - lo_.col(k));
       if (n.dot(poses_[static_cast<std::size_t>(k)].x - plane.point) - half.dot(n.cwiseAbs()) > margin) continue;
-      std::array<Vec3, 8> support;
+      std::array<Vec3, rigid::kMaxSupportPoints> support;
       const int count = collision::support_points(model_, y, k, n, support.data());
       for (int s = 0; s < count; ++s) {
         const Vec3& q = support[static_cast<std::size_t>(s)];

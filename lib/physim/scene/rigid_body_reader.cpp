@@ -306,8 +306,8 @@ void check_shape_pairs(DiagnosticSink& sink, const YAML::Node& bodies, const Sce
       sink.error(mark, path,
                  "rigid body '" + b.name + "' (" + name_of(b.shape) +
                      ") meets the particles with a radius, but the narrow phase has no function for the pair (" +
-                     name_of(b.shape) + ", sphere) (collision/shape_pairs.cpp)",
-                 "sphere collides with " + partners(BodyShape::kSphere));
+                     name_of(b.shape) + ", " + name_of(BodyShape::kSphere) + ") (collision/shape_pairs.cpp)",
+                 name_of(BodyShape::kSphere) + " collides with " + partners(BodyShape::kSphere));
     }
     for (std::size_t t = 0; t < kShapes; ++t) {
       const int other = first_of[t];
