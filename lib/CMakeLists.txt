@@ -16,7 +16,7 @@ set(PHYSIM_LAYER_DEPS_collision rigid model state core)
 set(PHYSIM_LAYER_DEPS_output core)               # the file format knows no Model
 set(PHYSIM_LAYER_DEPS_dynamics forces constraints rigid output model state core)  # output: its records
 set(PHYSIM_LAYER_DEPS_pbd dynamics collision integrators rigid model state core)
-set(PHYSIM_LAYER_DEPS_render model state core)
+set(PHYSIM_LAYER_DEPS_render rigid model state core)   # rigid: the shapes' meshes
 set(PHYSIM_LAYER_DEPS_scene collision rigid integrators model state core)  # the only yaml-cpp user
 set(PHYSIM_LAYER_DEPS_sim scene pbd dynamics collision output render integrators constraints forces rigid model
                           state core)
@@ -118,15 +118,16 @@ endforeach()
 
 # The fuzzing build (PHYSIM_FUZZ, tools/sanitize.sh) links the scene loader and
 # the model builder alone: a library of only the folders and files that their
-# link pulls in (31 of the 79 sources, of which the link takes 30: scene/,
-# integrators/ for the registry, the errors, mass properties and the
-# body-plane contact; tests/README.md "Continuous integration"), so that clang
-# compiles those instead of the whole engine. A dependency added outside these
-# shows up as an undefined reference at the fuzz target's link: add its file here.
+# link pulls in (40 of the 91 sources: scene/, integrators/ for the registry,
+# the errors, the shape table and mass properties, the body-plane contact and
+# the shape-pair table with its contact primitives; tests/README.md "Continuous
+# integration"), so that clang compiles those instead of the whole engine. A
+# dependency added outside these shows up as an undefined reference at the fuzz
+# target's link: add its file here.
 if(PHYSIM_FUZZ)
   file(GLOB_RECURSE PHYSIM_LOADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/physim/*.cpp)
   list(FILTER PHYSIM_LOADER_SOURCES INCLUDE REGEX
-       "/physim/(scene|integrators)/|/physim/core/errors\\.cpp$|/physim/rigid/mass_properties\\.cpp$|/physim/collision/body_plane_contact\\.cpp$")
+       "/physim/(scene|integrators)/|/physim/core/errors\\.cpp$|/physim/rigid/(mass_properties|shape_table|shape_mesh|[a-z_]+_shape)\\.cpp$|/physim/collision/(body_plane_contact|shape_pairs|contact_primitives)\\.cpp$")
   add_library(physim_loader_lib STATIC ${PHYSIM_LOADER_SOURCES})
   physim_library_settings(physim_loader_lib)
   target_include_directories(physim_loader_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
