@@ -8,13 +8,18 @@
 // usage: adaptive_bench problems
 //        adaptive_bench counts
 //        adaptive_bench timing [--repeats N] [--min-sample-ms MS]
+//        adaptive_bench profile kepler|nbody20 TOL RUNS [physim|odeint]
 // Every mode prints one JSON object per line on stdout.
 //
 // `problems` prints each problem's definition (initial state to 17 digits, so
 // another program integrates the same bits), its reference end state and how far
 // that reference can be trusted; `counts` prints Hairer's statistics (nfcn,
 // nstep, naccpt, nrejct) and the end-point error for every method, tolerance and
-// controller variant; `timing` prints median wall times.
+// controller variant; `timing` prints median wall times; `profile` repeats one
+// integration RUNS times, untimed, for an instruction count under
+// `valgrind --tool=callgrind --toggle-collect='*profile_runs*'` (a count does not
+// depend on the machine's load, a wall time does), and prints the last run's
+// counts and end state so two builds can be checked to agree bit for bit.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -610,9 +615,50 @@ int print_timing(int repeats, double min_sample) {
   return 0;
 }
 
+/// RUNS integrations of `p` at rtol = atol = tol by one implementation, the
+/// function callgrind collects in (noinline, so it keeps its name).
+[[gnu::noinline]] TimedRun profile_runs(const Problem& p, double tol, int runs, bool odeint_side) {
+  TimedRun run;
+#if PHYSIM_BENCH_HAVE_ODEINT
+  double h0 = 0.0;
+  if (odeint_side) {
+    Dopri5Integrator hinit;
+    ErrorControl control;
+    control.rtol = tol;
+    control.atol = tol;
+    hinit.set_error_control(control);
+    int unused = 0;
+    h0 = hinit.initial_step(make_system(p), p.t0, p.y0, p.t_end - p.t0, unused);
+  }
+  for (int r = 0; r < runs; ++r) run = odeint_side ? run_odeint_dopri5(p, tol, h0) : run_physim_dopri5(p, tol);
+#else
+  (void)odeint_side;
+  for (int r = 0; r < runs; ++r) run = run_physim_dopri5(p, tol);
+#endif
+  return run;
+}
+
+int print_profile(const std::string& problem, double tol, int runs, const std::string& side) {
+  const Problem p = problem == "kepler" ? kepler_problem() : nbody_problem();
+#if !PHYSIM_BENCH_HAVE_ODEINT
+  if (side == "odeint") {
+    std::fprintf(stderr, "adaptive_bench: built without boost/numeric/odeint.hpp\n");
+    return 2;
+  }
+#endif
+  const TimedRun run = profile_runs(p, tol, runs, side == "odeint");
+  std::printf(
+      "{\"mode\": \"profile\", \"problem\": %s, \"implementation\": \"%s_dopri5\", \"tol\": %s, "
+      "\"runs\": %d, \"evaluations\": %ld, \"accepted\": %ld, \"error\": %s, \"y_end\": %s}\n",
+      json_string(p.name).c_str(), side.c_str(), json_number(tol).c_str(), runs, run.evaluations, run.steps,
+      json_number(max_distance(run.y, p.reference)).c_str(), json_array(run.y).c_str());
+  return 0;
+}
+
 int usage() {
   std::fprintf(stderr,
-               "usage: adaptive_bench problems | counts | timing [--repeats N] [--min-sample-ms MS]\n");
+               "usage: adaptive_bench problems | counts | timing [--repeats N] [--min-sample-ms MS]\n"
+               "       adaptive_bench profile kepler|nbody20 TOL RUNS [physim|odeint]\n");
   return 2;
 }
 
@@ -623,6 +669,13 @@ int main(int argc, char** argv) {
   const std::string mode = argv[1];
   if (mode == "problems") return print_problems();
   if (mode == "counts") return print_counts();
+  if (mode == "profile") {
+    if (argc < 5 || argc > 6) return usage();
+    const std::string problem = argv[2];
+    const std::string side = argc == 6 ? argv[5] : "physim";
+    if ((problem != "kepler" && problem != "nbody20") || (side != "physim" && side != "odeint")) return usage();
+    return print_profile(problem, std::atof(argv[3]), std::max(1, std::atoi(argv[4])), side);
+  }
   if (mode == "timing") {
     int repeats = 11;
     double min_sample_ms = 20.0;
