@@ -133,6 +133,10 @@ constexpr double kD[4][kAllStages] = {
      -1.4972683625798562581422125276e2},
 };
 
+constexpr SlopeTerms kE5Terms{kE5};
+constexpr SlopeTerms kDenseTerms[4] = {SlopeTerms{kD[0]}, SlopeTerms{kD[1]}, SlopeTerms{kD[2]},
+                                       SlopeTerms{kD[3]}};
+
 constexpr auto kRows = tableau_rows(kA);
 
 constexpr EmbeddedRkMethod kMethod{
@@ -173,7 +177,7 @@ ErrorControl Dop853Integrator::default_error_control() const {
 WeightedError Dop853Integrator::estimate_error(double h, const VectorXd& y, const VectorXd& b_sum) {
   // The two embedded differences (in slope units).
   e3_ = b_sum - kB3First * slope(0) - kB3Ninth * slope(8) - kB3Last * slope(11);
-  slope_sum(kE5, e5_);
+  slope_sum(kE5Terms, e5_);
   h_last_ = h;
 
   // Combined error: |h| E5 / sqrt(n (E5 + 0.01 E3)), summed in Hairer's order.
@@ -209,10 +213,7 @@ bool Dop853Integrator::prepare_dense_output(const OdeSystem& system, double t, d
   // The three extra stages, then r1..r4 (from y_n, y_{n+1}, k1 and k13) and r5..r8.
   if (!evaluate_stages(system, t, h, y, kStepStages + 1, kAllStages, result)) return false;
   prepare_hermite_terms(h, y);
-  for (int j = 0; j < 4; ++j) {
-    slope_sum(kD[j], dense_term(4 + j));
-    dense_term(4 + j) *= h;
-  }
+  for (int j = 0; j < 4; ++j) scaled_slope_sum(kDenseTerms[j], h, dense_term(4 + j));
   return true;
 }
 

@@ -25,6 +25,8 @@ constexpr double kD[7] = {-12715105075.0 / 11282082432.0, 0.0,
                           701980252875.0 / 199316789632.0, -1453857185.0 / 822651844.0,
                           69997945.0 / 29380423.0};
 
+constexpr SlopeTerms kDenseTerms{kD};
+
 constexpr auto kRows = tableau_rows(kA);
 
 // The 5th-order solution's weights b: row 7 of the tableau (FSAL).
@@ -52,8 +54,7 @@ bool Dopri5Integrator::prepare_dense_output(const OdeSystem& /*system*/, double 
                                             const VectorXd& y, StepResult& /*result*/) {
   // From y_n, y_{n+1}, k1 and k7, and Shampine's r5 = h sum d_i k_i.
   prepare_hermite_terms(h, y);
-  slope_sum(kD, dense_term(4));
-  dense_term(4) *= h;
+  scaled_slope_sum(kDenseTerms, h, dense_term(4));
   return true;
 }
 

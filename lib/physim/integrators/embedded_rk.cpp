@@ -9,6 +9,8 @@ namespace physim::integrators {
 
 EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMethod& method)
     : method_(method),
+      b_terms_(method.b),
+      error_terms_(method.error_weights),
       controller_(method.error_order, method.beta_weight),
       k_(method.c.size()),
       dense_(static_cast<std::size_t>(method.dense_terms)) {
@@ -16,6 +18,15 @@ EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMetho
   PHYSIM_DEMAND(method.step_stages >= 1 && method.b.size() == static_cast<std::size_t>(method.step_stages));
   PHYSIM_DEMAND(method.end_slope == EndSlope::kNone ||
                 method.c.size() > static_cast<std::size_t>(method.step_stages));
+  // Every row from stage 1 on (stage 0 has none) and b must have a nonzero entry.
+  row_terms_.reserve(method.a.size());
+  for (const std::span<const double> row : method.a) row_terms_.emplace_back(row);
+  for (std::size_t s = 1; s < row_terms_.size(); ++s) {
+    PHYSIM_DEMAND(row_terms_[s].count >= 1 || (method.end_slope != EndSlope::kNone &&
+                                                s == static_cast<std::size_t>(method.step_stages)));
+  }
+  PHYSIM_DEMAND(b_terms_.count >= 1);
+  PHYSIM_DEMAND(method.error_weights.empty() || error_terms_.count >= 1);
 }
 
 void EmbeddedRungeKuttaIntegrator::resize(Index n) {
@@ -65,21 +76,23 @@ StepResult EmbeddedRungeKuttaIntegrator::abandon(StepResult result, double h) {
 bool EmbeddedRungeKuttaIntegrator::evaluate(const OdeSystem& system, double t, double h, int s,
                                             const VectorXd& state, StepResult& result) {
   const auto stage = static_cast<std::size_t>(s);
-  result.status = system.derivative(t + method_.c[stage] * h, state, k_[stage]);
+  // The Status is moved into the result only on failure (an ok result already
+  // holds an ok Status).
+  Status status = system.derivative(t + method_.c[stage] * h, state, k_[stage]);
   ++result.rhs_evaluations;
-  return result.status.is_ok();
+  if (status.is_ok()) return true;
+  result.status = std::move(status);
+  return false;
 }
 
 bool EmbeddedRungeKuttaIntegrator::evaluate_stages(const OdeSystem& system, double t, double h,
                                                    const VectorXd& y, int first, int last,
                                                    StepResult& result) {
   for (int s = first; s < last; ++s) {
-    const std::span<const double> row = method_.a[static_cast<std::size_t>(s)];
     if (s == 1 && method_.fold_h_into_a21) {
-      y_stage_ = y + (h * row[0]) * k_[0];
+      y_stage_ = y + (h * method_.a[1][0]) * k_[0];
     } else {
-      slope_sum(row, sum_);
-      y_stage_ = y + h * sum_;
+      slope_step(row_terms_[static_cast<std::size_t>(s)], k_, y, h, y_stage_);
     }
     if (!evaluate(system, t, h, s, y_stage_, result)) return false;
   }
@@ -88,8 +101,7 @@ bool EmbeddedRungeKuttaIntegrator::evaluate_stages(const OdeSystem& system, doub
 
 WeightedError EmbeddedRungeKuttaIntegrator::estimate_error(double h, const VectorXd& y,
                                                            const VectorXd& /*b_sum*/) {
-  slope_sum(method_.error_weights, sum_);
-  error_ = sum_ * h;
+  scaled_slope_sum(error_terms_, h, error_);
   return weighted_rms_norm(error_, y, y_new_, controller_.control());
 }
 
@@ -101,10 +113,24 @@ bool EmbeddedRungeKuttaIntegrator::prepare_dense_output(const OdeSystem& /*syste
 }
 
 void EmbeddedRungeKuttaIntegrator::prepare_hermite_terms(double h, const VectorXd& y) {
-  dense_[0] = y;
-  dense_[1] = y_new_ - y;
-  dense_[2] = h * k_[0] - dense_[1];
-  dense_[3] = dense_[1] - h * k_[static_cast<std::size_t>(method_.step_stages)] - dense_[2];
+  // The operations of the four vector expressions, per component in one loop.
+  const double* y0 = y.data();
+  const double* y1 = y_new_.data();
+  const double* k0 = k_[0].data();
+  const double* km = k_[static_cast<std::size_t>(method_.step_stages)].data();
+  double* r1 = dense_[0].data();
+  double* r2 = dense_[1].data();
+  double* r3 = dense_[2].data();
+  double* r4 = dense_[3].data();
+  const Index n = y.size();
+  for (Index i = 0; i < n; ++i) {
+    const double difference = y1[i] - y0[i];
+    const double start_term = h * k0[i] - difference;
+    r1[i] = y0[i];
+    r2[i] = difference;
+    r3[i] = start_term;
+    r4[i] = (difference - h * km[i]) - start_term;
+  }
 }
 
 StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t, double h,
@@ -124,8 +150,7 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
 
   // Stages 1 to m-1, the solution, and (FSAL) the slope at the solution.
   if (!evaluate_stages(system, t, h, y, 1, m, result)) return abandon(result, h);
-  slope_sum(method_.b, sum_);
-  y_new_ = y + h * sum_;
+  slope_step(b_terms_, k_, y, h, y_new_, sum_);
   if (method_.end_slope == EndSlope::kInStep && !evaluate(system, t, h, m, y_new_, result)) {
     return abandon(result, h);
   }

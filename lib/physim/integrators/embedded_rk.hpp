@@ -14,10 +14,13 @@
 ///   4. err = estimate_error(), decided by StepSizeController (rejected: return)
 ///   5. with EndSlope::kAfterAccept, k_m = f(t_n + h, y_{n+1}); prepare_dense_output()
 ///   6. commit: controller memory, t and y; k_m becomes the next first stage
-/// Every sum adds its nonzero terms left to right (weighted_slope_sum), the order of
-/// the written-out sums in Hairer's codes, and each stage state is formed as
-/// y + h * sum (stage 2 optionally as y + (h a_21) k_1, like dopri5.f), so the
-/// bits do not depend on which method drives the loop.
+/// Every sum adds its nonzero terms left to right (SlopeTerms, slope_step), the
+/// order of the written-out sums in Hairer's codes, and each stage state is formed
+/// as y + h * sum (stage 2 optionally as y + (h a_21) k_1, like dopri5.f), so the
+/// bits do not depend on which method drives the loop. Each combination is one
+/// pass over the vectors, with the zero coefficients dropped when the method is
+/// built: on a system of a few unknowns (a Kepler orbit) the passes, not f, would
+/// otherwise be most of a step.
 ///
 /// Failures: a fatal derivative Status is returned as is (t and y unchanged); a
 /// recoverable one rejects the attempt (accepted = false, the Status kept for its
@@ -128,12 +131,16 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
   /// 1 at y + (h a_10) k_0 with EmbeddedRkMethod::fold_h_into_a21).
   bool evaluate_stages(const OdeSystem& system, double t, double h, const VectorXd& y, int first,
                        int last, StepResult& result);
-  /// sum = sum_j weights_j k_j over the nonzero weights, left to right.
-  void slope_sum(std::span<const double> weights, VectorXd& sum) const {
-    weighted_slope_sum(weights, k_, sum);
+  /// sum = sum_j w_j k_j over `terms`, left to right.
+  void slope_sum(const SlopeTerms& terms, VectorXd& sum) const {
+    integrators::slope_sum(terms, k_, sum);
   }
-  /// r1..r4 of the dense output from y_n = y, y_{n+1} = y_new_, k_0 and k_m:
-  /// r1 = y_n, r2 = y_{n+1} - y_n, r3 = h k_0 - r2, r4 = r2 - h k_m - r3.
+  /// out = (sum_j w_j k_j) * scale over `terms`.
+  void scaled_slope_sum(const SlopeTerms& terms, double scale, VectorXd& out) const {
+    integrators::scaled_slope_sum(terms, k_, scale, out);
+  }
+  /// r1..r4 of the dense output from y_n = y, y_{n+1} = y_new_, k_0 and k_m, in
+  /// one pass: r1 = y_n, r2 = y_{n+1} - y_n, r3 = h k_0 - r2, r4 = (r2 - h k_m) - r3.
   void prepare_hermite_terms(double h, const VectorXd& y);
 
   const ErrorControl& control() const { return controller_.control(); }
@@ -147,11 +154,14 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
   StepResult abandon(StepResult result, double h);
 
   EmbeddedRkMethod method_;
+  std::vector<SlopeTerms> row_terms_;  ///< the nonzero a_sj of each row s
+  SlopeTerms b_terms_;                 ///< the nonzero b_j
+  SlopeTerms error_terms_;             ///< the nonzero (b - b^)_j (none: overridden estimate)
   StepSizeController controller_;
   std::vector<VectorXd> k_;  ///< stage slopes; k_[0] belongs to start_key_
   VectorXd y_stage_;         ///< state of the current stage
   VectorXd y_new_;           ///< the solution y_{n+1} of the current attempt
-  VectorXd sum_;             ///< scratch for weighted slope sums
+  VectorXd sum_;             ///< sum b_j k_j of the current attempt
   VectorXd error_;           ///< the default estimate's h sum (b - b^)_j k_j
   DerivativeKey start_key_;  ///< the (t, y) that k_[0] is f of
   Index worst_ = -1;

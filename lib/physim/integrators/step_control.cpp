@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "physim/core/assert.hpp"
+
 namespace physim::integrators {
 
 WeightedError weighted_rms_norm(const VectorXd& error, const VectorXd& y0, const VectorXd& y1,
@@ -41,17 +43,31 @@ void StepSizeController::set_control(const ErrorControl& control) {
   exponent_ = 1.0 / static_cast<double>(error_order_ + 1) - beta_ * beta_weight_;
   inverse_min_ = 1.0 / control.min_factor;
   inverse_max_ = 1.0 / control.max_factor;
+  forget_facold_power();
+}
+
+double StepSizeController::facold_power() const {
+  // pow is a function of its arguments alone: the value kept for the same facold
+  // and beta is the value a new call would return.
+  if (facold_power_of_ != facold_) {
+    facold_power_ = std::pow(facold_, beta_);
+    facold_power_of_ = facold_;
+  }
+  return facold_power_;
 }
 
 StepSizeController::Decision StepSizeController::decide(double h, double err) const {
   Decision decision;
-  const double fac11 = std::pow(err, exponent_);
+  // pow(+0, y) is +0 for every y > 0 (C Annex F, IEEE 754), so a zero error (a
+  // step the pair integrates exactly) skips the call with the same result.
+  const double fac11 = (err == 0.0 && !std::signbit(err) && exponent_ > 0.0) ? 0.0
+                                                                             : std::pow(err, exponent_);
   if (err <= 1.0) {
     // Accepted: PI-stabilised factor within [min_factor, max_factor], then the
     // dt_max bound, then no growth right after a rejection.
     // With beta = 0 (dop853's default, step doubling) facold^beta is pow(x, 0) = 1
     // for every x and fac11 / 1 = fac11 exactly: the pow is skipped, same bits.
-    double fac = (beta_ == 0.0) ? fac11 : fac11 / std::pow(facold_, beta_);
+    double fac = (beta_ == 0.0) ? fac11 : fac11 / facold_power();
     fac = std::max(inverse_max_, std::min(inverse_min_, fac / control_.safety));
     double h_next = h / fac;
     if (std::abs(h_next) > control_.dt_max) h_next = control_.dt_max;
@@ -72,17 +88,75 @@ StepSizeController::Decision StepSizeController::decide(double h, double err) co
   return decision;
 }
 
-void weighted_slope_sum(std::span<const double> a, std::span<const VectorXd> k, VectorXd& sum) {
-  bool first = true;
-  for (std::size_t j = 0; j < a.size(); ++j) {
-    if (a[j] == 0.0) continue;
-    if (first) {
-      sum = a[j] * k[j];
-      first = false;
-    } else {
-      sum += a[j] * k[j];
-    }
+namespace {
+
+// One pass over the components: S_i = w_0 k_0,i + w_1 k_1,i + ... left to right,
+// then finish(i, S_i). The count is a compile-time constant, so the term loop
+// unrolls and the weights and slope pointers stay in registers.
+template <int Count, class Finish>
+void combine_fixed(const SlopeTerms& terms, std::span<const VectorXd> k, Index n, Finish finish) {
+  std::array<double, Count> w;
+  std::array<const double*, Count> p;
+  for (std::size_t j = 0; j < static_cast<std::size_t>(Count); ++j) {
+    w[j] = terms.weight[j];
+    p[j] = k[static_cast<std::size_t>(terms.stage[j])].data();
   }
+  for (Index i = 0; i < n; ++i) {
+    double s = w[0] * p[0][i];
+    for (std::size_t j = 1; j < static_cast<std::size_t>(Count); ++j) s += w[j] * p[j][i];
+    finish(i, s);
+  }
+}
+
+// combine_fixed for the runtime terms.count, 1 .. kMaxTerms.
+template <int Count = 1, class Finish>
+void combine(const SlopeTerms& terms, std::span<const VectorXd> k, Index n, Finish finish) {
+  if constexpr (Count < SlopeTerms::kMaxTerms) {
+    if (terms.count != Count) return combine<Count + 1>(terms, k, n, finish);
+  }
+  PHYSIM_ASSERT(terms.count == Count);
+  combine_fixed<Count>(terms, k, n, finish);
+}
+
+// The size of the slopes a combination reads.
+Index slope_size(const SlopeTerms& terms, std::span<const VectorXd> k) {
+  return k[static_cast<std::size_t>(terms.stage[0])].size();
+}
+
+}  // namespace
+
+void slope_sum(const SlopeTerms& terms, std::span<const VectorXd> k, VectorXd& sum) {
+  sum.resize(slope_size(terms, k));
+  double* out = sum.data();
+  combine(terms, k, sum.size(), [out](Index i, double s) { out[i] = s; });
+}
+
+void scaled_slope_sum(const SlopeTerms& terms, std::span<const VectorXd> k, double scale,
+                      VectorXd& out) {
+  out.resize(slope_size(terms, k));
+  double* o = out.data();
+  combine(terms, k, out.size(), [o, scale](Index i, double s) { o[i] = s * scale; });
+}
+
+void slope_step(const SlopeTerms& terms, std::span<const VectorXd> k, const VectorXd& y, double h,
+                VectorXd& state) {
+  state.resize(y.size());
+  const double* base = y.data();
+  double* o = state.data();
+  combine(terms, k, y.size(), [base, o, h](Index i, double s) { o[i] = base[i] + h * s; });
+}
+
+void slope_step(const SlopeTerms& terms, std::span<const VectorXd> k, const VectorXd& y, double h,
+                VectorXd& state, VectorXd& sum) {
+  state.resize(y.size());
+  sum.resize(y.size());
+  const double* base = y.data();
+  double* o = state.data();
+  double* total = sum.data();
+  combine(terms, k, y.size(), [base, o, total, h](Index i, double s) {
+    total[i] = s;
+    o[i] = base[i] + h * s;
+  });
 }
 
 StepResult abandon_attempt(StepResult result, double h, StepSizeController& controller,

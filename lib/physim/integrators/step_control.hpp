@@ -10,9 +10,13 @@
 /// Equations I, 2nd ed., Springer 1993: section II.4 (automatic step size
 /// control, starting step size), section IV.2 (the PI "Lund" stabilisation).
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 #include <span>
 
+#include "physim/core/assert.hpp"
 #include "physim/integrators/integrator.hpp"
 
 namespace physim::integrators {
@@ -101,6 +105,12 @@ class StepSizeController {
  private:
   static constexpr double kInitialFacold = 1.0e-4;
 
+  /// facold^beta, computed once per value of facold: a run of accepted steps
+  /// whose errors stay below 1e-4 (facold = 1e-4 each time), and the accepted
+  /// attempt after a rejection (facold unchanged), reuse it.
+  double facold_power() const;
+  void forget_facold_power() { facold_power_of_ = std::numeric_limits<double>::quiet_NaN(); }
+
   int error_order_;
   double beta_weight_;
   bool use_pi_;
@@ -111,6 +121,10 @@ class StepSizeController {
   double inverse_max_ = 0.1;     ///< facc2 = 1 / max_factor
   double facold_ = kInitialFacold;
   bool rejected_ = false;
+  // The cache of facold_power(): pow(facold_power_of_, beta_). NaN: empty (it
+  // equals no facold).
+  mutable double facold_power_of_ = std::numeric_limits<double>::quiet_NaN();
+  mutable double facold_power_ = 1.0;
 };
 
 /// Hairer's starting step HINIT (dopri5.f, dop853.f) for forward integration:
@@ -168,12 +182,52 @@ class DerivativeKey {
   bool valid_ = false;
 };
 
-/// sum = a[0] k[0] + a[1] k[1] + ... over the nonzero a[j], added left to right, so
-/// the rounding is that of the written-out stage sums of Hairer's codes. Used for
-/// the stage states, solutions, error estimates and dense-output coefficients of
-/// the Runge-Kutta pairs. Precondition: some a[j] != 0, a.size() <= k.size(), and
-/// every k[j] used is sized like sum (no allocation).
-void weighted_slope_sum(std::span<const double> a, std::span<const VectorXd> k, VectorXd& sum);
+/// The nonzero weights of a combination sum_j a_j k_j of stage slopes, with their
+/// stages, in stage order: taken from a row of coefficients once (when a method
+/// is built), so that forming the combination is one pass over the vectors that
+/// touches only the slopes it uses.
+struct SlopeTerms {
+  static constexpr int kMaxTerms = 16;  ///< DOP853's 16 stages
+  std::array<double, kMaxTerms> weight{};
+  std::array<int, kMaxTerms> stage{};
+  int count = 0;
+
+  constexpr SlopeTerms() = default;
+  /// The nonzero entries of `weights` (entry j belongs to stage j), left to right.
+  /// Precondition: weights.size() <= kMaxTerms.
+  constexpr explicit SlopeTerms(std::span<const double> weights) {
+    PHYSIM_DEMAND(weights.size() <= static_cast<std::size_t>(kMaxTerms));
+    for (std::size_t j = 0; j < weights.size(); ++j) {
+      if (weights[j] == 0.0) continue;
+      weight[static_cast<std::size_t>(count)] = weights[j];
+      stage[static_cast<std::size_t>(count)] = static_cast<int>(j);
+      ++count;
+    }
+  }
+};
+
+// Slope combinations, S_i = a_0 k_0,i + a_1 k_1,i + ... over the terms, added left
+// to right: the rounding of the written-out stage sums of Hairer's codes. Each is
+// one loop over the components that forms S_i and finishes with it at once, with
+// exactly the operations (and the operand order) of the two-step
+// `sum = a_0 k_0; sum += a_1 k_1; ...; out = y + h * sum`, so the bits are those
+// of the separate passes, in one pass instead of count + 1. Used for the stage
+// states, solutions, error estimates and dense-output coefficients of the
+// Runge-Kutta pairs. Preconditions: terms.count >= 1, every k[stage] used sized
+// like y; outputs alias no input. Outputs are resized to that size (allocating
+// only when their size changes, like an Eigen assignment).
+
+/// sum_i = S_i.
+void slope_sum(const SlopeTerms& terms, std::span<const VectorXd> k, VectorXd& sum);
+/// out_i = S_i * scale (an error estimate h sum e_j k_j, a dense coefficient).
+void scaled_slope_sum(const SlopeTerms& terms, std::span<const VectorXd> k, double scale,
+                      VectorXd& out);
+/// state_i = y_i + h * S_i (a stage state).
+void slope_step(const SlopeTerms& terms, std::span<const VectorXd> k, const VectorXd& y, double h,
+                VectorXd& state);
+/// sum_i = S_i and state_i = y_i + h * S_i (a solution and its slope sum).
+void slope_step(const SlopeTerms& terms, std::span<const VectorXd> k, const VectorXd& y, double h,
+                VectorXd& state, VectorXd& sum);
 
 /// Factor applied to h after a recoverable derivative failure: the attempt is
 /// rejected with h_next = h / 4 (the simulator's own fallback factor too).
