@@ -34,9 +34,11 @@ constexpr EmbeddedRkMethod kMethod{
     .dense_terms = 4,
 };
 
+constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
+
 }  // namespace
 
-Bs32Integrator::Bs32Integrator() : EmbeddedRungeKuttaIntegrator(kMethod) {}
+Bs32Integrator::Bs32Integrator() : EmbeddedRungeKuttaIntegrator(kMethod, kKernels) {}
 
 bool Bs32Integrator::prepare_dense_output(const OdeSystem& /*system*/, double /*t*/, double h,
                                           const VectorXd& y, StepResult& /*result*/) {

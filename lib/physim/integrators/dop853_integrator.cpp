@@ -152,6 +152,8 @@ constexpr EmbeddedRkMethod kMethod{
     .dense_terms = 8,
 };
 
+constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
+
 EmbeddedRkMethod with_dense_output(bool dense_output) {
   EmbeddedRkMethod method = kMethod;
   if (!dense_output) method.dense_terms = 0;
@@ -161,7 +163,7 @@ EmbeddedRkMethod with_dense_output(bool dense_output) {
 }  // namespace
 
 Dop853Integrator::Dop853Integrator(bool dense_output)
-    : EmbeddedRungeKuttaIntegrator(with_dense_output(dense_output)) {
+    : EmbeddedRungeKuttaIntegrator(with_dense_output(dense_output), kKernels) {
   set_error_control(default_error_control());
 }
 
@@ -177,7 +179,8 @@ ErrorControl Dop853Integrator::default_error_control() const {
 WeightedError Dop853Integrator::estimate_error(double h, const VectorXd& y, const VectorXd& b_sum) {
   // The two embedded differences (in slope units).
   e3_ = b_sum - kB3First * slope(0) - kB3Ninth * slope(8) - kB3Last * slope(11);
-  slope_sum(kE5Terms, e5_);
+  e5_.resize(y.size());  // allocates on the first attempt only
+  slope_sum<kE5Terms>(slopes(), e5_);
   h_last_ = h;
 
   // Combined error: |h| E5 / sqrt(n (E5 + 0.01 E3)), summed in Hairer's order.
@@ -213,7 +216,10 @@ bool Dop853Integrator::prepare_dense_output(const OdeSystem& system, double t, d
   // The three extra stages, then r1..r4 (from y_n, y_{n+1}, k1 and k13) and r5..r8.
   if (!evaluate_stages(system, t, h, y, kStepStages + 1, kAllStages, result)) return false;
   prepare_hermite_terms(h, y);
-  for (int j = 0; j < 4; ++j) scaled_slope_sum(kDenseTerms[j], h, dense_term(4 + j));
+  scaled_slope_sum<kDenseTerms[0]>(slopes(), h, dense_term(4));
+  scaled_slope_sum<kDenseTerms[1]>(slopes(), h, dense_term(5));
+  scaled_slope_sum<kDenseTerms[2]>(slopes(), h, dense_term(6));
+  scaled_slope_sum<kDenseTerms[3]>(slopes(), h, dense_term(7));
   return true;
 }
 

@@ -46,15 +46,17 @@ constexpr EmbeddedRkMethod kMethod{
     .fold_h_into_a21 = true,  // dopri5.f's association: end states match it bit for bit
 };
 
+constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
+
 }  // namespace
 
-Dopri5Integrator::Dopri5Integrator() : EmbeddedRungeKuttaIntegrator(kMethod) {}
+Dopri5Integrator::Dopri5Integrator() : EmbeddedRungeKuttaIntegrator(kMethod, kKernels) {}
 
 bool Dopri5Integrator::prepare_dense_output(const OdeSystem& /*system*/, double /*t*/, double h,
                                             const VectorXd& y, StepResult& /*result*/) {
   // From y_n, y_{n+1}, k1 and k7, and Shampine's r5 = h sum d_i k_i.
   prepare_hermite_terms(h, y);
-  scaled_slope_sum(kDenseTerms, h, dense_term(4));
+  scaled_slope_sum<kDenseTerms>(slopes(), h, dense_term(4));
   return true;
 }
 

@@ -7,10 +7,10 @@
 
 namespace physim::integrators {
 
-EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMethod& method)
+EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMethod& method,
+                                                           const EmbeddedRkKernels& kernels)
     : method_(method),
-      b_terms_(method.b),
-      error_terms_(method.error_weights),
+      kernels_(kernels),
       controller_(method.error_order, method.beta_weight),
       k_(method.c.size()),
       dense_(static_cast<std::size_t>(method.dense_terms)) {
@@ -18,15 +18,13 @@ EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMetho
   PHYSIM_DEMAND(method.step_stages >= 1 && method.b.size() == static_cast<std::size_t>(method.step_stages));
   PHYSIM_DEMAND(method.end_slope == EndSlope::kNone ||
                 method.c.size() > static_cast<std::size_t>(method.step_stages));
-  // Every row from stage 1 on (stage 0 has none) and b must have a nonzero entry.
-  row_terms_.reserve(method.a.size());
-  for (const std::span<const double> row : method.a) row_terms_.emplace_back(row);
-  for (std::size_t s = 1; s < row_terms_.size(); ++s) {
-    PHYSIM_DEMAND(row_terms_[s].count >= 1 || (method.end_slope != EndSlope::kNone &&
-                                                s == static_cast<std::size_t>(method.step_stages)));
+  // A kernel for every stage the loop forms a state for (compile_kernels()).
+  for (std::size_t s = 1; s < method.a.size(); ++s) {
+    PHYSIM_DEMAND(kernels.stage[s] != nullptr || (method.end_slope != EndSlope::kNone &&
+                                                 s == static_cast<std::size_t>(method.step_stages)));
   }
-  PHYSIM_DEMAND(b_terms_.count >= 1);
-  PHYSIM_DEMAND(method.error_weights.empty() || error_terms_.count >= 1);
+  PHYSIM_DEMAND(kernels.solution != nullptr);
+  PHYSIM_DEMAND(method.error_weights.empty() == (kernels.error == nullptr));
 }
 
 void EmbeddedRungeKuttaIntegrator::resize(Index n) {
@@ -89,11 +87,7 @@ bool EmbeddedRungeKuttaIntegrator::evaluate_stages(const OdeSystem& system, doub
                                                    const VectorXd& y, int first, int last,
                                                    StepResult& result) {
   for (int s = first; s < last; ++s) {
-    if (s == 1 && method_.fold_h_into_a21) {
-      y_stage_ = y + (h * method_.a[1][0]) * k_[0];
-    } else {
-      slope_step(row_terms_[static_cast<std::size_t>(s)], k_, y, h, y_stage_);
-    }
+    kernels_.stage[static_cast<std::size_t>(s)](k_, y, h, y_stage_);
     if (!evaluate(system, t, h, s, y_stage_, result)) return false;
   }
   return true;
@@ -101,8 +95,7 @@ bool EmbeddedRungeKuttaIntegrator::evaluate_stages(const OdeSystem& system, doub
 
 WeightedError EmbeddedRungeKuttaIntegrator::estimate_error(double h, const VectorXd& y,
                                                            const VectorXd& /*b_sum*/) {
-  scaled_slope_sum(error_terms_, h, error_);
-  return weighted_rms_norm(error_, y, y_new_, controller_.control());
+  return kernels_.error(k_, h, y, y_new_, controller_.control(), error_);
 }
 
 bool EmbeddedRungeKuttaIntegrator::prepare_dense_output(const OdeSystem& /*system*/,
@@ -150,7 +143,7 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
 
   // Stages 1 to m-1, the solution, and (FSAL) the slope at the solution.
   if (!evaluate_stages(system, t, h, y, 1, m, result)) return abandon(result, h);
-  slope_step(b_terms_, k_, y, h, y_new_, sum_);
+  kernels_.solution(k_, y, h, y_new_, sum_);
   if (method_.end_slope == EndSlope::kInStep && !evaluate(system, t, h, m, y_new_, result)) {
     return abandon(result, h);
   }

@@ -14,13 +14,12 @@
 ///   4. err = estimate_error(), decided by StepSizeController (rejected: return)
 ///   5. with EndSlope::kAfterAccept, k_m = f(t_n + h, y_{n+1}); prepare_dense_output()
 ///   6. commit: controller memory, t and y; k_m becomes the next first stage
-/// Every sum adds its nonzero terms left to right (SlopeTerms, slope_step), the
-/// order of the written-out sums in Hairer's codes, and each stage state is formed
-/// as y + h * sum (stage 2 optionally as y + (h a_21) k_1, like dopri5.f), so the
-/// bits do not depend on which method drives the loop. Each combination is one
-/// pass over the vectors, with the zero coefficients dropped when the method is
-/// built: on a system of a few unknowns (a Kepler orbit) the passes, not f, would
-/// otherwise be most of a step.
+/// Every sum adds its nonzero terms left to right (slope_sums.hpp), the order of
+/// the written-out sums in Hairer's codes, and each stage state is formed as
+/// y + h * sum (stage 2 optionally as y + (h a_21) k_1, like dopri5.f), so the
+/// bits do not depend on which method drives the loop. A method's combinations
+/// are compiled from its tableau (compile_kernels()): one loop each, with the
+/// coefficients as constants.
 ///
 /// Failures: a fatal derivative Status is returned as is (t and y unchanged); a
 /// recoverable one rejects the attempt (accepted = false, the Status kept for its
@@ -36,7 +35,10 @@
 #include <span>
 #include <vector>
 
+#include <utility>
+
 #include "physim/integrators/integrator.hpp"
+#include "physim/integrators/slope_sums.hpp"
 #include "physim/integrators/step_control.hpp"
 
 namespace physim::integrators {
@@ -79,6 +81,69 @@ struct EmbeddedRkMethod {
   bool fold_h_into_a21 = false;
 };
 
+/// The most stages a method may have (DOP853's 16).
+inline constexpr std::size_t kMaxRkStages = static_cast<std::size_t>(SlopeTerms::kMaxTerms);
+
+/// A method's slope combinations as functions with its coefficients compiled in
+/// (slope_sums.hpp): what the stage loop calls. Made by compile_kernels().
+struct EmbeddedRkKernels {
+  /// state = y + h sum_j a_sj k_j.
+  using StageFn = void (*)(std::span<const VectorXd> k, const VectorXd& y, double h,
+                           VectorXd& state);
+  /// state = y + h sum_j b_j k_j, sum = sum_j b_j k_j.
+  using SolutionFn = void (*)(std::span<const VectorXd> k, const VectorXd& y, double h,
+                              VectorXd& state, VectorXd& sum);
+  /// error = h sum_j (b - b^)_j k_j and its weighted RMS norm between y0 and y1.
+  using ErrorFn = WeightedError (*)(std::span<const VectorXd> k, double h, const VectorXd& y0,
+                                    const VectorXd& y1, const ErrorControl& control,
+                                    VectorXd& error);
+
+  /// stage[s] forms the state of stage s; null for stage 0, for stages that have
+  /// no state of their own (stage m with an end slope: it is y_{n+1}) and past
+  /// the last stage.
+  std::array<StageFn, kMaxRkStages> stage{};
+  SolutionFn solution = nullptr;
+  ErrorFn error = nullptr;  ///< null when the method overrides estimate_error()
+};
+
+namespace detail {
+
+template <const EmbeddedRkMethod& M, std::size_t S>
+constexpr EmbeddedRkKernels::StageFn stage_kernel() {
+  if constexpr (S == 0 || S >= M.a.size()) {
+    return nullptr;
+  } else if constexpr (S == static_cast<std::size_t>(M.step_stages) &&
+                       M.end_slope != EndSlope::kNone) {
+    return nullptr;
+  } else if constexpr (S == 1 && M.fold_h_into_a21) {
+    return &folded_first_slope_step<M.a[1][0]>;
+  } else {
+    return &slope_step<SlopeTerms(M.a[S])>;
+  }
+}
+
+template <const EmbeddedRkMethod& M, std::size_t... S>
+constexpr std::array<EmbeddedRkKernels::StageFn, kMaxRkStages> stage_kernels(
+    std::index_sequence<S...>) {
+  return {stage_kernel<M, S>()...};
+}
+
+}  // namespace detail
+
+/// The kernels of method M, a constexpr EmbeddedRkMethod with static storage:
+///   constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
+template <const EmbeddedRkMethod& M>
+constexpr EmbeddedRkKernels compile_kernels() {
+  static_assert(M.a.size() <= kMaxRkStages);
+  EmbeddedRkKernels kernels;
+  kernels.stage = detail::stage_kernels<M>(std::make_index_sequence<kMaxRkStages>{});
+  kernels.solution = &slope_step<SlopeTerms(M.b)>;
+  if constexpr (!M.error_weights.empty()) {
+    kernels.error = &scaled_slope_sum_norm<SlopeTerms(M.error_weights)>;
+  }
+  return kernels;
+}
+
 class EmbeddedRungeKuttaIntegrator : public Integrator {
  public:
   /// Attempts one step of h [s] from (t, y) as described above: on acceptance
@@ -109,8 +174,9 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
 
  protected:
   /// `method` must satisfy: c.size() == a.size() > step_stages >= 1 (stage m exists
-  /// unless end_slope is kNone, then c.size() >= step_stages), b.size() == step_stages.
-  explicit EmbeddedRungeKuttaIntegrator(const EmbeddedRkMethod& method);
+  /// unless end_slope is kNone, then c.size() >= step_stages), b.size() == step_stages;
+  /// `kernels` = compile_kernels<method>().
+  EmbeddedRungeKuttaIntegrator(const EmbeddedRkMethod& method, const EmbeddedRkKernels& kernels);
 
   /// The weighted error of the attempt whose solution y_new_ was just formed from
   /// y (the step's start) with step h; b_sum = sum b_j k_j (slope units). Default:
@@ -131,14 +197,8 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
   /// 1 at y + (h a_10) k_0 with EmbeddedRkMethod::fold_h_into_a21).
   bool evaluate_stages(const OdeSystem& system, double t, double h, const VectorXd& y, int first,
                        int last, StepResult& result);
-  /// sum = sum_j w_j k_j over `terms`, left to right.
-  void slope_sum(const SlopeTerms& terms, VectorXd& sum) const {
-    integrators::slope_sum(terms, k_, sum);
-  }
-  /// out = (sum_j w_j k_j) * scale over `terms`.
-  void scaled_slope_sum(const SlopeTerms& terms, double scale, VectorXd& out) const {
-    integrators::scaled_slope_sum(terms, k_, scale, out);
-  }
+  /// Every stage slope k_0 .. k_{N-1}, for the combinations of slope_sums.hpp.
+  std::span<const VectorXd> slopes() const { return k_; }
   /// r1..r4 of the dense output from y_n = y, y_{n+1} = y_new_, k_0 and k_m, in
   /// one pass: r1 = y_n, r2 = y_{n+1} - y_n, r3 = h k_0 - r2, r4 = (r2 - h k_m) - r3.
   void prepare_hermite_terms(double h, const VectorXd& y);
@@ -154,9 +214,7 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
   StepResult abandon(StepResult result, double h);
 
   EmbeddedRkMethod method_;
-  std::vector<SlopeTerms> row_terms_;  ///< the nonzero a_sj of each row s
-  SlopeTerms b_terms_;                 ///< the nonzero b_j
-  SlopeTerms error_terms_;             ///< the nonzero (b - b^)_j (none: overridden estimate)
+  EmbeddedRkKernels kernels_;
   StepSizeController controller_;
   std::vector<VectorXd> k_;  ///< stage slopes; k_[0] belongs to start_key_
   VectorXd y_stage_;         ///< state of the current stage

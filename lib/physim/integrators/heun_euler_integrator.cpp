@@ -25,8 +25,10 @@ constexpr EmbeddedRkMethod kMethod{
     .dense_terms = 0,
 };
 
+constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
+
 }  // namespace
 
-HeunEulerIntegrator::HeunEulerIntegrator() : EmbeddedRungeKuttaIntegrator(kMethod) {}
+HeunEulerIntegrator::HeunEulerIntegrator() : EmbeddedRungeKuttaIntegrator(kMethod, kKernels) {}
 
 }  // namespace physim::integrators

@@ -4,32 +4,15 @@
 #include <cmath>
 #include <limits>
 
-#include "physim/core/assert.hpp"
-
 namespace physim::integrators {
 
 WeightedError weighted_rms_norm(const VectorXd& error, const VectorXd& y0, const VectorXd& y1,
                                 const ErrorControl& control) {
-  WeightedError result;
-  const Index n = error.size();
-  if (n == 0) return result;
-
   // Sum of squared scaled errors in index order (Hairer's loop), tracking the largest.
-  double sum = 0.0;
-  double largest = -1.0;
-  for (Index i = 0; i < n; ++i) {
-    const double scaled = error[i] / error_scale(y0[i], y1[i], control);
-    sum += scaled * scaled;
-    // A NaN component is the worst one: nothing compares larger afterwards.
-    const double magnitude = std::isnan(scaled) ? std::numeric_limits<double>::infinity()
-                                                : std::abs(scaled);
-    if (magnitude > largest) {
-      largest = magnitude;
-      result.worst = i;
-    }
-  }
-  result.norm = std::sqrt(sum / static_cast<double>(n));
-  return result;
+  WeightedRmsNorm norm;
+  const Index n = error.size();
+  for (Index i = 0; i < n; ++i) norm.add(i, error[i], y0[i], y1[i], control);
+  return norm.result(n);
 }
 
 StepSizeController::StepSizeController(int error_order, double beta_weight, bool use_pi)
@@ -86,77 +69,6 @@ StepSizeController::Decision StepSizeController::decide(double h, double err) co
   decision.facold = facold_;
   decision.rejected = true;
   return decision;
-}
-
-namespace {
-
-// One pass over the components: S_i = w_0 k_0,i + w_1 k_1,i + ... left to right,
-// then finish(i, S_i). The count is a compile-time constant, so the term loop
-// unrolls and the weights and slope pointers stay in registers.
-template <int Count, class Finish>
-void combine_fixed(const SlopeTerms& terms, std::span<const VectorXd> k, Index n, Finish finish) {
-  std::array<double, Count> w;
-  std::array<const double*, Count> p;
-  for (std::size_t j = 0; j < static_cast<std::size_t>(Count); ++j) {
-    w[j] = terms.weight[j];
-    p[j] = k[static_cast<std::size_t>(terms.stage[j])].data();
-  }
-  for (Index i = 0; i < n; ++i) {
-    double s = w[0] * p[0][i];
-    for (std::size_t j = 1; j < static_cast<std::size_t>(Count); ++j) s += w[j] * p[j][i];
-    finish(i, s);
-  }
-}
-
-// combine_fixed for the runtime terms.count, 1 .. kMaxTerms.
-template <int Count = 1, class Finish>
-void combine(const SlopeTerms& terms, std::span<const VectorXd> k, Index n, Finish finish) {
-  if constexpr (Count < SlopeTerms::kMaxTerms) {
-    if (terms.count != Count) return combine<Count + 1>(terms, k, n, finish);
-  }
-  PHYSIM_ASSERT(terms.count == Count);
-  combine_fixed<Count>(terms, k, n, finish);
-}
-
-// The size of the slopes a combination reads.
-Index slope_size(const SlopeTerms& terms, std::span<const VectorXd> k) {
-  return k[static_cast<std::size_t>(terms.stage[0])].size();
-}
-
-}  // namespace
-
-void slope_sum(const SlopeTerms& terms, std::span<const VectorXd> k, VectorXd& sum) {
-  sum.resize(slope_size(terms, k));
-  double* out = sum.data();
-  combine(terms, k, sum.size(), [out](Index i, double s) { out[i] = s; });
-}
-
-void scaled_slope_sum(const SlopeTerms& terms, std::span<const VectorXd> k, double scale,
-                      VectorXd& out) {
-  out.resize(slope_size(terms, k));
-  double* o = out.data();
-  combine(terms, k, out.size(), [o, scale](Index i, double s) { o[i] = s * scale; });
-}
-
-void slope_step(const SlopeTerms& terms, std::span<const VectorXd> k, const VectorXd& y, double h,
-                VectorXd& state) {
-  state.resize(y.size());
-  const double* base = y.data();
-  double* o = state.data();
-  combine(terms, k, y.size(), [base, o, h](Index i, double s) { o[i] = base[i] + h * s; });
-}
-
-void slope_step(const SlopeTerms& terms, std::span<const VectorXd> k, const VectorXd& y, double h,
-                VectorXd& state, VectorXd& sum) {
-  state.resize(y.size());
-  sum.resize(y.size());
-  const double* base = y.data();
-  double* o = state.data();
-  double* total = sum.data();
-  combine(terms, k, y.size(), [base, o, total, h](Index i, double s) {
-    total[i] = s;
-    o[i] = base[i] + h * s;
-  });
 }
 
 StepResult abandon_attempt(StepResult result, double h, StepSizeController& controller,

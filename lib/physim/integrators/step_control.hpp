@@ -10,13 +10,9 @@
 /// Equations I, 2nd ed., Springer 1993: section II.4 (automatic step size
 /// control, starting step size), section IV.2 (the PI "Lund" stabilisation).
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstddef>
 #include <limits>
-#include <span>
 
-#include "physim/core/assert.hpp"
 #include "physim/integrators/integrator.hpp"
 
 namespace physim::integrators {
@@ -30,6 +26,34 @@ inline double error_scale(double y0, double y1, const ErrorControl& control) {
 struct WeightedError {
   double norm = 0.0;  ///< dimensionless; <= 1 means "within tolerance"
   Index worst = -1;   ///< component with the largest |e_i| / sk_i, -1 for an empty vector
+};
+
+/// The loop of weighted_rms_norm(), for a loop that forms the error as it goes:
+/// add() every component in index order, then result().
+class WeightedRmsNorm {
+ public:
+  /// Component i: error e, start y0, end y1.
+  void add(Index i, double e, double y0, double y1, const ErrorControl& control) {
+    const double scaled = e / error_scale(y0, y1, control);
+    sum_ += scaled * scaled;
+    // A NaN component is the worst one: nothing compares larger afterwards.
+    const double magnitude =
+        std::isnan(scaled) ? std::numeric_limits<double>::infinity() : std::abs(scaled);
+    if (magnitude > largest_) {
+      largest_ = magnitude;
+      worst_ = i;
+    }
+  }
+  /// The norm over n components (0 and worst -1 for n = 0).
+  WeightedError result(Index n) const {
+    if (n == 0) return {};
+    return {std::sqrt(sum_ / static_cast<double>(n)), worst_};
+  }
+
+ private:
+  double sum_ = 0.0;
+  double largest_ = -1.0;
+  Index worst_ = -1;
 };
 
 /// Weighted RMS norm of an error estimate e between the step's start y0 and end y1:
@@ -181,53 +205,6 @@ class DerivativeKey {
   VectorXd y_;
   bool valid_ = false;
 };
-
-/// The nonzero weights of a combination sum_j a_j k_j of stage slopes, with their
-/// stages, in stage order: taken from a row of coefficients once (when a method
-/// is built), so that forming the combination is one pass over the vectors that
-/// touches only the slopes it uses.
-struct SlopeTerms {
-  static constexpr int kMaxTerms = 16;  ///< DOP853's 16 stages
-  std::array<double, kMaxTerms> weight{};
-  std::array<int, kMaxTerms> stage{};
-  int count = 0;
-
-  constexpr SlopeTerms() = default;
-  /// The nonzero entries of `weights` (entry j belongs to stage j), left to right.
-  /// Precondition: weights.size() <= kMaxTerms.
-  constexpr explicit SlopeTerms(std::span<const double> weights) {
-    PHYSIM_DEMAND(weights.size() <= static_cast<std::size_t>(kMaxTerms));
-    for (std::size_t j = 0; j < weights.size(); ++j) {
-      if (weights[j] == 0.0) continue;
-      weight[static_cast<std::size_t>(count)] = weights[j];
-      stage[static_cast<std::size_t>(count)] = static_cast<int>(j);
-      ++count;
-    }
-  }
-};
-
-// Slope combinations, S_i = a_0 k_0,i + a_1 k_1,i + ... over the terms, added left
-// to right: the rounding of the written-out stage sums of Hairer's codes. Each is
-// one loop over the components that forms S_i and finishes with it at once, with
-// exactly the operations (and the operand order) of the two-step
-// `sum = a_0 k_0; sum += a_1 k_1; ...; out = y + h * sum`, so the bits are those
-// of the separate passes, in one pass instead of count + 1. Used for the stage
-// states, solutions, error estimates and dense-output coefficients of the
-// Runge-Kutta pairs. Preconditions: terms.count >= 1, every k[stage] used sized
-// like y; outputs alias no input. Outputs are resized to that size (allocating
-// only when their size changes, like an Eigen assignment).
-
-/// sum_i = S_i.
-void slope_sum(const SlopeTerms& terms, std::span<const VectorXd> k, VectorXd& sum);
-/// out_i = S_i * scale (an error estimate h sum e_j k_j, a dense coefficient).
-void scaled_slope_sum(const SlopeTerms& terms, std::span<const VectorXd> k, double scale,
-                      VectorXd& out);
-/// state_i = y_i + h * S_i (a stage state).
-void slope_step(const SlopeTerms& terms, std::span<const VectorXd> k, const VectorXd& y, double h,
-                VectorXd& state);
-/// sum_i = S_i and state_i = y_i + h * S_i (a solution and its slope sum).
-void slope_step(const SlopeTerms& terms, std::span<const VectorXd> k, const VectorXd& y, double h,
-                VectorXd& state, VectorXd& sum);
 
 /// Factor applied to h after a recoverable derivative failure: the attempt is
 /// rejected with h_next = h / 4 (the simulator's own fallback factor too).
