@@ -40,11 +40,4 @@ constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
 
 Bs32Integrator::Bs32Integrator() : EmbeddedRungeKuttaIntegrator(kMethod, kKernels) {}
 
-bool Bs32Integrator::prepare_dense_output(const OdeSystem& /*system*/, double /*t*/, double h,
-                                          const VectorXd& y, StepResult& /*result*/) {
-  // From y_n, y_{n+1}, k1 and k4.
-  prepare_hermite_terms(h, y);
-  return true;
-}
-
 }  // namespace physim::integrators

@@ -49,11 +49,6 @@ class Bs32Integrator final : public EmbeddedRungeKuttaIntegrator {
 
   /// The last attempt's error estimate h sum (b_i - b^_i) k_i (units of y), for tests.
   const VectorXd& error_estimate() const { return error(); }
-
- private:
-  /// The Hermite terms r1..r4.
-  bool prepare_dense_output(const OdeSystem& system, double t, double h, const VectorXd& y,
-                            StepResult& result) override;
 };
 
 }  // namespace physim::integrators

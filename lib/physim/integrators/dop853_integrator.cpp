@@ -213,14 +213,17 @@ WeightedError Dop853Integrator::estimate_error(double h, const VectorXd& y, cons
 bool Dop853Integrator::prepare_dense_output(const OdeSystem& system, double t, double h,
                                             const VectorXd& y, StepResult& result) {
   if (!has_dense_output()) return true;
-  // The three extra stages, then r1..r4 (from y_n, y_{n+1}, k1 and k13) and r5..r8.
-  if (!evaluate_stages(system, t, h, y, kStepStages + 1, kAllStages, result)) return false;
-  prepare_hermite_terms(h, y);
-  scaled_slope_sum<kDenseTerms[0]>(slopes(), h, dense_term(4));
-  scaled_slope_sum<kDenseTerms[1]>(slopes(), h, dense_term(5));
-  scaled_slope_sum<kDenseTerms[2]>(slopes(), h, dense_term(6));
-  scaled_slope_sum<kDenseTerms[3]>(slopes(), h, dense_term(7));
-  return true;
+  return evaluate_stages(system, t, h, y, kStepStages + 1, kAllStages, result);
+}
+
+void Dop853Integrator::form_dense_output(std::span<const VectorXd> k, double h,
+                                         const VectorXd& y0, const VectorXd& y1,
+                                         std::span<VectorXd> terms) const {
+  hermite_terms(k, h, y0, y1, terms);
+  scaled_slope_sum<kDenseTerms[0]>(k, h, terms[4]);
+  scaled_slope_sum<kDenseTerms[1]>(k, h, terms[5]);
+  scaled_slope_sum<kDenseTerms[2]>(k, h, terms[6]);
+  scaled_slope_sum<kDenseTerms[3]>(k, h, terms[7]);
 }
 
 }  // namespace physim::integrators

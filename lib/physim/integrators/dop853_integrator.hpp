@@ -69,9 +69,12 @@ class Dop853Integrator final : public EmbeddedRungeKuttaIntegrator {
  private:
   /// The combined estimate |h| E5 / sqrt(n (E5 + 0.01 E3)) of the header comment.
   WeightedError estimate_error(double h, const VectorXd& y, const VectorXd& b_sum) override;
-  /// Stages 14-16 and r1..r8, when the dense output is on.
+  /// Stages 14-16, when the dense output is on.
   bool prepare_dense_output(const OdeSystem& system, double t, double h, const VectorXd& y,
                             StepResult& result) override;
+  /// r1..r8: the Hermite terms (from y_n, y_{n+1}, k1 and k13), then r5..r8.
+  void form_dense_output(std::span<const VectorXd> k, double h, const VectorXd& y0,
+                         const VectorXd& y1, std::span<VectorXd> terms) const override;
 
   VectorXd e5_;          ///< sum (b_i - b5_i) k_i of the last attempt
   VectorXd e3_;          ///< sum (b_i - b3_i) k_i of the last attempt

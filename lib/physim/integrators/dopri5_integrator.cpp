@@ -52,12 +52,12 @@ constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
 
 Dopri5Integrator::Dopri5Integrator() : EmbeddedRungeKuttaIntegrator(kMethod, kKernels) {}
 
-bool Dopri5Integrator::prepare_dense_output(const OdeSystem& /*system*/, double /*t*/, double h,
-                                            const VectorXd& y, StepResult& /*result*/) {
+void Dopri5Integrator::form_dense_output(std::span<const VectorXd> k, double h,
+                                         const VectorXd& y0, const VectorXd& y1,
+                                         std::span<VectorXd> terms) const {
   // From y_n, y_{n+1}, k1 and k7, and Shampine's r5 = h sum d_i k_i.
-  prepare_hermite_terms(h, y);
-  scaled_slope_sum<kDenseTerms>(slopes(), h, dense_term(4));
-  return true;
+  hermite_terms(k, h, y0, y1, terms);
+  scaled_slope_sum<kDenseTerms>(k, h, terms[4]);
 }
 
 }  // namespace physim::integrators

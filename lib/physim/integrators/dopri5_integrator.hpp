@@ -62,9 +62,9 @@ class Dopri5Integrator final : public EmbeddedRungeKuttaIntegrator {
   const VectorXd& error_estimate() const { return error(); }
 
  private:
-  /// r5 = h sum d_i k_i after the Hermite terms r1..r4.
-  bool prepare_dense_output(const OdeSystem& system, double t, double h, const VectorXd& y,
-                            StepResult& result) override;
+  /// The Hermite terms r1..r4, then r5 = h sum d_i k_i.
+  void form_dense_output(std::span<const VectorXd> k, double h, const VectorXd& y0,
+                         const VectorXd& y1, std::span<VectorXd> terms) const override;
 };
 
 }  // namespace physim::integrators

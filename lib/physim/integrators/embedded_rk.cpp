@@ -14,10 +14,14 @@ EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMetho
       controller_(method.error_order, method.beta_weight),
       k_(method.c.size()),
       dense_(static_cast<std::size_t>(method.dense_terms)) {
+  if (method.dense_terms > 0) dense_slopes_.resize(method.c.size());
   PHYSIM_DEMAND(method.a.size() == method.c.size());
   PHYSIM_DEMAND(method.step_stages >= 1 && method.b.size() == static_cast<std::size_t>(method.step_stages));
   PHYSIM_DEMAND(method.end_slope == EndSlope::kNone ||
                 method.c.size() > static_cast<std::size_t>(method.step_stages));
+  // The Hermite terms use k_m, which only a method with an end slope has.
+  PHYSIM_DEMAND(method.dense_terms == 0 ||
+                (method.dense_terms >= 4 && method.end_slope != EndSlope::kNone));
   // A kernel for every stage the loop forms a state for (compile_kernels()).
   for (std::size_t s = 1; s < method.a.size(); ++s) {
     PHYSIM_DEMAND(kernels.stage[s] != nullptr || (method.end_slope != EndSlope::kNone &&
@@ -30,8 +34,13 @@ EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMetho
 void EmbeddedRungeKuttaIntegrator::resize(Index n) {
   if (y_stage_.size() == n) return;
   for (VectorXd& k : k_) k.resize(n);
+  for (VectorXd& k : dense_slopes_) k.resize(n);
   for (VectorXd& r : dense_) r.resize(n);
   for (VectorXd* buffer : {&y_stage_, &y_new_, &sum_, &error_}) buffer->resize(n);
+  if (has_dense_output()) {
+    dense_y0_.resize(n);
+    dense_y1_.resize(n);
+  }
   start_key_.invalidate();
   dense_valid_ = false;
 }
@@ -105,21 +114,31 @@ bool EmbeddedRungeKuttaIntegrator::prepare_dense_output(const OdeSystem& /*syste
   return true;
 }
 
-void EmbeddedRungeKuttaIntegrator::prepare_hermite_terms(double h, const VectorXd& y) {
-  // The operations of the four vector expressions, per component in one loop.
-  const double* y0 = y.data();
-  const double* y1 = y_new_.data();
-  const double* k0 = k_[0].data();
-  const double* km = k_[static_cast<std::size_t>(method_.step_stages)].data();
-  double* r1 = dense_[0].data();
-  double* r2 = dense_[1].data();
-  double* r3 = dense_[2].data();
-  double* r4 = dense_[3].data();
-  const Index n = y.size();
+void EmbeddedRungeKuttaIntegrator::form_dense_output(std::span<const VectorXd> k, double h,
+                                                     const VectorXd& y0, const VectorXd& y1,
+                                                     std::span<VectorXd> terms) const {
+  hermite_terms(k, h, y0, y1, terms);
+}
+
+void EmbeddedRungeKuttaIntegrator::hermite_terms(std::span<const VectorXd> k, double h,
+                                                 const VectorXd& y0, const VectorXd& y1,
+                                                 std::span<VectorXd> terms) const {
+  // Per component the operations of the four vector expressions
+  //   r1 = y0; r2 = y1 - y0; r3 = h * k_0 - r2; r4 = r2 - h * k_m - r3
+  // in one loop.
+  const double* start = y0.data();
+  const double* end = y1.data();
+  const double* k0 = k[0].data();
+  const double* km = k[static_cast<std::size_t>(method_.step_stages)].data();
+  double* r1 = terms[0].data();
+  double* r2 = terms[1].data();
+  double* r3 = terms[2].data();
+  double* r4 = terms[3].data();
+  const Index n = y0.size();
   for (Index i = 0; i < n; ++i) {
-    const double difference = y1[i] - y0[i];
+    const double difference = end[i] - start[i];
     const double start_term = h * k0[i] - difference;
-    r1[i] = y0[i];
+    r1[i] = start[i];
     r2[i] = difference;
     r3[i] = start_term;
     r4[i] = (difference - h * km[i]) - start_term;
@@ -166,21 +185,31 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
     return abandon(result, h);
   }
   if (!prepare_dense_output(system, t, h, y, result)) return abandon(result, h);
+
+  // Commit. f(t_{n+1}, y_{n+1}) is the next first stage; without it the cached
+  // k_0 belongs to the old start and is dropped. A dense output keeps the step's
+  // slopes (the two stage sets trade places, so the next attempt writes into the
+  // other one and a rejection leaves them intact), y_n and y_{n+1}.
+  controller_.commit(decision);
+  const auto end_stage = static_cast<std::size_t>(m);
   if (has_dense_output()) {
+    dense_slopes_.swap(k_);
+    dense_y0_ = y;
+    dense_y1_.swap(y_new_);
+    y = dense_y1_;
+    k_[0] = dense_slopes_[end_stage];  // an end slope exists (constructor)
     t_old_ = t;
     h_old_ = h;
     dense_valid_ = true;
+    dense_formed_ = false;
+  } else {
+    y = y_new_;
+    if (method_.end_slope != EndSlope::kNone) k_[0].swap(k_[end_stage]);
   }
-
-  // Commit. f(t_{n+1}, y_{n+1}) is the next first stage; without it the cached
-  // k_0 belongs to the old start and is dropped.
-  controller_.commit(decision);
-  y = y_new_;
   t = t + h;
   if (method_.end_slope == EndSlope::kNone) {
     start_key_.invalidate();
   } else {
-    k_[0].swap(k_[static_cast<std::size_t>(m)]);
     start_key_.store(t, y);
   }
   result.h_taken = h;
@@ -189,6 +218,10 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
 
 void EmbeddedRungeKuttaIntegrator::dense_output(double t, VectorXd& y) const {
   PHYSIM_ASSERT(dense_valid_);
+  if (!dense_formed_) {
+    form_dense_output(dense_slopes_, h_old_, dense_y0_, dense_y1_, dense_);
+    dense_formed_ = true;
+  }
   const double theta = (t - t_old_) / h_old_;
   const double theta1 = 1.0 - theta;
   // Innermost term first: r_j + factor_j (...), factor theta after r1, r3, ... and

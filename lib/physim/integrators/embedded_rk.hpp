@@ -4,8 +4,9 @@
 /// and HINIT, failure handling, the explicit stage loop over a tableau, the
 /// accept/reject decision and the nested dense-output polynomial. A method supplies
 /// its tableau (EmbeddedRkMethod), and overrides estimate_error() when its error
-/// is not the plain difference h sum (b_i - b^_i) k_i (DOP853) and
-/// prepare_dense_output() when it has a dense output.
+/// is not the plain difference h sum (b_i - b^_i) k_i (DOP853),
+/// form_dense_output() when its dense output has more than the Hermite terms, and
+/// prepare_dense_output() when that needs evaluations of its own (DOP853).
 ///
 /// One attempt of step() from (t_n, y_n) with step h:
 ///   1. k_0 = f(t_n, y_n), unless the cached first stage belongs to exactly (t_n, y_n)
@@ -13,7 +14,10 @@
 ///   3. y_{n+1} = y_n + h sum_j b_j k_j; with EndSlope::kInStep, k_m = f(t_n + h, y_{n+1})
 ///   4. err = estimate_error(), decided by StepSizeController (rejected: return)
 ///   5. with EndSlope::kAfterAccept, k_m = f(t_n + h, y_{n+1}); prepare_dense_output()
-///   6. commit: controller memory, t and y; k_m becomes the next first stage
+///   6. commit: controller memory, t and y; k_m becomes the next first stage; with a
+///      dense output, the step's slopes and ends are kept (the stage buffers are
+///      swapped with a second set, not copied), and the first dense_output() in
+///      the step forms its terms: a step that serves no sample never forms them.
 /// Every sum adds its nonzero terms left to right (slope_sums.hpp), the order of
 /// the written-out sums in Hairer's codes, and each stage state is formed as
 /// y + h * sum (stage 2 optionally as y + (h a_21) k_1, like dopri5.f), so the
@@ -147,7 +151,7 @@ constexpr EmbeddedRkKernels compile_kernels() {
 class EmbeddedRungeKuttaIntegrator : public Integrator {
  public:
   /// Attempts one step of h [s] from (t, y) as described above: on acceptance
-  /// advances t and y by h (and prepares the dense output); on rejection leaves
+  /// advances t and y by h (and keeps what the dense output needs); on rejection leaves
   /// them unchanged and proposes a smaller h_next.
   StepResult step(const OdeSystem& system, double& t, double h, VectorXd& y) final;
 
@@ -184,11 +188,19 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
   virtual WeightedError estimate_error(double h, const VectorXd& y, const VectorXd& b_sum);
 
   /// Called once an attempt from (t, y) with step h is accepted, before anything is
-  /// committed and while k_ still holds every stage of the step (stage m included):
-  /// fills dense_ (when has_dense_output()). False abandons the step; result has
-  /// the failure's Status and evaluations. Default: nothing.
+  /// committed and while the stage slopes hold every stage of the step (stage m
+  /// included): the evaluations the dense output needs beyond the step's own
+  /// (DOP853's extra stages). False abandons the step; result has the failure's
+  /// Status and evaluations. Default: none.
   virtual bool prepare_dense_output(const OdeSystem& system, double t, double h,
                                     const VectorXd& y, StepResult& result);
+
+  /// Forms the dense-output terms r1..r_N (`terms`, sized like y) of an accepted
+  /// step from its slopes k (every stage, stage m and extra stages included), its
+  /// size h and its ends y0 = y_n, y1 = y_{n+1}. Called by the first
+  /// dense_output() in the step. Default: the Hermite terms r1..r4.
+  virtual void form_dense_output(std::span<const VectorXd> k, double h, const VectorXd& y0,
+                                 const VectorXd& y1, std::span<VectorXd> terms) const;
 
   /// k_s = f(t + c_s h, state); false (with result.status set) ends the attempt.
   bool evaluate(const OdeSystem& system, double t, double h, int s, const VectorXd& state,
@@ -199,15 +211,15 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
                        int last, StepResult& result);
   /// Every stage slope k_0 .. k_{N-1}, for the combinations of slope_sums.hpp.
   std::span<const VectorXd> slopes() const { return k_; }
-  /// r1..r4 of the dense output from y_n = y, y_{n+1} = y_new_, k_0 and k_m, in
-  /// one pass: r1 = y_n, r2 = y_{n+1} - y_n, r3 = h k_0 - r2, r4 = (r2 - h k_m) - r3.
-  void prepare_hermite_terms(double h, const VectorXd& y);
+  /// r1..r4 of a dense output (form_dense_output()'s arguments) in one pass:
+  /// r1 = y_n, r2 = y_{n+1} - y_n, r3 = h k_0 - r2, r4 = (r2 - h k_m) - r3.
+  void hermite_terms(std::span<const VectorXd> k, double h, const VectorXd& y0,
+                     const VectorXd& y1, std::span<VectorXd> terms) const;
 
   const ErrorControl& control() const { return controller_.control(); }
   const VectorXd& slope(int s) const { return k_[static_cast<std::size_t>(s)]; }
   const VectorXd& y_new() const { return y_new_; }
   const VectorXd& error() const { return error_; }
-  VectorXd& dense_term(int j) { return dense_[static_cast<std::size_t>(j)]; }
 
  private:
   void resize(Index n);
@@ -224,10 +236,16 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
   DerivativeKey start_key_;  ///< the (t, y) that k_[0] is f of
   Index worst_ = -1;
 
-  // Dense output of the last accepted step [t_old_, t_old_ + h_old_].
-  std::vector<VectorXd> dense_;  ///< r1..r_N
-  double t_old_ = 0.0;           ///< [s]
-  double h_old_ = 0.0;           ///< [s]
+  // Dense output of the last accepted step [t_old_, t_old_ + h_old_]: its slopes
+  // and ends, and the terms formed from them on the first dense_output() (mutable:
+  // forming them changes no observable state).
+  std::vector<VectorXd> dense_slopes_;  ///< the step's k_, swapped in at its commit
+  VectorXd dense_y0_;                   ///< y_n
+  VectorXd dense_y1_;                   ///< y_{n+1}, swapped with y_new_ at the commit
+  mutable std::vector<VectorXd> dense_;  ///< r1..r_N
+  mutable bool dense_formed_ = false;    ///< dense_ belongs to the kept step
+  double t_old_ = 0.0;                   ///< [s]
+  double h_old_ = 0.0;                   ///< [s]
   bool dense_valid_ = false;
 };
 
