@@ -34,7 +34,7 @@ constexpr EmbeddedRkMethod kMethod{
     .dense_terms = 4,
 };
 
-constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
+constexpr EmbeddedRkKernels kKernels = EmbeddedRungeKuttaIntegrator::compile_kernels<kMethod>();
 
 }  // namespace
 

@@ -152,7 +152,7 @@ constexpr EmbeddedRkMethod kMethod{
     .dense_terms = 8,
 };
 
-constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
+constexpr EmbeddedRkKernels kKernels = EmbeddedRungeKuttaIntegrator::compile_kernels<kMethod>();
 
 EmbeddedRkMethod with_dense_output(bool dense_output) {
   EmbeddedRkMethod method = kMethod;
@@ -213,7 +213,7 @@ WeightedError Dop853Integrator::estimate_error(double h, const VectorXd& y, cons
 bool Dop853Integrator::prepare_dense_output(const OdeSystem& system, double t, double h,
                                             const VectorXd& y, StepResult& result) {
   if (!has_dense_output()) return true;
-  return evaluate_stages(system, t, h, y, kStepStages + 1, kAllStages, result);
+  return evaluate_extra_stages(system, t, h, y, result);  // stages 13-15
 }
 
 void Dop853Integrator::form_dense_output(std::span<const VectorXd> k, double h,

@@ -46,7 +46,7 @@ constexpr EmbeddedRkMethod kMethod{
     .fold_h_into_a21 = true,  // dopri5.f's association: end states match it bit for bit
 };
 
-constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
+constexpr EmbeddedRkKernels kKernels = EmbeddedRungeKuttaIntegrator::compile_kernels<kMethod>();
 
 }  // namespace
 

@@ -22,12 +22,8 @@ EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMetho
   // The Hermite terms use k_m, which only a method with an end slope has.
   PHYSIM_DEMAND(method.dense_terms == 0 ||
                 (method.dense_terms >= 4 && method.end_slope != EndSlope::kNone));
-  // A kernel for every stage the loop forms a state for (compile_kernels()).
-  for (std::size_t s = 1; s < method.a.size(); ++s) {
-    PHYSIM_DEMAND(kernels.stage[s] != nullptr || (method.end_slope != EndSlope::kNone &&
-                                                 s == static_cast<std::size_t>(method.step_stages)));
-  }
-  PHYSIM_DEMAND(kernels.solution != nullptr);
+  // The kernels compile_kernels() makes of this method.
+  PHYSIM_DEMAND(kernels.step_stages != nullptr);
   PHYSIM_DEMAND(method.error_weights.empty() == (kernels.error == nullptr));
 }
 
@@ -78,28 +74,6 @@ double EmbeddedRungeKuttaIntegrator::initial_step(const OdeSystem& system, doubl
 
 StepResult EmbeddedRungeKuttaIntegrator::abandon(StepResult result, double h) {
   return abandon_attempt(std::move(result), h, controller_, worst_);
-}
-
-bool EmbeddedRungeKuttaIntegrator::evaluate(const OdeSystem& system, double t, double h, int s,
-                                            const VectorXd& state, StepResult& result) {
-  const auto stage = static_cast<std::size_t>(s);
-  // The Status is moved into the result only on failure (an ok result already
-  // holds an ok Status).
-  Status status = system.derivative(t + method_.c[stage] * h, state, k_[stage]);
-  ++result.rhs_evaluations;
-  if (status.is_ok()) return true;
-  result.status = std::move(status);
-  return false;
-}
-
-bool EmbeddedRungeKuttaIntegrator::evaluate_stages(const OdeSystem& system, double t, double h,
-                                                   const VectorXd& y, int first, int last,
-                                                   StepResult& result) {
-  for (int s = first; s < last; ++s) {
-    kernels_.stage[static_cast<std::size_t>(s)](k_, y, h, y_stage_);
-    if (!evaluate(system, t, h, s, y_stage_, result)) return false;
-  }
-  return true;
 }
 
 WeightedError EmbeddedRungeKuttaIntegrator::estimate_error(double h, const VectorXd& y,
@@ -161,8 +135,7 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
   }
 
   // Stages 1 to m-1, the solution, and (FSAL) the slope at the solution.
-  if (!evaluate_stages(system, t, h, y, 1, m, result)) return abandon(result, h);
-  kernels_.solution(k_, y, h, y_new_, sum_);
+  if (!kernels_.step_stages(*this, system, t, h, y, result)) return abandon(result, h);
   if (method_.end_slope == EndSlope::kInStep && !evaluate(system, t, h, m, y_new_, result)) {
     return abandon(result, h);
   }

@@ -88,65 +88,25 @@ struct EmbeddedRkMethod {
 /// The most stages a method may have (DOP853's 16).
 inline constexpr std::size_t kMaxRkStages = static_cast<std::size_t>(SlopeTerms::kMaxTerms);
 
-/// A method's slope combinations as functions with its coefficients compiled in
-/// (slope_sums.hpp): what the stage loop calls. Made by compile_kernels().
+class EmbeddedRungeKuttaIntegrator;
+
+/// A method's stage loop and error estimate compiled from its tableau, with the
+/// coefficients as constants and every combination inlined (slope_sums.hpp):
+/// made by EmbeddedRungeKuttaIntegrator::compile_kernels().
 struct EmbeddedRkKernels {
-  /// state = y + h sum_j a_sj k_j.
-  using StageFn = void (*)(std::span<const VectorXd> k, const VectorXd& y, double h,
-                           VectorXd& state);
-  /// state = y + h sum_j b_j k_j, sum = sum_j b_j k_j.
-  using SolutionFn = void (*)(std::span<const VectorXd> k, const VectorXd& y, double h,
-                              VectorXd& state, VectorXd& sum);
+  /// Forms and evaluates a run of stages of the attempt from (t, y) with step h,
+  /// each at y + h sum_j a_sj k_j. False: an evaluation failed (result.status).
+  using StagesFn = bool (*)(EmbeddedRungeKuttaIntegrator& pair, const OdeSystem& system,
+                            double t, double h, const VectorXd& y, StepResult& result);
   /// error = h sum_j (b - b^)_j k_j and its weighted RMS norm between y0 and y1.
   using ErrorFn = WeightedError (*)(std::span<const VectorXd> k, double h, const VectorXd& y0,
                                     const VectorXd& y1, const ErrorControl& control,
                                     VectorXd& error);
 
-  /// stage[s] forms the state of stage s; null for stage 0, for stages that have
-  /// no state of their own (stage m with an end slope: it is y_{n+1}) and past
-  /// the last stage.
-  std::array<StageFn, kMaxRkStages> stage{};
-  SolutionFn solution = nullptr;
-  ErrorFn error = nullptr;  ///< null when the method overrides estimate_error()
+  StagesFn step_stages = nullptr;   ///< stages 1 .. m-1, then y_{n+1} and sum_j b_j k_j
+  StagesFn extra_stages = nullptr;  ///< stages m+1 .. N-1; null when there are none
+  ErrorFn error = nullptr;          ///< null when the method overrides estimate_error()
 };
-
-namespace detail {
-
-template <const EmbeddedRkMethod& M, std::size_t S>
-constexpr EmbeddedRkKernels::StageFn stage_kernel() {
-  if constexpr (S == 0 || S >= M.a.size()) {
-    return nullptr;
-  } else if constexpr (S == static_cast<std::size_t>(M.step_stages) &&
-                       M.end_slope != EndSlope::kNone) {
-    return nullptr;
-  } else if constexpr (S == 1 && M.fold_h_into_a21) {
-    return &folded_first_slope_step<M.a[1][0]>;
-  } else {
-    return &slope_step<SlopeTerms(M.a[S])>;
-  }
-}
-
-template <const EmbeddedRkMethod& M, std::size_t... S>
-constexpr std::array<EmbeddedRkKernels::StageFn, kMaxRkStages> stage_kernels(
-    std::index_sequence<S...>) {
-  return {stage_kernel<M, S>()...};
-}
-
-}  // namespace detail
-
-/// The kernels of method M, a constexpr EmbeddedRkMethod with static storage:
-///   constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
-template <const EmbeddedRkMethod& M>
-constexpr EmbeddedRkKernels compile_kernels() {
-  static_assert(M.a.size() <= kMaxRkStages);
-  EmbeddedRkKernels kernels;
-  kernels.stage = detail::stage_kernels<M>(std::make_index_sequence<kMaxRkStages>{});
-  kernels.solution = &slope_step<SlopeTerms(M.b)>;
-  if constexpr (!M.error_weights.empty()) {
-    kernels.error = &scaled_slope_sum_norm<SlopeTerms(M.error_weights)>;
-  }
-  return kernels;
-}
 
 class EmbeddedRungeKuttaIntegrator : public Integrator {
  public:
@@ -176,6 +136,12 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
   void save_internals(InternalsArchive& archive) const final;
   void restore_internals(InternalsArchive& archive) final;
 
+  /// The kernels of method M, a constexpr EmbeddedRkMethod with static storage:
+  ///   constexpr EmbeddedRkKernels kKernels =
+  ///       EmbeddedRungeKuttaIntegrator::compile_kernels<kMethod>();
+  template <const EmbeddedRkMethod& M>
+  static constexpr EmbeddedRkKernels compile_kernels();
+
  protected:
   /// `method` must satisfy: c.size() == a.size() > step_stages >= 1 (stage m exists
   /// unless end_slope is kNone, then c.size() >= step_stages), b.size() == step_stages;
@@ -204,11 +170,16 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
 
   /// k_s = f(t + c_s h, state); false (with result.status set) ends the attempt.
   bool evaluate(const OdeSystem& system, double t, double h, int s, const VectorXd& state,
-                StepResult& result);
-  /// Stages first .. last-1, each at y + h sum_{j<s} a_sj k_j (in y_stage_; stage
-  /// 1 at y + (h a_10) k_0 with EmbeddedRkMethod::fold_h_into_a21).
-  bool evaluate_stages(const OdeSystem& system, double t, double h, const VectorXd& y, int first,
-                       int last, StepResult& result);
+                StepResult& result) {
+    const auto stage = static_cast<std::size_t>(s);
+    return evaluate_at(system, t + method_.c[stage] * h, stage, state, result);
+  }
+  /// The stages after stage m (EmbeddedRkKernels::extra_stages), from (t, y) with
+  /// step h, e.g. for a dense output.
+  bool evaluate_extra_stages(const OdeSystem& system, double t, double h, const VectorXd& y,
+                             StepResult& result) {
+    return kernels_.extra_stages(*this, system, t, h, y, result);
+  }
   /// Every stage slope k_0 .. k_{N-1}, for the combinations of slope_sums.hpp.
   std::span<const VectorXd> slopes() const { return k_; }
   /// r1..r4 of a dense output (form_dense_output()'s arguments) in one pass:
@@ -224,6 +195,31 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
  private:
   void resize(Index n);
   StepResult abandon(StepResult result, double h);
+
+  /// k_s = f(t_s, state). The Status is moved into the result only on failure (an
+  /// ok result already holds an ok Status).
+  bool evaluate_at(const OdeSystem& system, double t_s, std::size_t s, const VectorXd& state,
+                   StepResult& result) {
+    Status status = system.derivative(t_s, state, k_[s]);
+    ++result.rhs_evaluations;
+    if (status.is_ok()) return true;
+    result.status = std::move(status);
+    return false;
+  }
+
+  // The stage loop of method M (compile_kernels()): stage S at y + h sum_j a_Sj k_j
+  // (stage 1 at y + (h a_10) k_0 with fold_h_into_a21), in y_stage_.
+  template <const EmbeddedRkMethod& M, std::size_t S>
+  bool stage(const OdeSystem& system, double t, double h, const VectorXd& y, StepResult& result);
+  template <const EmbeddedRkMethod& M, std::size_t First, std::size_t... I>
+  bool stage_run(const OdeSystem& system, double t, double h, const VectorXd& y,
+                 StepResult& result, std::index_sequence<I...>);
+  template <const EmbeddedRkMethod& M>
+  static bool step_stages(EmbeddedRungeKuttaIntegrator& pair, const OdeSystem& system, double t,
+                          double h, const VectorXd& y, StepResult& result);
+  template <const EmbeddedRkMethod& M>
+  static bool extra_stages(EmbeddedRungeKuttaIntegrator& pair, const OdeSystem& system, double t,
+                           double h, const VectorXd& y, StepResult& result);
 
   EmbeddedRkMethod method_;
   EmbeddedRkKernels kernels_;
@@ -248,5 +244,60 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
   double h_old_ = 0.0;                   ///< [s]
   bool dense_valid_ = false;
 };
+
+template <const EmbeddedRkMethod& M, std::size_t S>
+inline bool EmbeddedRungeKuttaIntegrator::stage(const OdeSystem& system, double t, double h,
+                                                const VectorXd& y, StepResult& result) {
+  if constexpr (S == 1 && M.fold_h_into_a21) {
+    folded_first_slope_step<M.a[1][0]>(k_, y, h, y_stage_);
+  } else {
+    slope_step<SlopeTerms(M.a[S])>(k_, y, h, y_stage_);
+  }
+  return evaluate_at(system, t + M.c[S] * h, S, y_stage_, result);
+}
+
+template <const EmbeddedRkMethod& M, std::size_t First, std::size_t... I>
+inline bool EmbeddedRungeKuttaIntegrator::stage_run(const OdeSystem& system, double t, double h,
+                                                    const VectorXd& y, StepResult& result,
+                                                    std::index_sequence<I...>) {
+  return (stage<M, First + I>(system, t, h, y, result) && ...);  // stops at a failure
+}
+
+template <const EmbeddedRkMethod& M>
+bool EmbeddedRungeKuttaIntegrator::step_stages(EmbeddedRungeKuttaIntegrator& pair,
+                                               const OdeSystem& system, double t, double h,
+                                               const VectorXd& y, StepResult& result) {
+  constexpr auto m = static_cast<std::size_t>(M.step_stages);
+  if (!pair.stage_run<M, 1>(system, t, h, y, result, std::make_index_sequence<m - 1>{})) {
+    return false;
+  }
+  slope_step<SlopeTerms(M.b)>(pair.k_, y, h, pair.y_new_, pair.sum_);
+  return true;
+}
+
+template <const EmbeddedRkMethod& M>
+bool EmbeddedRungeKuttaIntegrator::extra_stages(EmbeddedRungeKuttaIntegrator& pair,
+                                                const OdeSystem& system, double t, double h,
+                                                const VectorXd& y, StepResult& result) {
+  constexpr std::size_t first = static_cast<std::size_t>(M.step_stages) + 1;
+  return pair.stage_run<M, first>(system, t, h, y, result,
+                                  std::make_index_sequence<M.a.size() - first>{});
+}
+
+template <const EmbeddedRkMethod& M>
+constexpr EmbeddedRkKernels EmbeddedRungeKuttaIntegrator::compile_kernels() {
+  static_assert(M.a.size() == M.c.size() && M.a.size() <= kMaxRkStages);
+  static_assert(M.step_stages >= 1 && M.b.size() == static_cast<std::size_t>(M.step_stages));
+  EmbeddedRkKernels kernels;
+  kernels.step_stages = &step_stages<M>;
+  if constexpr (M.end_slope != EndSlope::kNone &&
+                M.a.size() > static_cast<std::size_t>(M.step_stages) + 1) {
+    kernels.extra_stages = &extra_stages<M>;
+  }
+  if constexpr (!M.error_weights.empty()) {
+    kernels.error = &scaled_slope_sum_norm<SlopeTerms(M.error_weights)>;
+  }
+  return kernels;
+}
 
 }  // namespace physim::integrators

@@ -25,7 +25,7 @@ constexpr EmbeddedRkMethod kMethod{
     .dense_terms = 0,
 };
 
-constexpr EmbeddedRkKernels kKernels = compile_kernels<kMethod>();
+constexpr EmbeddedRkKernels kKernels = EmbeddedRungeKuttaIntegrator::compile_kernels<kMethod>();
 
 }  // namespace
 

@@ -69,40 +69,63 @@ inline double slope_sum_at(const std::array<const double*, static_cast<std::size
   return s;
 }
 
+/// Below this many components the loops run one component at a time. f writes
+/// its slopes with whatever stores it likes; a 16-byte load of two values that
+/// two 8-byte stores have just written cannot take them from the store buffer and
+/// waits until the stores reach the cache. On a Kepler orbit (4 unknowns) that
+/// wait, once per stage on the critical path, was 13% of the run time; from a few
+/// dozen unknowns on the vector loop is worth it and the wait is amortised.
+inline constexpr Index kVectorFrom = 16;
+
+/// body(i) for i = 0 .. n-1, scalar below kVectorFrom components.
+template <class Body>
+[[gnu::always_inline]] inline void for_each_component(Index n, Body body) {
+  if (n < kVectorFrom) {
+    for (Index i = 0; i < n; ++i) {
+      body(i);
+      // The counter becomes opaque to the optimiser, so it cannot vectorise this
+      // loop; no instruction is emitted.
+      asm("" : "+r"(i));
+    }
+  } else {
+    for (Index i = 0; i < n; ++i) body(i);
+  }
+}
+
 template <SlopeTerms T>
 void slope_sum_loop(std::span<const VectorXd> k, double* __restrict sum, Index n) {
   const auto data = slope_data<T>(k);
-  for (Index i = 0; i < n; ++i) sum[i] = slope_sum_at<T>(data, i);
+  for_each_component(n, [&](Index i) { sum[i] = slope_sum_at<T>(data, i); });
 }
 
 template <SlopeTerms T>
 void scaled_slope_sum_loop(std::span<const VectorXd> k, double scale, double* __restrict out,
                            Index n) {
   const auto data = slope_data<T>(k);
-  for (Index i = 0; i < n; ++i) out[i] = slope_sum_at<T>(data, i) * scale;
+  for_each_component(n, [&](Index i) { out[i] = slope_sum_at<T>(data, i) * scale; });
 }
 
 template <SlopeTerms T>
 void slope_step_loop(std::span<const VectorXd> k, const double* y, double h,
                      double* __restrict state, Index n) {
   const auto data = slope_data<T>(k);
-  for (Index i = 0; i < n; ++i) state[i] = y[i] + h * slope_sum_at<T>(data, i);
+  for_each_component(n, [&](Index i) { state[i] = y[i] + h * slope_sum_at<T>(data, i); });
 }
 
 template <SlopeTerms T>
 void slope_step_loop(std::span<const VectorXd> k, const double* y, double h,
                      double* __restrict state, double* __restrict sum, Index n) {
   const auto data = slope_data<T>(k);
-  for (Index i = 0; i < n; ++i) {
+  for_each_component(n, [&](Index i) {
     const double s = slope_sum_at<T>(data, i);
     sum[i] = s;
     state[i] = y[i] + h * s;
-  }
+  });
 }
 
 inline void folded_first_slope_step_loop(const double* k0, const double* y, double ha,
                                          double* __restrict state, Index n) {
-  for (Index i = 0; i < n; ++i) state[i] = y[i] + ha * k0[i];
+  for_each_component(n, [&](Index i) { state[i] = y[i] + ha * k0[i]; });
 }
 
 template <SlopeTerms T>
