@@ -72,8 +72,8 @@ double EmbeddedRungeKuttaIntegrator::initial_step(const OdeSystem& system, doubl
   return h;
 }
 
-StepResult EmbeddedRungeKuttaIntegrator::abandon(StepResult result, double h) {
-  return abandon_attempt(std::move(result), h, controller_, worst_);
+void EmbeddedRungeKuttaIntegrator::abandon(StepResult& result, double h) {
+  result = abandon_attempt(std::move(result), h, controller_, worst_);
 }
 
 WeightedError EmbeddedRungeKuttaIntegrator::estimate_error(double h, const VectorXd& y,
@@ -121,6 +121,8 @@ void EmbeddedRungeKuttaIntegrator::hermite_terms(std::span<const VectorXd> k, do
 
 StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t, double h,
                                               VectorXd& y) {
+  // Every return names `result`, so it is built in place (a returned copy would
+  // move its Status, string and all, on every attempt).
   StepResult result;
   result.h_next = h;
   resize(y.size());
@@ -130,14 +132,18 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
   // exactly at (t, y), or when retrying a rejected attempt from there.
   if (!start_key_.matches(t, y)) {
     start_key_.invalidate();
-    if (!evaluate(system, t, h, 0, y, result)) return abandon(result, h);
+    if (!evaluate(system, t, h, 0, y, result)) {
+      abandon(result, h);
+      return result;
+    }
     start_key_.store(t, y);
   }
 
   // Stages 1 to m-1, the solution, and (FSAL) the slope at the solution.
-  if (!kernels_.step_stages(*this, system, t, h, y, result)) return abandon(result, h);
-  if (method_.end_slope == EndSlope::kInStep && !evaluate(system, t, h, m, y_new_, result)) {
-    return abandon(result, h);
+  if (!kernels_.step_stages(*this, system, t, h, y, result) ||
+      (method_.end_slope == EndSlope::kInStep && !evaluate(system, t, h, m, y_new_, result))) {
+    abandon(result, h);
+    return result;
   }
 
   // The error estimate and the controller's decision; a rejection is final here.
@@ -154,10 +160,11 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
 
   // Accepted: the evaluations that only an accepted step needs. Nothing is
   // committed until they all succeed.
-  if (method_.end_slope == EndSlope::kAfterAccept && !evaluate(system, t, h, m, y_new_, result)) {
-    return abandon(result, h);
+  if ((method_.end_slope == EndSlope::kAfterAccept && !evaluate(system, t, h, m, y_new_, result)) ||
+      !prepare_dense_output(system, t, h, y, result)) {
+    abandon(result, h);
+    return result;
   }
-  if (!prepare_dense_output(system, t, h, y, result)) return abandon(result, h);
 
   // Commit. f(t_{n+1}, y_{n+1}) is the next first stage; without it the cached
   // k_0 belongs to the old start and is dropped. A dense output keeps the step's

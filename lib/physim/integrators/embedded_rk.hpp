@@ -194,7 +194,8 @@ class EmbeddedRungeKuttaIntegrator : public Integrator {
 
  private:
   void resize(Index n);
-  StepResult abandon(StepResult result, double h);
+  /// Turns `result` into that of an attempt a derivative failure ended (abandon_attempt()).
+  void abandon(StepResult& result, double h);
 
   /// k_s = f(t_s, state). The Status is moved into the result only on failure (an
   /// ok result already holds an ok Status).

@@ -39,15 +39,25 @@ class WeightedRmsNorm {
     // A NaN component is the worst one: nothing compares larger afterwards.
     const double magnitude =
         std::isnan(scaled) ? std::numeric_limits<double>::infinity() : std::abs(scaled);
-    if (magnitude > largest_) {
-      largest_ = magnitude;
-      worst_ = i;
-    }
+    // Selects, not a branch: which component is the largest so far depends on the
+    // data, and a mispredicted branch would stall the step's critical path.
+    const bool larger = magnitude > largest_;
+    largest_ = larger ? magnitude : largest_;
+    worst_ = larger ? i : worst_;
   }
   /// The norm over n components (0 and worst -1 for n = 0).
   WeightedError result(Index n) const {
     if (n == 0) return {};
-    return {std::sqrt(sum_ / static_cast<double>(n)), worst_};
+    return {std::sqrt(mean(sum_, n)), worst_};
+  }
+  /// sum / n. For n a power of two, sum * (1/n) instead: both are the correctly
+  /// rounded value of the same real number sum 2^-k (IEEE 754), so the bits are
+  /// equal for every sum, and a multiplication is a fraction of a division's
+  /// latency (a Kepler orbit has n = 4).
+  static double mean(double sum, Index n) {
+    const double count = static_cast<double>(n);
+    if ((n & (n - 1)) == 0) return sum * (1.0 / count);
+    return sum / count;
   }
 
  private:
