@@ -160,8 +160,9 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
 
   // Accepted: the evaluations that only an accepted step needs. Nothing is
   // committed until they all succeed.
-  if ((method_.end_slope == EndSlope::kAfterAccept && !evaluate(system, t, h, m, y_new_, result)) ||
-      !prepare_dense_output(system, t, h, y, result)) {
+  const bool end_slope_failed = method_.end_slope == EndSlope::kAfterAccept &&
+                                !evaluate(system, t, h, m, y_new_, result);
+  if (end_slope_failed || !prepare_dense_output(system, t, h, y, result)) {
     abandon(result, h);
     return result;
   }

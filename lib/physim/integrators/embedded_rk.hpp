@@ -21,9 +21,9 @@
 /// Every sum adds its nonzero terms left to right (slope_sums.hpp), the order of
 /// the written-out sums in Hairer's codes, and each stage state is formed as
 /// y + h * sum (stage 2 optionally as y + (h a_21) k_1, like dopri5.f), so the
-/// bits do not depend on which method drives the loop. A method's combinations
-/// are compiled from its tableau (compile_kernels()): one loop each, with the
-/// coefficients as constants.
+/// bits do not depend on which method drives the loop. A method's stage loop is
+/// compiled from its tableau (compile_kernels()): each combination is one loop
+/// with the coefficients as constants, inlined between the evaluations.
 ///
 /// Failures: a fatal derivative Status is returned as is (t and y unchanged); a
 /// recoverable one rejects the attempt (accepted = false, the Status kept for its
@@ -111,8 +111,8 @@ struct EmbeddedRkKernels {
 class EmbeddedRungeKuttaIntegrator : public Integrator {
  public:
   /// Attempts one step of h [s] from (t, y) as described above: on acceptance
-  /// advances t and y by h (and keeps what the dense output needs); on rejection leaves
-  /// them unchanged and proposes a smaller h_next.
+  /// advances t and y by h (and keeps what the dense output needs); on rejection
+  /// leaves them unchanged and proposes a smaller h_next.
   StepResult step(const OdeSystem& system, double& t, double h, VectorXd& y) final;
 
   /// Drops the cached first stage, the dense output and the controller's memory.

@@ -9,9 +9,9 @@
 ///   sum = a_0 k_0;  sum += a_1 k_1;  ...;  out = y + h * sum
 /// over the nonzero a_j, left to right (the order of the written-out stage sums
 /// in Hairer's codes), so the bits are those of the separate passes. On a system
-/// of a few unknowns (a Kepler orbit) the passes, not f, were most of a step: one
-/// loop per combination with the coefficients as constants costs a fraction of
-/// count + 1 passes with the coefficients read from a table.
+/// of a few unknowns (a Kepler orbit) count + 1 passes with the coefficients read
+/// from a table would cost more than f itself; one loop with the coefficients as
+/// constants costs a fraction of that.
 ///
 /// Preconditions, all functions: every slope k[stage] used and every output is
 /// sized like y (the caller sizes its buffers once, so the loops neither test nor
@@ -56,7 +56,9 @@ template <SlopeTerms T>
 std::array<const double*, static_cast<std::size_t>(T.count)> slope_data(
     std::span<const VectorXd> k) {
   std::array<const double*, static_cast<std::size_t>(T.count)> data{};
-  for (std::size_t j = 0; j < data.size(); ++j) data[j] = k[static_cast<std::size_t>(T.stage[j])].data();
+  for (std::size_t j = 0; j < data.size(); ++j) {
+    data[j] = k[static_cast<std::size_t>(T.stage[j])].data();
+  }
   return data;
 }
 
@@ -73,8 +75,10 @@ inline double slope_sum_at(const std::array<const double*, static_cast<std::size
 /// its slopes with whatever stores it likes; a 16-byte load of two values that
 /// two 8-byte stores have just written cannot take them from the store buffer and
 /// waits until the stores reach the cache. On a Kepler orbit (4 unknowns) that
-/// wait, once per stage on the critical path, was 13% of the run time; from a few
-/// dozen unknowns on the vector loop is worth it and the wait is amortised.
+/// wait, once per stage on the critical path, costs about 13% of the run time
+/// (adaptive_bench, paired against Odeint). On larger systems the loop is long
+/// enough to hide it and the vector loop does half the arithmetic (at 120
+/// unknowns, 20 bodies, it is at least as fast).
 inline constexpr Index kVectorFrom = 16;
 
 /// body(i) for i = 0 .. n-1, scalar below kVectorFrom components.
@@ -83,8 +87,8 @@ template <class Body>
   if (n < kVectorFrom) {
     for (Index i = 0; i < n; ++i) {
       body(i);
-      // The counter becomes opaque to the optimiser, so it cannot vectorise this
-      // loop; no instruction is emitted.
+      // The counter becomes opaque to the optimiser (GCC and Clang), so it cannot
+      // vectorise this loop; no instruction is emitted.
       asm("" : "+r"(i));
     }
   } else {

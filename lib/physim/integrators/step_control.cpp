@@ -43,8 +43,8 @@ StepSizeController::Decision StepSizeController::decide(double h, double err) co
   Decision decision;
   // pow(+0, y) is +0 for every y > 0 (C Annex F, IEEE 754), so a zero error (a
   // step the pair integrates exactly) skips the call with the same result.
-  const double fac11 = (err == 0.0 && !std::signbit(err) && exponent_ > 0.0) ? 0.0
-                                                                             : std::pow(err, exponent_);
+  const double fac11 =
+      (err == 0.0 && !std::signbit(err) && exponent_ > 0.0) ? 0.0 : std::pow(err, exponent_);
   if (err <= 1.0) {
     // Accepted: PI-stabilised factor within [min_factor, max_factor], then the
     // dt_max bound, then no growth right after a rejection.
