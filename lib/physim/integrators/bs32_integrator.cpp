@@ -34,15 +34,10 @@ constexpr EmbeddedRkMethod kMethod{
     .dense_terms = 4,
 };
 
+constexpr EmbeddedRkKernels kKernels = EmbeddedRungeKuttaIntegrator::compile_kernels<kMethod>();
+
 }  // namespace
 
-Bs32Integrator::Bs32Integrator() : EmbeddedRungeKuttaIntegrator(kMethod) {}
-
-bool Bs32Integrator::prepare_dense_output(const OdeSystem& /*system*/, double /*t*/, double h,
-                                          const VectorXd& y, StepResult& /*result*/) {
-  // From y_n, y_{n+1}, k1 and k4.
-  prepare_hermite_terms(h, y);
-  return true;
-}
+Bs32Integrator::Bs32Integrator() : EmbeddedRungeKuttaIntegrator(kMethod, kKernels) {}
 
 }  // namespace physim::integrators

@@ -133,6 +133,10 @@ constexpr double kD[4][kAllStages] = {
      -1.4972683625798562581422125276e2},
 };
 
+constexpr SlopeTerms kE5Terms{kE5};
+constexpr SlopeTerms kDenseTerms[4] = {SlopeTerms{kD[0]}, SlopeTerms{kD[1]}, SlopeTerms{kD[2]},
+                                       SlopeTerms{kD[3]}};
+
 constexpr auto kRows = tableau_rows(kA);
 
 constexpr EmbeddedRkMethod kMethod{
@@ -148,6 +152,8 @@ constexpr EmbeddedRkMethod kMethod{
     .dense_terms = 8,
 };
 
+constexpr EmbeddedRkKernels kKernels = EmbeddedRungeKuttaIntegrator::compile_kernels<kMethod>();
+
 EmbeddedRkMethod with_dense_output(bool dense_output) {
   EmbeddedRkMethod method = kMethod;
   if (!dense_output) method.dense_terms = 0;
@@ -157,7 +163,7 @@ EmbeddedRkMethod with_dense_output(bool dense_output) {
 }  // namespace
 
 Dop853Integrator::Dop853Integrator(bool dense_output)
-    : EmbeddedRungeKuttaIntegrator(with_dense_output(dense_output)) {
+    : EmbeddedRungeKuttaIntegrator(with_dense_output(dense_output), kKernels) {
   set_error_control(default_error_control());
 }
 
@@ -173,7 +179,8 @@ ErrorControl Dop853Integrator::default_error_control() const {
 WeightedError Dop853Integrator::estimate_error(double h, const VectorXd& y, const VectorXd& b_sum) {
   // The two embedded differences (in slope units).
   e3_ = b_sum - kB3First * slope(0) - kB3Ninth * slope(8) - kB3Last * slope(11);
-  slope_sum(kE5, e5_);
+  e5_.resize(y.size());  // allocates on the first attempt only
+  slope_sum<kE5Terms>(slopes(), e5_);
   h_last_ = h;
 
   // Combined error: |h| E5 / sqrt(n (E5 + 0.01 E3)), summed in Hairer's order.
@@ -206,14 +213,17 @@ WeightedError Dop853Integrator::estimate_error(double h, const VectorXd& y, cons
 bool Dop853Integrator::prepare_dense_output(const OdeSystem& system, double t, double h,
                                             const VectorXd& y, StepResult& result) {
   if (!has_dense_output()) return true;
-  // The three extra stages, then r1..r4 (from y_n, y_{n+1}, k1 and k13) and r5..r8.
-  if (!evaluate_stages(system, t, h, y, kStepStages + 1, kAllStages, result)) return false;
-  prepare_hermite_terms(h, y);
-  for (int j = 0; j < 4; ++j) {
-    slope_sum(kD[j], dense_term(4 + j));
-    dense_term(4 + j) *= h;
-  }
-  return true;
+  return evaluate_extra_stages(system, t, h, y, result);  // stages 13-15
+}
+
+void Dop853Integrator::form_dense_output(std::span<const VectorXd> k, double h,
+                                         const VectorXd& y0, const VectorXd& y1,
+                                         std::span<VectorXd> terms) const {
+  hermite_terms(k, h, y0, y1, terms);
+  scaled_slope_sum<kDenseTerms[0]>(k, h, terms[4]);
+  scaled_slope_sum<kDenseTerms[1]>(k, h, terms[5]);
+  scaled_slope_sum<kDenseTerms[2]>(k, h, terms[6]);
+  scaled_slope_sum<kDenseTerms[3]>(k, h, terms[7]);
 }
 
 }  // namespace physim::integrators

@@ -25,6 +25,8 @@ constexpr double kD[7] = {-12715105075.0 / 11282082432.0, 0.0,
                           701980252875.0 / 199316789632.0, -1453857185.0 / 822651844.0,
                           69997945.0 / 29380423.0};
 
+constexpr SlopeTerms kDenseTerms{kD};
+
 constexpr auto kRows = tableau_rows(kA);
 
 // The 5th-order solution's weights b: row 7 of the tableau (FSAL).
@@ -44,17 +46,18 @@ constexpr EmbeddedRkMethod kMethod{
     .fold_h_into_a21 = true,  // dopri5.f's association: end states match it bit for bit
 };
 
+constexpr EmbeddedRkKernels kKernels = EmbeddedRungeKuttaIntegrator::compile_kernels<kMethod>();
+
 }  // namespace
 
-Dopri5Integrator::Dopri5Integrator() : EmbeddedRungeKuttaIntegrator(kMethod) {}
+Dopri5Integrator::Dopri5Integrator() : EmbeddedRungeKuttaIntegrator(kMethod, kKernels) {}
 
-bool Dopri5Integrator::prepare_dense_output(const OdeSystem& /*system*/, double /*t*/, double h,
-                                            const VectorXd& y, StepResult& /*result*/) {
+void Dopri5Integrator::form_dense_output(std::span<const VectorXd> k, double h,
+                                         const VectorXd& y0, const VectorXd& y1,
+                                         std::span<VectorXd> terms) const {
   // From y_n, y_{n+1}, k1 and k7, and Shampine's r5 = h sum d_i k_i.
-  prepare_hermite_terms(h, y);
-  slope_sum(kD, dense_term(4));
-  dense_term(4) *= h;
-  return true;
+  hermite_terms(k, h, y0, y1, terms);
+  scaled_slope_sum<kDenseTerms>(k, h, terms[4]);
 }
 
 }  // namespace physim::integrators

@@ -7,22 +7,36 @@
 
 namespace physim::integrators {
 
-EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMethod& method)
+EmbeddedRungeKuttaIntegrator::EmbeddedRungeKuttaIntegrator(const EmbeddedRkMethod& method,
+                                                           const EmbeddedRkKernels& kernels)
     : method_(method),
+      kernels_(kernels),
       controller_(method.error_order, method.beta_weight),
       k_(method.c.size()),
       dense_(static_cast<std::size_t>(method.dense_terms)) {
+  if (method.dense_terms > 0) dense_slopes_.resize(method.c.size());
   PHYSIM_DEMAND(method.a.size() == method.c.size());
   PHYSIM_DEMAND(method.step_stages >= 1 && method.b.size() == static_cast<std::size_t>(method.step_stages));
   PHYSIM_DEMAND(method.end_slope == EndSlope::kNone ||
                 method.c.size() > static_cast<std::size_t>(method.step_stages));
+  // The Hermite terms use k_m, which only a method with an end slope has.
+  PHYSIM_DEMAND(method.dense_terms == 0 ||
+                (method.dense_terms >= 4 && method.end_slope != EndSlope::kNone));
+  // The kernels compile_kernels() makes of this method.
+  PHYSIM_DEMAND(kernels.step_stages != nullptr);
+  PHYSIM_DEMAND(method.error_weights.empty() == (kernels.error == nullptr));
 }
 
 void EmbeddedRungeKuttaIntegrator::resize(Index n) {
   if (y_stage_.size() == n) return;
   for (VectorXd& k : k_) k.resize(n);
+  for (VectorXd& k : dense_slopes_) k.resize(n);
   for (VectorXd& r : dense_) r.resize(n);
   for (VectorXd* buffer : {&y_stage_, &y_new_, &sum_, &error_}) buffer->resize(n);
+  if (has_dense_output()) {
+    dense_y0_.resize(n);
+    dense_y1_.resize(n);
+  }
   start_key_.invalidate();
   dense_valid_ = false;
 }
@@ -58,39 +72,13 @@ double EmbeddedRungeKuttaIntegrator::initial_step(const OdeSystem& system, doubl
   return h;
 }
 
-StepResult EmbeddedRungeKuttaIntegrator::abandon(StepResult result, double h) {
-  return abandon_attempt(std::move(result), h, controller_, worst_);
-}
-
-bool EmbeddedRungeKuttaIntegrator::evaluate(const OdeSystem& system, double t, double h, int s,
-                                            const VectorXd& state, StepResult& result) {
-  const auto stage = static_cast<std::size_t>(s);
-  result.status = system.derivative(t + method_.c[stage] * h, state, k_[stage]);
-  ++result.rhs_evaluations;
-  return result.status.is_ok();
-}
-
-bool EmbeddedRungeKuttaIntegrator::evaluate_stages(const OdeSystem& system, double t, double h,
-                                                   const VectorXd& y, int first, int last,
-                                                   StepResult& result) {
-  for (int s = first; s < last; ++s) {
-    const std::span<const double> row = method_.a[static_cast<std::size_t>(s)];
-    if (s == 1 && method_.fold_h_into_a21) {
-      y_stage_ = y + (h * row[0]) * k_[0];
-    } else {
-      slope_sum(row, sum_);
-      y_stage_ = y + h * sum_;
-    }
-    if (!evaluate(system, t, h, s, y_stage_, result)) return false;
-  }
-  return true;
+void EmbeddedRungeKuttaIntegrator::abandon(StepResult& result, double h) {
+  result = abandon_attempt(std::move(result), h, controller_, worst_);
 }
 
 WeightedError EmbeddedRungeKuttaIntegrator::estimate_error(double h, const VectorXd& y,
                                                            const VectorXd& /*b_sum*/) {
-  slope_sum(method_.error_weights, sum_);
-  error_ = sum_ * h;
-  return weighted_rms_norm(error_, y, y_new_, controller_.control());
+  return kernels_.error(k_, h, y, y_new_, controller_.control(), error_);
 }
 
 bool EmbeddedRungeKuttaIntegrator::prepare_dense_output(const OdeSystem& /*system*/,
@@ -100,15 +88,41 @@ bool EmbeddedRungeKuttaIntegrator::prepare_dense_output(const OdeSystem& /*syste
   return true;
 }
 
-void EmbeddedRungeKuttaIntegrator::prepare_hermite_terms(double h, const VectorXd& y) {
-  dense_[0] = y;
-  dense_[1] = y_new_ - y;
-  dense_[2] = h * k_[0] - dense_[1];
-  dense_[3] = dense_[1] - h * k_[static_cast<std::size_t>(method_.step_stages)] - dense_[2];
+void EmbeddedRungeKuttaIntegrator::form_dense_output(std::span<const VectorXd> k, double h,
+                                                     const VectorXd& y0, const VectorXd& y1,
+                                                     std::span<VectorXd> terms) const {
+  hermite_terms(k, h, y0, y1, terms);
+}
+
+void EmbeddedRungeKuttaIntegrator::hermite_terms(std::span<const VectorXd> k, double h,
+                                                 const VectorXd& y0, const VectorXd& y1,
+                                                 std::span<VectorXd> terms) const {
+  // Per component the operations of the four vector expressions
+  //   r1 = y0; r2 = y1 - y0; r3 = h * k_0 - r2; r4 = r2 - h * k_m - r3
+  // in one loop.
+  const double* start = y0.data();
+  const double* end = y1.data();
+  const double* k0 = k[0].data();
+  const double* km = k[static_cast<std::size_t>(method_.step_stages)].data();
+  double* r1 = terms[0].data();
+  double* r2 = terms[1].data();
+  double* r3 = terms[2].data();
+  double* r4 = terms[3].data();
+  const Index n = y0.size();
+  for (Index i = 0; i < n; ++i) {
+    const double difference = end[i] - start[i];
+    const double start_term = h * k0[i] - difference;
+    r1[i] = start[i];
+    r2[i] = difference;
+    r3[i] = start_term;
+    r4[i] = (difference - h * km[i]) - start_term;
+  }
 }
 
 StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t, double h,
                                               VectorXd& y) {
+  // Every return names `result`, so it is built in place (a returned copy would
+  // move its Status, string and all, on every attempt).
   StepResult result;
   result.h_next = h;
   resize(y.size());
@@ -118,16 +132,18 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
   // exactly at (t, y), or when retrying a rejected attempt from there.
   if (!start_key_.matches(t, y)) {
     start_key_.invalidate();
-    if (!evaluate(system, t, h, 0, y, result)) return abandon(result, h);
+    if (!evaluate(system, t, h, 0, y, result)) {
+      abandon(result, h);
+      return result;
+    }
     start_key_.store(t, y);
   }
 
   // Stages 1 to m-1, the solution, and (FSAL) the slope at the solution.
-  if (!evaluate_stages(system, t, h, y, 1, m, result)) return abandon(result, h);
-  slope_sum(method_.b, sum_);
-  y_new_ = y + h * sum_;
-  if (method_.end_slope == EndSlope::kInStep && !evaluate(system, t, h, m, y_new_, result)) {
-    return abandon(result, h);
+  if (!kernels_.step_stages(*this, system, t, h, y, result) ||
+      (method_.end_slope == EndSlope::kInStep && !evaluate(system, t, h, m, y_new_, result))) {
+    abandon(result, h);
+    return result;
   }
 
   // The error estimate and the controller's decision; a rejection is final here.
@@ -144,25 +160,37 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
 
   // Accepted: the evaluations that only an accepted step needs. Nothing is
   // committed until they all succeed.
-  if (method_.end_slope == EndSlope::kAfterAccept && !evaluate(system, t, h, m, y_new_, result)) {
-    return abandon(result, h);
-  }
-  if (!prepare_dense_output(system, t, h, y, result)) return abandon(result, h);
-  if (has_dense_output()) {
-    t_old_ = t;
-    h_old_ = h;
-    dense_valid_ = true;
+  const bool end_slope_failed = method_.end_slope == EndSlope::kAfterAccept &&
+                                !evaluate(system, t, h, m, y_new_, result);
+  if (end_slope_failed || !prepare_dense_output(system, t, h, y, result)) {
+    abandon(result, h);
+    return result;
   }
 
   // Commit. f(t_{n+1}, y_{n+1}) is the next first stage; without it the cached
-  // k_0 belongs to the old start and is dropped.
+  // k_0 belongs to the old start and is dropped. A dense output keeps the step's
+  // slopes (the two stage sets trade places, so the next attempt writes into the
+  // other one and a rejection leaves them intact), y_n and y_{n+1}.
   controller_.commit(decision);
-  y = y_new_;
+  const auto end_stage = static_cast<std::size_t>(m);
+  if (has_dense_output()) {
+    dense_slopes_.swap(k_);
+    dense_y0_ = y;
+    dense_y1_.swap(y_new_);
+    y = dense_y1_;
+    k_[0] = dense_slopes_[end_stage];  // an end slope exists (constructor)
+    t_old_ = t;
+    h_old_ = h;
+    dense_valid_ = true;
+    dense_formed_ = false;
+  } else {
+    y = y_new_;
+    if (method_.end_slope != EndSlope::kNone) k_[0].swap(k_[end_stage]);
+  }
   t = t + h;
   if (method_.end_slope == EndSlope::kNone) {
     start_key_.invalidate();
   } else {
-    k_[0].swap(k_[static_cast<std::size_t>(m)]);
     start_key_.store(t, y);
   }
   result.h_taken = h;
@@ -171,6 +199,10 @@ StepResult EmbeddedRungeKuttaIntegrator::step(const OdeSystem& system, double& t
 
 void EmbeddedRungeKuttaIntegrator::dense_output(double t, VectorXd& y) const {
   PHYSIM_ASSERT(dense_valid_);
+  if (!dense_formed_) {
+    form_dense_output(dense_slopes_, h_old_, dense_y0_, dense_y1_, dense_);
+    dense_formed_ = true;
+  }
   const double theta = (t - t_old_) / h_old_;
   const double theta1 = 1.0 - theta;
   // Innermost term first: r_j + factor_j (...), factor theta after r1, r3, ... and

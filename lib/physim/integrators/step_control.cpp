@@ -8,26 +8,11 @@ namespace physim::integrators {
 
 WeightedError weighted_rms_norm(const VectorXd& error, const VectorXd& y0, const VectorXd& y1,
                                 const ErrorControl& control) {
-  WeightedError result;
-  const Index n = error.size();
-  if (n == 0) return result;
-
   // Sum of squared scaled errors in index order (Hairer's loop), tracking the largest.
-  double sum = 0.0;
-  double largest = -1.0;
-  for (Index i = 0; i < n; ++i) {
-    const double scaled = error[i] / error_scale(y0[i], y1[i], control);
-    sum += scaled * scaled;
-    // A NaN component is the worst one: nothing compares larger afterwards.
-    const double magnitude = std::isnan(scaled) ? std::numeric_limits<double>::infinity()
-                                                : std::abs(scaled);
-    if (magnitude > largest) {
-      largest = magnitude;
-      result.worst = i;
-    }
-  }
-  result.norm = std::sqrt(sum / static_cast<double>(n));
-  return result;
+  WeightedRmsNorm norm;
+  const Index n = error.size();
+  for (Index i = 0; i < n; ++i) norm.add(i, error[i], y0[i], y1[i], control);
+  return norm.result(n);
 }
 
 StepSizeController::StepSizeController(int error_order, double beta_weight, bool use_pi)
@@ -41,17 +26,31 @@ void StepSizeController::set_control(const ErrorControl& control) {
   exponent_ = 1.0 / static_cast<double>(error_order_ + 1) - beta_ * beta_weight_;
   inverse_min_ = 1.0 / control.min_factor;
   inverse_max_ = 1.0 / control.max_factor;
+  forget_facold_power();
+}
+
+double StepSizeController::facold_power() const {
+  // pow is a function of its arguments alone: the value kept for the same facold
+  // and beta is the value a new call would return.
+  if (facold_power_of_ != facold_) {
+    facold_power_ = std::pow(facold_, beta_);
+    facold_power_of_ = facold_;
+  }
+  return facold_power_;
 }
 
 StepSizeController::Decision StepSizeController::decide(double h, double err) const {
   Decision decision;
-  const double fac11 = std::pow(err, exponent_);
+  // pow(+0, y) is +0 for every y > 0 (C Annex F, IEEE 754), so a zero error (a
+  // step the pair integrates exactly) skips the call with the same result.
+  const double fac11 =
+      (err == 0.0 && !std::signbit(err) && exponent_ > 0.0) ? 0.0 : std::pow(err, exponent_);
   if (err <= 1.0) {
     // Accepted: PI-stabilised factor within [min_factor, max_factor], then the
     // dt_max bound, then no growth right after a rejection.
     // With beta = 0 (dop853's default, step doubling) facold^beta is pow(x, 0) = 1
     // for every x and fac11 / 1 = fac11 exactly: the pow is skipped, same bits.
-    double fac = (beta_ == 0.0) ? fac11 : fac11 / std::pow(facold_, beta_);
+    double fac = (beta_ == 0.0) ? fac11 : fac11 / facold_power();
     fac = std::max(inverse_max_, std::min(inverse_min_, fac / control_.safety));
     double h_next = h / fac;
     if (std::abs(h_next) > control_.dt_max) h_next = control_.dt_max;
@@ -70,19 +69,6 @@ StepSizeController::Decision StepSizeController::decide(double h, double err) co
   decision.facold = facold_;
   decision.rejected = true;
   return decision;
-}
-
-void weighted_slope_sum(std::span<const double> a, std::span<const VectorXd> k, VectorXd& sum) {
-  bool first = true;
-  for (std::size_t j = 0; j < a.size(); ++j) {
-    if (a[j] == 0.0) continue;
-    if (first) {
-      sum = a[j] * k[j];
-      first = false;
-    } else {
-      sum += a[j] * k[j];
-    }
-  }
 }
 
 StepResult abandon_attempt(StepResult result, double h, StepSizeController& controller,

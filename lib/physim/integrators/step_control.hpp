@@ -11,7 +11,7 @@
 /// control, starting step size), section IV.2 (the PI "Lund" stabilisation).
 #include <algorithm>
 #include <cmath>
-#include <span>
+#include <limits>
 
 #include "physim/integrators/integrator.hpp"
 
@@ -26,6 +26,44 @@ inline double error_scale(double y0, double y1, const ErrorControl& control) {
 struct WeightedError {
   double norm = 0.0;  ///< dimensionless; <= 1 means "within tolerance"
   Index worst = -1;   ///< component with the largest |e_i| / sk_i, -1 for an empty vector
+};
+
+/// The loop of weighted_rms_norm(), for a loop that forms the error as it goes:
+/// add() every component in index order, then result().
+class WeightedRmsNorm {
+ public:
+  /// Component i: error e, start y0, end y1.
+  void add(Index i, double e, double y0, double y1, const ErrorControl& control) {
+    const double scaled = e / error_scale(y0, y1, control);
+    sum_ += scaled * scaled;
+    // A NaN component is the worst one: nothing compares larger afterwards.
+    const double magnitude =
+        std::isnan(scaled) ? std::numeric_limits<double>::infinity() : std::abs(scaled);
+    // Selects, not a branch: which component is the largest so far depends on the
+    // data, and a mispredicted branch would stall the step's critical path.
+    const bool larger = magnitude > largest_;
+    largest_ = larger ? magnitude : largest_;
+    worst_ = larger ? i : worst_;
+  }
+  /// The norm over n components (0 and worst -1 for n = 0).
+  WeightedError result(Index n) const {
+    if (n == 0) return {};
+    return {std::sqrt(mean(sum_, n)), worst_};
+  }
+  /// sum / n. For n a power of two, sum * (1/n) instead: both are the correctly
+  /// rounded value of the same real number sum 2^-k (IEEE 754), so the bits are
+  /// equal for every sum, and a multiplication is a fraction of a division's
+  /// latency (a Kepler orbit has n = 4).
+  static double mean(double sum, Index n) {
+    const double count = static_cast<double>(n);
+    if ((n & (n - 1)) == 0) return sum * (1.0 / count);
+    return sum / count;
+  }
+
+ private:
+  double sum_ = 0.0;
+  double largest_ = -1.0;
+  Index worst_ = -1;
 };
 
 /// Weighted RMS norm of an error estimate e between the step's start y0 and end y1:
@@ -101,6 +139,12 @@ class StepSizeController {
  private:
   static constexpr double kInitialFacold = 1.0e-4;
 
+  /// facold^beta, computed once per value of facold: a run of accepted steps
+  /// whose errors stay below 1e-4 (facold = 1e-4 each time), and the accepted
+  /// attempt after a rejection (facold unchanged), reuse it.
+  double facold_power() const;
+  void forget_facold_power() { facold_power_of_ = std::numeric_limits<double>::quiet_NaN(); }
+
   int error_order_;
   double beta_weight_;
   bool use_pi_;
@@ -111,6 +155,10 @@ class StepSizeController {
   double inverse_max_ = 0.1;     ///< facc2 = 1 / max_factor
   double facold_ = kInitialFacold;
   bool rejected_ = false;
+  // The cache of facold_power(): pow(facold_power_of_, beta_). NaN: empty (it
+  // equals no facold).
+  mutable double facold_power_of_ = std::numeric_limits<double>::quiet_NaN();
+  mutable double facold_power_ = 1.0;
 };
 
 /// Hairer's starting step HINIT (dopri5.f, dop853.f) for forward integration:
@@ -167,13 +215,6 @@ class DerivativeKey {
   VectorXd y_;
   bool valid_ = false;
 };
-
-/// sum = a[0] k[0] + a[1] k[1] + ... over the nonzero a[j], added left to right, so
-/// the rounding is that of the written-out stage sums of Hairer's codes. Used for
-/// the stage states, solutions, error estimates and dense-output coefficients of
-/// the Runge-Kutta pairs. Precondition: some a[j] != 0, a.size() <= k.size(), and
-/// every k[j] used is sized like sum (no allocation).
-void weighted_slope_sum(std::span<const double> a, std::span<const VectorXd> k, VectorXd& sum);
 
 /// Factor applied to h after a recoverable derivative failure: the attempt is
 /// rejected with h_next = h / 4 (the simulator's own fallback factor too).
