@@ -3,6 +3,7 @@
 // restitution loss at each bounce.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "collision/collision_test_support.hpp"
@@ -114,4 +115,75 @@ TEST_CASE("bouncing ball: energy drops by exactly the restitution loss, then it 
   CHECK(test::position_of(run, last, 0).z() == r);
   CHECK(test::velocity_of(run, last, 0).z() == 0.0);
   CHECK(run.observables[last].contact_count == 1);
+}
+
+TEST_CASE("bouncing ball, project: every impact rests exactly when slower than v_rest + 2 g h", "[collision]") {
+  // project sees an impact only at the end of the step that crossed the floor,
+  // so its rule (README "Resting contact") is: an impact slower than
+  // v_rest + 2 |a_n| h while pressed onto the plane ends in rest, a faster one
+  // bounces. Here a_n = -g exactly (gravity alone acts on the flying ball), so
+  // each recorded impact's rest flag must equal (speed < v_rest + 2 g h).
+  //
+  // The impact speeds obey e s_n <= s_(n+1) <= e (s_n + g h) (the derivation
+  // above: it leaves at e s_n and lands at that speed, found up to h later).
+  // e = 0.6 is chosen so that the rule is decided by the run, not by luck:
+  // - the upper recursion u_(n+1) = e (u_n + g h) falls to its fixed point
+  //   e g h / (1 - e) = 1.5 g h, below the threshold, so the ball must come to
+  //   rest, at an impact no later than the first n with u_n < threshold (with
+  //   e = 0.8 the fixed point is 4 g h and the ball may bounce forever);
+  // - one bounce keeps e >= (v_rest + g h) / (v_rest + 2 g h) (0.52 at h = 1 ms)
+  //   of the speed, so the first impact under the threshold is above
+  //   v_rest + g h: a rule with g h for 2 g h would call it a bounce.
+  const double e = 0.6;
+  const double h = GENERATE(1.0e-3, 2.0e-3);
+  CAPTURE(h);
+  const double v_rest = 1.0e-3;  // the default collisions.resting_speed
+  const double threshold = v_rest + 2.0 * kG * h;
+  REQUIRE(e * threshold > v_rest + kG * h);
+  char solver[64];
+  std::snprintf(solver, sizeof solver, "{integrator: rk4, dt: %.17g}", h);
+  const test::CollisionRun run =
+      test::run_yaml(ball_scene(solver, "project"), {"planes[0].restitution=0.6", "duration=3.0"});
+  REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+  std::size_t rest = run.events.size();
+  for (std::size_t k = 0; k < run.events.size(); ++k) {
+    const sim::CollisionRecord& ev = run.events[k];
+    CAPTURE(k, ev.t, ev.normal_speed, threshold);
+    // No impact so close to the threshold that the last bits of h (the sample
+    // interval over a whole number of steps) could decide it.
+    REQUIRE(std::abs(ev.normal_speed - threshold) > 1.0e-9 * threshold);
+    CHECK(ev.rests == (ev.normal_speed < threshold));
+    if (ev.rests && rest == run.events.size()) rest = k;
+  }
+  // It rests at the first impact under the threshold, and that is the last event.
+  REQUIRE(rest < run.events.size());
+  CHECK(rest == run.events.size() - 1);
+  const double t_rest = run.events[rest].t;
+
+  // When: between the exact ball's first impact under the threshold (lower
+  // recursion s_n >= e^n s_0, impacts no earlier than the exact ones) and the
+  // upper recursion's (each flight at most 2 e u_n / g, each detection at most
+  // h late).
+  const double s0 = std::sqrt(2.0 * kG * kH), t0 = std::sqrt(2.0 * kH / kG);
+  std::size_t n_min = 0;
+  double t_min = t0;
+  for (double s = s0; s >= threshold; s *= e, ++n_min) t_min += 2.0 * e * s / kG;
+  std::size_t n_max = 0;
+  double t_max = t0 + h;
+  for (double u = s0 + kG * h; u >= threshold; u = e * (u + kG * h), ++n_max) t_max += 2.0 * e * u / kG + h;
+  CAPTURE(n_min, n_max, t_min, t_rest, t_max);
+  CHECK(rest >= n_min);
+  CHECK(rest <= n_max);
+  CHECK(t_rest >= t_min * (1.0 - 1.0e-12));
+  CHECK(t_rest <= t_max * (1.0 + 1.0e-12));
+  // From then on it lies on the floor, held there exactly.
+  const double r = 0.1;
+  int held = 0;
+  for (std::size_t k = 0; k < run.times.size(); ++k) {
+    if (run.times[k] <= t_rest) continue;
+    CHECK(test::position_of(run, k, 0).z() == r);
+    CHECK(test::velocity_of(run, k, 0).z() == 0.0);
+    ++held;
+  }
+  CHECK(held > 10);
 }

@@ -15,16 +15,20 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-std::string two_spheres(const std::string& solver, double e, double offset, double v1, double v2, double dt_fraction = 0) {
-  (void)dt_fraction;
+/// a (1 kg, r 0.1) at (-1, offset, 0) moving at v1 along x towards b (3 kg,
+/// r 0.2) at (1, 0, 0) moving at v2; restitution e, and friction mu when mu > 0
+/// (the scene default 0 otherwise).
+std::string two_spheres(const std::string& solver, double e, double offset, double v1, double v2, double mu = 0) {
+  char friction[64] = "";
+  if (mu > 0) std::snprintf(friction, sizeof friction, ", friction: %.17g", mu);
   char yaml[768];
   std::snprintf(yaml, sizeof yaml,
                 "duration: 2.0\nsolver: %s\noutput: {rate: 10}\n"
                 "particles:\n"
                 "  - {name: a, position: [-1, %.17g, 0], velocity: [%.17g, 0, 0], mass: 1.0, radius: 0.1}\n"
                 "  - {name: b, position: [1, 0, 0], velocity: [%.17g, 0, 0], mass: 3.0, radius: 0.2}\n"
-                "collisions: {restitution: %.17g}\n",
-                solver.c_str(), offset, v1, v2, e);
+                "collisions: {restitution: %.17g%s}\n",
+                solver.c_str(), offset, v1, v2, e, friction);
   return yaml;
 }
 
@@ -72,6 +76,52 @@ TEST_CASE("two spheres oblique: the impulse acts along the line of centres", "[c
   const std::size_t last = run.times.size() - 1;
   CHECK((test::velocity_of(run, last, 0) - u1).norm() <= 1e-12);
   CHECK((test::velocity_of(run, last, 1) - u2).norm() <= 1e-12);
+}
+
+TEST_CASE("two spheres oblique with friction: tangential velocities of Coulomb slip and stick", "[collision]") {
+  // The oblique geometry above, e = 0.5, with friction mu on both spheres (the
+  // pair's mu is their geometric mean, mu). Closed forms from the two laws,
+  // not from impulse.cpp: with n the line of centres at contact, the normal
+  // parts are the 1D collision's; along the tangent the pair keeps its
+  // momentum (M = m1 + m2), so v1t' = vt_cm + (m2 / M) ut', v2t' = vt_cm -
+  // (m1 / M) ut' with vt_cm = m1 v1t / M (b is at rest), and Coulomb's
+  // |Jt| = mu Jn, Jn = (1 + e) |un| m1 m2 / M, takes mu (1 + e) |un| off the
+  // relative slip ut while that is less than |ut| (slip), else ut' = 0 (stick).
+  const double e = 0.5, m1 = 1.0, m2 = 3.0, M = m1 + m2, R = 0.3, b = 0.15;
+  const double c = std::sqrt(R * R - b * b);
+  const Vec3 n(-c / R, b / R, 0.0);
+  const Vec3 v1(2.0, 0, 0);
+  const double un = v1.dot(n);      // -2c/R = -1.73 m/s
+  const Vec3 ut = v1 - un * n;      // |ut| = 2b/R = 1 m/s
+  // mu (1 + e) |un| = 2.6 mu against |ut| = 1: slip below mu = 0.385. mu = 0.2
+  // slips; mu = 0.5 sticks, and would slip with half the friction (0.65 < 1).
+  const double mu = GENERATE(0.2, 0.5);
+  CAPTURE(mu);
+  const double taken = mu * (1 + e) * std::abs(un);
+  const bool sticks = taken >= ut.norm();
+  CHECK(sticks == (mu == 0.5));
+  const Vec3 ut_after = sticks ? Vec3::Zero() : Vec3((1.0 - taken / ut.norm()) * ut);
+  const Vec3 vt_cm = m1 * ut / M;
+  const Vec3 u1 = vt_cm + (m2 / M) * ut_after + (m1 - m2 * e) / M * un * n;
+  const Vec3 u2 = vt_cm - (m1 / M) * ut_after + m1 * (1 + e) / M * un * n;
+
+  const test::CollisionRun run = test::run_yaml(two_spheres("{integrator: rk4, dt: 1.0e-2}", e, b, 2.0, 0.0, mu));
+  REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+  REQUIRE(run.events.size() == 1);
+  CHECK(run.events[0].t == Approx((2.0 - c) / 2.0).epsilon(1e-12));
+  // Tolerance: the event is located to a gap of 1e-3 of the contact slop,
+  // 1e-13 (1 + |x| + R) < 2.1e-13 m; at the closing speed |un| = 1.73 m/s that
+  // is 1.2e-13 s, in which the relative position moves |u| dt < 2.5e-13 m and
+  // turns n by at most 2.5e-13 / R = 8e-13 rad; the velocities after depend on
+  // n by less than (1 + e + mu (1 + e)) |u| ~ 4 m/s per rad: 3.3e-12 m/s, plus
+  // round-off. The straight flight after the impact is exact in rk4.
+  const double tol = 1e-11;
+  const std::size_t last = run.times.size() - 1;
+  CHECK((test::velocity_of(run, last, 0) - u1).norm() <= tol);
+  CHECK((test::velocity_of(run, last, 1) - u2).norm() <= tol);
+  // The relative tangential velocity after: what is left of the slip, or none.
+  const Vec3 rel = test::velocity_of(run, last, 0) - test::velocity_of(run, last, 1);
+  CHECK(((rel - rel.dot(n) * n) - ut_after).norm() <= tol);
 }
 
 TEST_CASE("fast spheres that would pass through each other within one step collide", "[collision]") {
