@@ -1,6 +1,6 @@
 """Helpers of the end-to-end tests that stop a run with SIGTERM and resume it
-(test_rigid_bodies.py, test_pbd_rigid.py): the interrupted run, and the
-comparison of two output files dataset by dataset."""
+(test_rigid_bodies.py, test_pbd_rigid.py, test_resume_scenes.py): the
+interrupted run, and the comparison of two output files dataset by dataset."""
 import signal
 import subprocess
 import time
@@ -22,11 +22,17 @@ def datasets(path):
     return out
 
 
-def assert_same_datasets(whole, resumed):
+def assert_same_datasets(whole, resumed, ignore=()):
+    """The same datasets with the same shapes (row counts), dtypes and bytes,
+    but for those named in `ignore`; the message names each differing one with
+    both shapes."""
     a, b = datasets(whole), datasets(resumed)
-    assert a.keys() == b.keys()
-    differing = [name for name in a if a[name] != b[name]]
-    assert not differing, f"datasets differ after resume: {differing}"
+    for name in ignore:
+        a.pop(name, None)
+        b.pop(name, None)
+    assert a.keys() == b.keys(), f"datasets only in one file: {sorted(a.keys() ^ b.keys())}"
+    differing = [f"{name} {a[name][0]} vs {b[name][0]}" for name in a if a[name] != b[name]]
+    assert not differing, f"datasets differ after resume (uninterrupted vs resumed shape): {differing}"
 
 
 def run_until_sigterm(physim_bin, scene, cwd, rows_dataset, rows_wanted, extra=()):
