@@ -161,7 +161,7 @@ def sync_copy(repo, src):
         if path.is_file() and rel not in keep:
             path.unlink()
             written += 1
-    return written
+    return written, wanted
 
 
 # --- running things ------------------------------------------------------------
@@ -227,7 +227,7 @@ class Harness:
 
     def prepare(self):
         self.logs.mkdir(parents=True, exist_ok=True)
-        written = sync_copy(REPO, self.src)
+        written, self.files = sync_copy(REPO, self.src)
         self.say(f"scratch copy {self.src} ({written} files updated)")
         if not (self.build / "CMakeCache.txt").exists():
             code, out, _ = run(["cmake", "-S", self.src, "-B", self.build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
@@ -272,7 +272,7 @@ class Harness:
 
     def tree_hash(self):
         h = hashlib.sha256()
-        for rel in repo_files(REPO):  # the files sync_copy copied
+        for rel in self.files:  # the files sync_copy copied
             h.update(rel.encode())
             h.update(hashlib.sha256((self.src / rel).read_bytes()).digest())
         return h.hexdigest()[:16]
