@@ -20,7 +20,9 @@ samples are on disk (the partial file is flushed every 20 ms and polled every
 poll's delay. Under the sanitizers (PHYSIM_SANITIZED=1), where runs are 10 to
 30 times slower, the runs are 8 times shorter (or their largest step 8 times
 longer), and those that would then have fewer than 10 samples 2 times shorter:
-still slower than in Release, so still caught mid-run.
+still slower than in Release, so still caught mid-run (measured: all 19 in
+94 s at load average 9, the slowest dominoes 18 s, gas_box 15 s, granular_pile
+12 s).
 """
 import os
 import subprocess
