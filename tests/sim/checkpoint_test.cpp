@@ -241,4 +241,78 @@ TEST_CASE("a checkpoint from another method or scene is refused", "[sim][checkpo
   output::CheckpointRecord short_state = first.recorder.checkpoints[0];
   short_state.state.pop_back();
   REQUIRE_THROWS_WITH(dopri5.resume_from(short_state), Catch::Contains("components"));
+
+  // Counters that do not fit this scene's clock: no samples yet, all of its
+  // 41 samples already (nothing left to run), or more, or rows that are not
+  // one per step.
+  for (const std::int64_t rows : {std::int64_t{0}, std::int64_t{41}, std::int64_t{1000}}) {
+    output::CheckpointRecord bad_rows = first.recorder.checkpoints[0];
+    bad_rows.sample_rows = rows;
+    CAPTURE(rows);
+    REQUIRE_THROWS_WITH(dopri5.resume_from(bad_rows), Catch::Contains("do not fit this scene's 41 samples"));
+  }
+  output::CheckpointRecord bad_steps = first.recorder.checkpoints[0];
+  bad_steps.solver_rows = bad_steps.step + 1;
+  REQUIRE_THROWS_WITH(dopri5.resume_from(bad_steps), Catch::Contains("do not fit"));
+}
+
+TEST_CASE("a resumed run's energy watch stops a divergence where the uninterrupted run's does", "[sim][checkpoint]") {
+  // Explicit Euler on an undamped spring (k = 100 N/m, m = 1 kg: omega h = 0.1
+  // at h = 0.01 s) multiplies the energy by exactly 1 + (omega h)^2 = 1.01 per
+  // step: 1.01^70 > 2 (the watch's "gain above half the content" holds from
+  // 0.7 s) and 1.01^695 > 1000 (content beyond kEnergyBlowup times its
+  // initial value): the watch stops the run at the first sample after 6.94 s.
+  // The amplitude grows by 1.01^(1000/2) = 145 over the 10 s, below the
+  // predictor's 1e8, so the run is not refused up front. A run resumed from the
+  // checkpoint at 2 s (energy 7.3 times the initial) must keep the initial
+  // content of the uninterrupted run (it is in the checkpoint) and so stop at
+  // the same sample with the same state: with its own content it would see
+  // a gain above half the content at once.
+  scene::SceneDesc s;
+  s.duration = 10.0;
+  s.output.rate = 10.0;
+  scene::ParticleDesc anchor, bob;
+  anchor.name = "anchor";
+  anchor.fixed = true;
+  bob.name = "bob";
+  bob.mass = 1.0;
+  // 0.01 m beyond the rest length 1 m: the amplitude grows at most 1000^(1/2)
+  // = 32 times before the watch, to 0.32 m, so the spring stays linear
+  // (the bob never reaches the anchor).
+  bob.position = Vec3(1.01, 0, 0);
+  s.particles = {anchor, bob};
+  s.springs.push_back({0, 1, 100.0, 0.0, 1.0});
+  const Model model = scene::build_model(s);
+  sim::SimulationSettings settings;
+  settings.integrator = "euler";
+  settings.control = sim::StepControl::kFixed;
+  settings.duration = s.duration;
+  settings.rate = s.output.rate;
+  settings.dt = 1.0e-2;
+  settings.dt_given = true;
+
+  auto run_from = [&](const std::optional<output::CheckpointRecord>& resume, Outcome& out) {
+    sim::Simulator simulator(model, scene::initial_state(s, model), settings);
+    if (resume) simulator.resume_from(*resume);
+    simulator.set_checkpoint_policy({2.0, &out.recorder.flag});
+    out.result = simulator.run(&out.recorder);
+  };
+  Outcome whole;
+  run_from(std::nullopt, whole);
+  REQUIRE(whole.result.status == output::RunStatus::kFailed);
+  REQUIRE_THAT(whole.result.reason, Catch::Contains("divergence"));
+  // The first sample after 695 steps (6.95 s): the energy watch, not a guess.
+  CHECK(whole.result.stats.final_time == Approx(7.0).margin(1e-9));
+  REQUIRE(whole.recorder.checkpoints.size() == 3);  // at 2, 4 and 6 s
+  const output::CheckpointRecord& at_2s = whole.recorder.checkpoints.front();
+  REQUIRE(at_2s.time == Approx(2.0).margin(1e-12));
+
+  Outcome resumed;
+  run_from(at_2s, resumed);
+  REQUIRE(resumed.result.status == output::RunStatus::kFailed);
+  CHECK(resumed.result.reason == whole.result.reason);
+  CHECK(resumed.result.stats.final_time == whole.result.stats.final_time);
+  REQUIRE(static_cast<std::size_t>(at_2s.sample_rows) + resumed.recorder.samples.size() ==
+          whole.recorder.samples.size());
+  require_same_sample(resumed.recorder.samples.back(), whole.recorder.samples.back());
 }
