@@ -138,6 +138,33 @@ TEST_CASE("two spheres head on match the closed form for e = 1, 0.5, 0", "[rigid
   }
 }
 
+TEST_CASE("two spheres of different restitution bounce with the larger one", "[rigid][contact]") {
+  // The head-on collision above with e_a = 0.2 and e_b = 0.8: the pair's
+  // restitution is the larger, 0.8 (README "Impulse response": the mixing rule
+  // of Box2D's b2MixRestitution, as for particle pairs), in both orders of the
+  // bodies. Same closed form and the same rounding bound as above.
+  for (const bool swapped : {false, true}) {
+    INFO("swapped = " << swapped);
+    const double ea = swapped ? 0.8 : 0.2, eb = swapped ? 0.2 : 0.8, e = 0.8;
+    std::ostringstream yaml;
+    yaml << "duration: 1.0\nsolver: {integrator: rk4, dt: 1.0e-3}\noutput: {rate: 10}\n"
+         << "rigid_bodies:\n"
+         << "  - {name: a, shape: sphere, size: 0.1, mass: 1.0, position: [-0.3, 0, 0], velocity: [1.0, 0, 0],"
+         << " restitution: " << ea << ", friction: 0.0}\n"
+         << "  - {name: b, shape: sphere, size: 0.15, mass: 2.0, position: [0.3, 0, 0], velocity: [-0.5, 0, 0],"
+         << " restitution: " << eb << ", friction: 0.0}\n";
+    const auto s = load(yaml.str());
+    const auto out = run(s);
+    REQUIRE(out.result.exit_code == ExitCode::kSuccess);
+    const double m1 = 1, m2 = 2, v1 = 1, v2 = -0.5;
+    const double v1e = (m1 * v1 + m2 * v2 + m2 * e * (v2 - v1)) / (m1 + m2);
+    const double v2e = (m1 * v1 + m2 * v2 + m1 * e * (v1 - v2)) / (m1 + m2);
+    const ConstBodyView b(s.model->layout, out.samples.back().y);
+    CHECK(b.P(0, 0) / m1 == Approx(v1e).margin(1e-12));
+    CHECK(b.P(0, 1) / m2 == Approx(v2e).margin(1e-12));
+  }
+}
+
 TEST_CASE("a sphere resting on a box on the floor stays put", "[rigid][contact]") {
   // A ball dropped 0.1 m onto the centre of a crate's top: both at rest by 1 s;
   // the ball sits at the top (z = 0.4 + r) to the slop plus g h^2/2 per contact.
