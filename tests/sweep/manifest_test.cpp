@@ -37,6 +37,11 @@ TEST_CASE("the manifest is the product, last axis fastest, and reads back", "[sw
   // Eleven points: indices padded to two digits, so names sort by index.
   const Manifest wide = make_manifest("s.yaml", "abc", "s", {}, {parse_grid_axis("k=0,1,2,3,4,5,6,7,8,9,10")}, "d");
   CHECK(wide.points[3].output == "d/s_03.h5");
+  // Ten points: indices 0 to 9 need one digit (the width is that of the
+  // largest index, not of the count).
+  const Manifest ten = make_manifest("s.yaml", "abc", "s", {}, {parse_grid_axis("k=0,1,2,3,4,5,6,7,8,9")}, "d");
+  CHECK(ten.points[3].output == "d/s_3.h5");
+  CHECK(ten.points[9].output == "d/s_9.h5");
 
   const Manifest back = parse_manifest(format_manifest(m), "m.tsv");
   CHECK(back.scene == "s.yaml");
