@@ -299,8 +299,11 @@ class Harness:
             return {**result, "status": "not applicable", "detail": f"lib/physim/{m.file} does not exist"}
         original = path.read_text()
         result["fingerprint"] = m.fingerprint(original)
-        if self.args.resume and previous.get(m.id, {}).get("fingerprint") == result["fingerprint"]:
-            return {**previous[m.id], "reused": True}
+        # A stored result is reused for the same mutant of the same file, except a
+        # survivor: tests added since may kill it, so it runs again.
+        stored = previous.get(m.id, {})
+        if self.args.resume and stored.get("fingerprint") == result["fingerprint"] and stored["status"] != "survived":
+            return {**stored, "reused": True}
         count = original.count(m.find)
         if count != 1:
             detail = "snippet not found" if count == 0 else f"snippet found {count} times"
@@ -398,7 +401,8 @@ def main():
     parser.add_argument("--build-jobs", type=int, default=0, help="ninja -j (default: ninja's)")
     parser.add_argument("--python", help="PHYSIM_PYTHON for the scratch build (default .venv/bin/python)")
     parser.add_argument("--continue", dest="resume", action="store_true",
-                        help="reuse the stored unmutated timing and the results of unchanged mutants")
+                        help="reuse the stored unmutated timing (same tree) and the results of unchanged"
+                             " mutants, survivors excepted")
     parser.add_argument("--targeted-only", action="store_true", help="skip the whole-suite stage (a quick look)")
     parser.add_argument("--report", help="also write the markdown report to this file")
     parser.add_argument("--list", action="store_true", help="check and print the list, run nothing")
