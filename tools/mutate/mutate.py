@@ -257,8 +257,9 @@ class Harness:
         tree = self.tree_hash()
         if self.args.resume and stored.exists():
             data = json.loads(stored.read_text())
-            if data.get("tree") == tree:
-                self.say(f"unmutated suite from {stored}: {data['seconds']:.0f} s")
+            if data.get("tree") == tree or self.args.trust_baseline:
+                self.say(f"unmutated suite from {stored}: {data['seconds']:.0f} s"
+                         + ("" if data.get("tree") == tree else " (another tree: --trust-baseline)"))
                 return data
         code, out, seconds = self.ctest("baseline", [], 7200, 1800)
         if code != 0:
@@ -300,10 +301,11 @@ class Harness:
         original = path.read_text()
         result["fingerprint"] = m.fingerprint(original)
         # A stored result is reused for the same mutant of the same file, except a
-        # survivor: tests added since may kill it, so it runs again.
+        # survivor not argued equivalent: tests added since may kill it, so it runs again.
         stored = previous.get(m.id, {})
-        if self.args.resume and stored.get("fingerprint") == result["fingerprint"] and stored["status"] != "survived":
-            return {**stored, "reused": True}
+        if (self.args.resume and stored.get("fingerprint") == result["fingerprint"] and
+                (stored["status"] != "survived" or m.equivalent)):
+            return {**stored, "equivalent": m.equivalent, "reused": True}
         count = original.count(m.find)
         if count != 1:
             detail = "snippet not found" if count == 0 else f"snippet found {count} times"
@@ -403,6 +405,9 @@ def main():
     parser.add_argument("--continue", dest="resume", action="store_true",
                         help="reuse the stored unmutated timing (same tree) and the results of unchanged"
                              " mutants, survivors excepted")
+    parser.add_argument("--trust-baseline", action="store_true",
+                        help="with --continue: reuse the stored unmutated timing even if files changed (when the"
+                             " changed tree's suite was seen to pass elsewhere, e.g. in build/)")
     parser.add_argument("--targeted-only", action="store_true", help="skip the whole-suite stage (a quick look)")
     parser.add_argument("--report", help="also write the markdown report to this file")
     parser.add_argument("--list", action="store_true", help="check and print the list, run nothing")
