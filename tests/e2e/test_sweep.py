@@ -110,3 +110,22 @@ def test_collect_reports_missing_points_and_run_checks_the_manifest(tmp_path):
     assert "sweep point 1 is not a valid scene" in err and "mass" in err
     err = physim("sweep", "fall.yaml", "--grid", "solver.rtol", cwd=tmp_path, code=EXIT_USAGE).stderr
     assert "expected KEY=V1,V2" in err
+
+
+def test_collect_takes_the_first_and_last_sample_of_a_run_whose_energy_changes(tmp_path):
+    # The free fall above keeps its energy, so its table cannot tell the last
+    # sample's energy from any other. Under drag the energy falls at every
+    # sample: the table's initial and final energy must be the file's first and
+    # last total_energy rows, exactly (the same doubles, printed to round-trip).
+    (tmp_path / "fall.yaml").write_text(FREE_FALL + "drag: 0.5\n")
+    physim("sweep", "fall.yaml", "--grid", "particles[ball].mass=0.5,2", "--set", "output.rate=20", cwd=tmp_path,
+           code=0)
+    physim("run", "fall.yaml", "--sweep", "fall.sweep.tsv", "--index", "1", "-q", cwd=tmp_path, code=0)
+    table = physim("sweep", "--collect", "fall.sweep.tsv", cwd=tmp_path, code=0)
+    row = list(csv.DictReader(io.StringIO(table.stdout)))[1]
+    with h5py.File(tmp_path / row["output"], "r") as f:
+        energy = f["observables/total_energy/value"][:]
+    assert energy[-1] < energy[-2] < energy[0]  # the test can tell the rows apart
+    assert float(row["initial_energy"]) == energy[0]
+    assert float(row["final_energy"]) == energy[-1]
+    assert float(row["relative_energy_drift"]) == pytest.approx((energy[-1] - energy[0]) / abs(energy[0]), rel=1e-15)
