@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -250,6 +251,35 @@ particles: [{name: a, position: [0.25, 0.5, 0.1], radius: 0.1, mass: 1}]
   const ConstParticleView p(run.model.layout, run.final_state.y);
   CHECK(p.x.col(0) == Vec3(0.25, 0.5, 0.1));
   CHECK(p.v.col(0) == Vec3::Zero());
+}
+
+TEST_CASE("xpbd: an approach slower than resting_speed ends in rest, a faster one bounces", "[pbd]") {
+  // No gravity, a perfectly elastic floor (e = 1), resting_speed 1e-3 m/s (the
+  // default): the contact's target normal speed is -e times the approach
+  // speed before the substep when that approach is faster than resting_speed,
+  // and 0 otherwise (README "Position-based dynamics", Contacts). A point
+  // 1e-4 m above the floor at 0.5e-3 m/s lands at 0.2 s and must stay on it
+  // with v_n = 0 exactly; one at 2e-3 m/s must leave at e 2e-3 m/s (the
+  // approach is the constant velocity of the free flight, so to round-off).
+  for (const double speed : {0.5e-3, 2.0e-3}) {
+    CAPTURE(speed);
+    char yaml[512];
+    std::snprintf(yaml, sizeof yaml,
+                  "duration: 0.5\nsolver: {integrator: xpbd, dt: 1.0e-3}\n"
+                  "planes: [{point: [0, 0, 0], normal: [0, 0, 1], restitution: 1.0}]\n"
+                  "particles: [{name: a, position: [0, 0, 1.0e-4], velocity: [0, 0, %.17g], mass: 1}]\n",
+                  -speed);
+    const Run run = run_scene(yaml, nullptr, 1, 4);
+    REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+    const ConstParticleView p(run.model.layout, run.final_state.y);
+    if (speed < 1.0e-3) {
+      CHECK(p.v(2, 0) == 0.0);
+      CHECK(std::abs(p.x(2, 0)) <= kRoundOff);
+    } else {
+      CHECK(p.v(2, 0) == Approx(speed).margin(1e-15));
+      CHECK(p.x(2, 0) > 0.0);
+    }
+  }
 }
 
 namespace {
