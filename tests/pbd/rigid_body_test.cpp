@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -47,12 +48,21 @@ double largest_coordinate(const Model& model, const std::vector<Sample>& samples
 
 TEST_CASE("xpbd: a free body keeps its momentum, a torque-free box its |L| and energy", "[pbd][rigid]") {
   // No gravity: a box 0.4 x 0.2 x 0.1 m of 1 kg, moving and spinning mostly
-  // about its major axis z, for 2 s (4000 substeps of h = 0.5 ms).
+  // about its major axis z, for 2 s (4000 substeps of h = 0.5 ms); and the same
+  // box tumbling about (1, 1, 1), far from every principal axis, where the
+  // gyroscopic term omega x I omega turns omega by a radian in the run (without
+  // it omega would stay put in the world frame while I_world turns, and |L|
+  // would change by a factor of order I_max / I_min).
+  const Vec3 spin = GENERATE(Vec3(0.3, 0.2, 4.0), Vec3(2.0, 2.0, 2.0));
+  CAPTURE(spin.transpose());
   const double dt = 2e-3, h = dt / 4, T = 2.0;
-  const auto s = load(
-      "duration: 2.0\nsolver: {integrator: xpbd, dt: 2.0e-3, substeps: 4, iterations: 1}\noutput: {rate: 50}\n"
-      "rigid_bodies:\n  - {name: box, shape: box, size: [0.4, 0.2, 0.1], mass: 1.0, position: [0, 0, 0],"
-      " velocity: [0.3, -0.2, 0.1], angular_velocity: [0.3, 0.2, 4.0]}\n");
+  char yaml[512];
+  std::snprintf(yaml, sizeof yaml,
+                "duration: 2.0\nsolver: {integrator: xpbd, dt: 2.0e-3, substeps: 4, iterations: 1}\noutput: {rate: 50}\n"
+                "rigid_bodies:\n  - {name: box, shape: box, size: [0.4, 0.2, 0.1], mass: 1.0, position: [0, 0, 0],"
+                " velocity: [0.3, -0.2, 0.1], angular_velocity: [%.17g, %.17g, %.17g]}\n",
+                spin.x(), spin.y(), spin.z());
+  const auto s = load(yaml);
   const auto out = run(s);
   REQUIRE(out.result.exit_code == ExitCode::kSuccess);
   const Model& model = *s.model;
@@ -74,22 +84,36 @@ TEST_CASE("xpbd: a free body keeps its momentum, a torque-free box its |L| and e
   //   (5/8) h T |omega|^2.  Energy likewise, with the inertia ratio kappa
   // (I_max / I_min = 4 here) for the kinetic-energy norm:
   //   |dE| / E <= (kappa/2 + 1/4) h T |omega|^2.
-  const double omega2 = Vec3(0.3, 0.2, 4.0).squaredNorm();
+  // |omega|^2: the stable spin about z keeps it near its start; the tumble's
+  // varies along the motion, and is at most 2 E / I_min (E = omega.I omega / 2).
   const Vec3 moments = model.bodies.inertia[0].diagonal();
+  const bool about_major_axis = spin.z() > 10.0 * spin.head<2>().norm();
+  const double omega2 = about_major_axis ? spin.squaredNorm() : 2.0 * e0 / moments.minCoeff();
   const double kappa = moments.maxCoeff() / moments.minCoeff();
   const double l_bound = 5.0 / 8.0 * h * T * omega2;
+  // The vector L (the torque-free flow keeps it fixed in the world frame): in
+  // the body frame the exact flow turns L_b at rate L_b x omega, and the
+  // explicit step misses the second-order term, |d2 L_b / dt2| / 2 h^2 <=
+  // (1 + kappa)/2 |omega|^2 |L| h^2 (|omega'| <= |L'| / I_min <= kappa |omega|^2);
+  // the first-order quaternion update misses |omega'| h^2 / 2 <= kappa/2 |omega|^2 h^2
+  // of the rotation, and its normalisation 1/8 of |omega|^2 h^2 as above: over
+  // T/h substeps |dL| / |L| <= (5/8 + kappa) h T |omega|^2.
   const double e_bound = (kappa / 2 + 0.25) * h * T * omega2;
-  double worst_p = 0.0, worst_l = 0.0, worst_e = 0.0;
+  const double l_vector_bound = (5.0 / 8.0 + kappa) * h * T * omega2;
+  double worst_p = 0.0, worst_l = 0.0, worst_e = 0.0, worst_l_vector = 0.0;
   for (const Sample& sample : out.samples) {
     const ConstBodyView b(model.layout, sample.y);
     worst_p = std::max(worst_p, (Vec3(b.P.col(0)) - p0).norm());
     worst_l = std::max(worst_l, std::abs(b.L.col(0).norm() - l0.norm()) / l0.norm());
+    worst_l_vector = std::max(worst_l_vector, (Vec3(b.L.col(0)) - l0).norm() / l0.norm());
     worst_e = std::max(worst_e, std::abs(rigid::body_kinetic_energy(model, sample.y) - e0) / e0);
   }
   INFO("|dP| = " << worst_p << " (bound " << momentum_bound << "), |dL|/L = " << worst_l << " (bound " << l_bound
                  << "), |dE|/E = " << worst_e << " (bound " << e_bound << ")");
   CHECK(worst_p <= momentum_bound);
   CHECK(worst_l <= l_bound);
+  INFO("|L - L0|/L = " << worst_l_vector << " (bound " << l_vector_bound << ")");
+  CHECK(worst_l_vector <= l_vector_bound);
   CHECK(worst_e <= e_bound);
   // The body moved as a free body: x(T) = x0 + v T to the same rounding bound (times T).
   const ConstBodyView end(model.layout, out.samples.back().y);
