@@ -25,8 +25,12 @@ target_link_libraries(physim_tests PRIVATE physim_catch_main physim_lib Catch2::
 if(PHYSIM_PCH)
   target_precompile_headers(physim_tests PRIVATE ${PHYSIM_PCH_HEADERS} <catch2/catch.hpp>)
 endif()
+# --warn NoTests: a ctest entry whose name selects no test case fails instead of
+# passing with "No tests ran" (a ';' in a TEST_CASE name splits it into two
+# entries that match nothing: four cases never ran under ctest until issue #26).
 catch_discover_tests(physim_tests
   TEST_SPEC "~[bench]"
+  EXTRA_ARGS --warn NoTests
   PROPERTIES LABELS unit)
 
 add_executable(physim_render_tests ${PHYSIM_RENDER_TEST_SOURCES})
@@ -42,6 +46,7 @@ endif()
 # library constructors trip before it is initialised.
 catch_discover_tests(physim_render_tests
   TEST_SPEC "~[bench]"
+  EXTRA_ARGS --warn NoTests
   TEST_PREFIX "render: "
   PROPERTIES LABELS gl)
 

@@ -44,7 +44,7 @@ TEST_CASE("sphere-sphere: depth, normal from A to B, point midway", "[rigid][nar
   CHECK(out[0].depth == Approx(-1e-3).margin(kExact));
 }
 
-TEST_CASE("sphere on a box face, edge and corner; centre inside", "[rigid][narrow]") {
+TEST_CASE("sphere on a box face, edge and corner, and with its centre inside", "[rigid][narrow]") {
   const auto box = make(BodyShape::kBox, Vec3(2, 1, 0.5), Vec3::Zero());
   std::array<ContactPoint, 4> out;
   // Above the top face (z = 0.25), radius 0.1, centre at 0.34: depth 0.01, normal +z (box to sphere).
@@ -187,7 +187,7 @@ TEST_CASE("capsules: crossing, parallel (two points), on a sphere", "[rigid][nar
   CHECK((out[0].normal - Vec3::UnitX()).norm() < kExact);
 }
 
-TEST_CASE("capsule lying on a box: two points; across an edge: one", "[rigid][narrow]") {
+TEST_CASE("capsule lying on a box: two points, and across an edge one", "[rigid][narrow]") {
   std::array<ContactPoint, 4> out;
   const auto box = make(BodyShape::kBox, Vec3(2, 2, 1), Vec3::Zero());
   // Along x on the top face (z = 0.5), radius 0.1, 1 mm deep: the two segment ends.

@@ -103,7 +103,7 @@ TEST_CASE("xpbd: a hanging rope's sag is the mass-spring equilibrium for 1 and 2
   CHECK(bottom_sag(implicit) == Approx(expected).epsilon(kSagTolerance));
 }
 
-TEST_CASE("xpbd: few iterations converge as the substeps shrink; pbd's stiffness follows the iterations",
+TEST_CASE("xpbd: few iterations converge as the substeps shrink, and pbd's stiffness follows the iterations",
           "[pbd]") {
   const double expected = analytic_sag();
   // XPBD with one sweep per substep: the unconverged multiplier softens the rope

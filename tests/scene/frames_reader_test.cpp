@@ -21,7 +21,7 @@ std::string first_error(const std::string& yaml, const std::vector<std::string>&
 
 }  // namespace
 
-TEST_CASE("a scene without output.frames has no frames; an empty mapping has the defaults", "[scene]") {
+TEST_CASE("a scene without output.frames has no frames, and an empty mapping has the defaults", "[scene]") {
   CHECK_FALSE(load_scene_text("duration: 1.0\n", "f.yaml").output.frames.has_value());
   const SceneDesc s = load_scene_text("duration: 1.0\noutput: {frames: {}}\n", "f.yaml");
   REQUIRE(s.output.frames.has_value());
