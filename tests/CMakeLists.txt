@@ -25,8 +25,12 @@ target_link_libraries(physim_tests PRIVATE physim_catch_main physim_lib Catch2::
 if(PHYSIM_PCH)
   target_precompile_headers(physim_tests PRIVATE ${PHYSIM_PCH_HEADERS} <catch2/catch.hpp>)
 endif()
+# --warn NoTests: a ctest entry whose name selects no test case fails instead of
+# passing with "No tests ran" (a ';' in a TEST_CASE name splits it into two
+# entries that match nothing: four cases never ran under ctest until issue #26).
 catch_discover_tests(physim_tests
   TEST_SPEC "~[bench]"
+  EXTRA_ARGS --warn NoTests
   PROPERTIES LABELS unit)
 
 add_executable(physim_render_tests ${PHYSIM_RENDER_TEST_SOURCES})
@@ -42,6 +46,7 @@ endif()
 # library constructors trip before it is initialised.
 catch_discover_tests(physim_render_tests
   TEST_SPEC "~[bench]"
+  EXTRA_ARGS --warn NoTests
   TEST_PREFIX "render: "
   PROPERTIES LABELS gl)
 
@@ -81,7 +86,7 @@ if(EXISTS ${PHYSIM_PYTHON})
     test_collisions.py=18 test_bad_scenes.py=15 test_deformables.py=15 test_render.py=13
     test_resources.py=13 test_io_faults.py=8 test_constraints.py=7 test_study.py=6
     test_schema.py=6 test_render_module.py=4 test_render_bodies.py=3 test_xdmf.py=3
-    test_sweep.py=2 test_readme.py=1)
+    test_sweep.py=2 test_readme.py=1 test_resume_scenes.py=90)
   file(GLOB PHYSIM_E2E_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_*.py)
   foreach(file ${PHYSIM_E2E_FILES})
     get_filename_component(name ${file} NAME)
