@@ -356,14 +356,16 @@ def report(mutants, results, suite):
     rows = [by_id[m.id] for m in mutants if m.id in by_id]
     count = {s: sum(r["status"] == s for r in rows) for s in ("killed", "survived", "stillborn", "not applicable",
                                                               "error")}
-    equivalent = sum(r["status"] == "survived" and bool(r.get("equivalent")) for r in rows)
+    argued = {m.id: m.equivalent for m in mutants}  # the list's arguments, not those stored with a result
+    equivalent = sum(r["status"] == "survived" and bool(argued[r["id"]]) for r in rows)
     lines = [
         f"Mutants: {len(rows)} run of {len(mutants)} listed; killed {count['killed']}, survived {count['survived']}"
         f" ({equivalent} argued equivalent), stillborn {count['stillborn']}, not applicable"
         f" {count['not applicable']}, errors {count['error']}.",
         "",
-        f"**Kill rate: {rate(count['killed'], count['survived']):.1f} %** (killed / (killed + survived); stillborn"
-        " and not applicable left out)"
+        (f"**Kill rate: {rate(count['killed'], count['survived']):.1f} %**" if count["killed"] + count["survived"]
+         else "**Kill rate: none**")
+        + " (killed / (killed + survived); stillborn and not applicable left out)"
         + (f"; {rate(count['killed'], count['survived'] - equivalent):.1f} % without the argued equivalent mutants."
            if equivalent else "."),
         "",
@@ -375,7 +377,7 @@ def report(mutants, results, suite):
         status = r["status"]
         if status == "killed":
             status += " (targeted)" if r.get("stage") == "targeted" else " (suite)"
-        elif status == "survived" and r.get("equivalent"):
+        elif status == "survived" and argued[r["id"]]:
             status += " (equivalent)"
         killers = r.get("killers") or []
         shown = "; ".join(killers[:3]) + (f"; +{len(killers) - 3} more" if len(killers) > 3 else "")
@@ -386,9 +388,8 @@ def report(mutants, results, suite):
     survivors = [r for r in rows if r["status"] == "survived"]
     if survivors:
         lines += ["", "Survivors:"]
-        notes = {m.id: m for m in mutants}
         for r in survivors:
-            why = notes[r["id"]].equivalent or "no test fails: a hole in the suite"
+            why = argued[r["id"]] or "no test fails: a hole in the suite"
             lines.append(f"- `{r['id']}`: {why}")
     return "\n".join(lines) + "\n"
 
