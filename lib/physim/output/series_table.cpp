@@ -70,16 +70,9 @@ constexpr SeriesRow kSeriesTable[] = {
      .row = [](const In& in) -> const void* { return &in.solver->impulses; }},
 };
 
-// A row without a path or without its bytes cannot be written or reopened.
-constexpr bool every_row_has_path_and_bytes() {
-  for (const SeriesRow& row : kSeriesTable) {
-    if (row.path == nullptr || row.path[0] != '/' || row.row == nullptr) return false;
-    if ((row.note_name == nullptr) != (row.note == nullptr)) return false;
-  }
-  return true;
-}
-static_assert(every_row_has_path_and_bytes(),
-              "every series row needs an absolute path, its row bytes, and a note with its name (or neither)");
+// Every row has an absolute path, its row bytes and a note with its name (or
+// neither): tests/output/series_table_test.cpp. Not a static_assert: GCC's
+// constant evaluation refuses the pointer tests under -fsanitize=undefined.
 
 }  // namespace
 
