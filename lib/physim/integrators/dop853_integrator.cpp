@@ -134,8 +134,8 @@ constexpr double kD[4][kAllStages] = {
 };
 
 constexpr SlopeTerms kE5Terms{kE5};
-constexpr SlopeTerms kDenseTerms[4] = {SlopeTerms{kD[0]}, SlopeTerms{kD[1]}, SlopeTerms{kD[2]},
-                                       SlopeTerms{kD[3]}};
+template <int J>
+constexpr SlopeTerms kDenseTerms{kD[J]};  // r5..r8
 
 constexpr auto kRows = tableau_rows(kA);
 
@@ -220,10 +220,10 @@ void Dop853Integrator::form_dense_output(std::span<const VectorXd> k, double h,
                                          const VectorXd& y0, const VectorXd& y1,
                                          std::span<VectorXd> terms) const {
   hermite_terms(k, h, y0, y1, terms);
-  scaled_slope_sum<kDenseTerms[0]>(k, h, terms[4]);
-  scaled_slope_sum<kDenseTerms[1]>(k, h, terms[5]);
-  scaled_slope_sum<kDenseTerms[2]>(k, h, terms[6]);
-  scaled_slope_sum<kDenseTerms[3]>(k, h, terms[7]);
+  scaled_slope_sum<kDenseTerms<0>>(k, h, terms[4]);
+  scaled_slope_sum<kDenseTerms<1>>(k, h, terms[5]);
+  scaled_slope_sum<kDenseTerms<2>>(k, h, terms[6]);
+  scaled_slope_sum<kDenseTerms<3>>(k, h, terms[7]);
 }
 
 }  // namespace physim::integrators

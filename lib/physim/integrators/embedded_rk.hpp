@@ -90,6 +90,20 @@ inline constexpr std::size_t kMaxRkStages = static_cast<std::size_t>(SlopeTerms:
 
 class EmbeddedRungeKuttaIntegrator;
 
+namespace detail {
+
+// The nonzero coefficients of method M's row S, of its b and of its b - b^, as
+// objects with static storage that the combinations of slope_sums.hpp take as
+// template arguments.
+template <const EmbeddedRkMethod& M, std::size_t S>
+inline constexpr SlopeTerms kRowTerms{M.a[S]};
+template <const EmbeddedRkMethod& M>
+inline constexpr SlopeTerms kSolutionTerms{M.b};
+template <const EmbeddedRkMethod& M>
+inline constexpr SlopeTerms kErrorTerms{M.error_weights};
+
+}  // namespace detail
+
 /// A method's stage loop and error estimate compiled from its tableau, with the
 /// coefficients as constants and every combination inlined (slope_sums.hpp):
 /// made by EmbeddedRungeKuttaIntegrator::compile_kernels().
@@ -250,9 +264,9 @@ template <const EmbeddedRkMethod& M, std::size_t S>
 inline bool EmbeddedRungeKuttaIntegrator::stage(const OdeSystem& system, double t, double h,
                                                 const VectorXd& y, StepResult& result) {
   if constexpr (S == 1 && M.fold_h_into_a21) {
-    folded_first_slope_step<M.a[1][0]>(k_, y, h, y_stage_);
+    folded_first_slope_step<detail::kRowTerms<M, 1>>(k_, y, h, y_stage_);
   } else {
-    slope_step<SlopeTerms(M.a[S])>(k_, y, h, y_stage_);
+    slope_step<detail::kRowTerms<M, S>>(k_, y, h, y_stage_);
   }
   return evaluate_at(system, t + M.c[S] * h, S, y_stage_, result);
 }
@@ -272,7 +286,7 @@ bool EmbeddedRungeKuttaIntegrator::step_stages(EmbeddedRungeKuttaIntegrator& pai
   if (!pair.stage_run<M, 1>(system, t, h, y, result, std::make_index_sequence<m - 1>{})) {
     return false;
   }
-  slope_step<SlopeTerms(M.b)>(pair.k_, y, h, pair.y_new_, pair.sum_);
+  slope_step<detail::kSolutionTerms<M>>(pair.k_, y, h, pair.y_new_, pair.sum_);
   return true;
 }
 
@@ -296,7 +310,7 @@ constexpr EmbeddedRkKernels EmbeddedRungeKuttaIntegrator::compile_kernels() {
     kernels.extra_stages = &extra_stages<M>;
   }
   if constexpr (!M.error_weights.empty()) {
-    kernels.error = &scaled_slope_sum_norm<SlopeTerms(M.error_weights)>;
+    kernels.error = &scaled_slope_sum_norm<detail::kErrorTerms<M>>;
   }
   return kernels;
 }

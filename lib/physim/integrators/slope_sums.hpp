@@ -27,8 +27,10 @@
 namespace physim::integrators {
 
 /// The nonzero weights of a combination sum_j a_j k_j, with their stages, in
-/// stage order. A structural type, so that a constant SlopeTerms is a template
-/// argument of the functions below.
+/// stage order. The functions below take a constexpr SlopeTerms with static
+/// storage as a template argument (a reference: Clang 14 takes no class or
+/// floating-point values as template arguments), so its weights are constants
+/// in their loops.
 struct SlopeTerms {
   static constexpr int kMaxTerms = 16;  ///< DOP853's 16 stages
   std::array<double, kMaxTerms> weight{};
@@ -52,7 +54,7 @@ struct SlopeTerms {
 namespace detail {
 
 /// The data of the slopes that `T` reads, in term order.
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 std::array<const double*, static_cast<std::size_t>(T.count)> slope_data(
     std::span<const VectorXd> k) {
   std::array<const double*, static_cast<std::size_t>(T.count)> data{};
@@ -63,7 +65,7 @@ std::array<const double*, static_cast<std::size_t>(T.count)> slope_data(
 }
 
 /// S_i = a_0 k_0,i + a_1 k_1,i + ... left to right.
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 inline double slope_sum_at(const std::array<const double*, static_cast<std::size_t>(T.count)>& data,
                            Index i) {
   double s = T.weight[0] * data[0][i];
@@ -96,27 +98,27 @@ template <class Body>
   }
 }
 
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 void slope_sum_loop(std::span<const VectorXd> k, double* __restrict sum, Index n) {
   const auto data = slope_data<T>(k);
   for_each_component(n, [&](Index i) { sum[i] = slope_sum_at<T>(data, i); });
 }
 
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 void scaled_slope_sum_loop(std::span<const VectorXd> k, double scale, double* __restrict out,
                            Index n) {
   const auto data = slope_data<T>(k);
   for_each_component(n, [&](Index i) { out[i] = slope_sum_at<T>(data, i) * scale; });
 }
 
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 void slope_step_loop(std::span<const VectorXd> k, const double* y, double h,
                      double* __restrict state, Index n) {
   const auto data = slope_data<T>(k);
   for_each_component(n, [&](Index i) { state[i] = y[i] + h * slope_sum_at<T>(data, i); });
 }
 
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 void slope_step_loop(std::span<const VectorXd> k, const double* y, double h,
                      double* __restrict state, double* __restrict sum, Index n) {
   const auto data = slope_data<T>(k);
@@ -132,7 +134,7 @@ inline void folded_first_slope_step_loop(const double* k0, const double* y, doub
   for_each_component(n, [&](Index i) { state[i] = y[i] + ha * k0[i]; });
 }
 
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 WeightedError scaled_slope_sum_norm_loop(std::span<const VectorXd> k, double h, const double* y0,
                                          const double* y1, const ErrorControl& control,
                                          double* __restrict error, Index n) {
@@ -149,7 +151,7 @@ WeightedError scaled_slope_sum_norm_loop(std::span<const VectorXd> k, double h, 
 }  // namespace detail
 
 /// sum_i = S_i.
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 void slope_sum(std::span<const VectorXd> k, VectorXd& sum) {
   static_assert(T.count >= 1, "a combination needs a nonzero weight");
   PHYSIM_ASSERT(sum.size() == k[static_cast<std::size_t>(T.stage[0])].size());
@@ -157,7 +159,7 @@ void slope_sum(std::span<const VectorXd> k, VectorXd& sum) {
 }
 
 /// out_i = S_i * scale (h sum d_j k_j: a dense-output coefficient).
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 void scaled_slope_sum(std::span<const VectorXd> k, double scale, VectorXd& out) {
   static_assert(T.count >= 1, "a combination needs a nonzero weight");
   PHYSIM_ASSERT(out.size() == k[static_cast<std::size_t>(T.stage[0])].size());
@@ -165,7 +167,7 @@ void scaled_slope_sum(std::span<const VectorXd> k, double scale, VectorXd& out) 
 }
 
 /// state_i = y_i + h * S_i (a stage state).
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 void slope_step(std::span<const VectorXd> k, const VectorXd& y, double h, VectorXd& state) {
   static_assert(T.count >= 1, "a combination needs a nonzero weight");
   PHYSIM_ASSERT(state.size() == y.size());
@@ -173,7 +175,7 @@ void slope_step(std::span<const VectorXd> k, const VectorXd& y, double h, Vector
 }
 
 /// sum_i = S_i and state_i = y_i + h * S_i (a solution and its slope sum).
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 void slope_step(std::span<const VectorXd> k, const VectorXd& y, double h, VectorXd& state,
                 VectorXd& sum) {
   static_assert(T.count >= 1, "a combination needs a nonzero weight");
@@ -181,18 +183,21 @@ void slope_step(std::span<const VectorXd> k, const VectorXd& y, double h, Vector
   detail::slope_step_loop<T>(k, y.data(), h, state.data(), sum.data(), y.size());
 }
 
-/// state_i = y_i + (h * a) * k_0,i: a second stage with h folded into its one
-/// coefficient first, the association of dopri5.f's Y1(I)=Y(I)+H*A21*K1(I).
-template <double A>
+/// state_i = y_i + (h * a) * k_0,i for T = {a on stage 0}: a second stage with h
+/// folded into its one coefficient first, the association of dopri5.f's
+/// Y1(I)=Y(I)+H*A21*K1(I).
+template <const SlopeTerms& T>
 void folded_first_slope_step(std::span<const VectorXd> k, const VectorXd& y, double h,
                              VectorXd& state) {
+  static_assert(T.count == 1 && T.stage[0] == 0, "a folded stage has one term, on stage 0");
   PHYSIM_ASSERT(state.size() == y.size());
-  detail::folded_first_slope_step_loop(k[0].data(), y.data(), h * A, state.data(), y.size());
+  detail::folded_first_slope_step_loop(k[0].data(), y.data(), h * T.weight[0], state.data(),
+                                       y.size());
 }
 
 /// error_i = S_i * h and its weighted RMS norm between y0 and y1, in one loop:
 /// the bits of scaled_slope_sum() followed by weighted_rms_norm().
-template <SlopeTerms T>
+template <const SlopeTerms& T>
 WeightedError scaled_slope_sum_norm(std::span<const VectorXd> k, double h, const VectorXd& y0,
                                     const VectorXd& y1, const ErrorControl& control,
                                     VectorXd& error) {
