@@ -74,12 +74,6 @@ std::vector<std::string_view> registered_names() {
   return names;
 }
 
-/// Methods that the registry holds but that do not integrate f(t, y).
-bool is_position_based(std::string_view name) {
-  const integrators::IntegratorInfo* info = integrators::find_integrator(name);
-  return info != nullptr && info->position_based;
-}
-
 /// The registry entry of `spec`, checked by parse_methods(), or a bug.
 const integrators::IntegratorInfo& info_of(const MethodSpec& spec) {
   const integrators::IntegratorInfo* info = integrators::find_integrator(spec.integrator);
@@ -221,7 +215,8 @@ std::vector<MethodSpec> parse_methods(std::string_view text) {
 std::vector<MethodSpec> default_methods() {
   std::vector<MethodSpec> methods;
   for (const auto& info : integrators::registry()) {
-    if (info.implicit || is_position_based(info.name)) continue;
+    // Position-based methods are in the registry but do not integrate f(t, y).
+    if (info.implicit || info.position_based) continue;
     methods.push_back({std::string(info.name), false});
   }
   return methods;
