@@ -109,59 +109,48 @@ TEST_CASE("a box dropped flat comes to rest without sinking", "[rigid][contact]"
   CHECK(ConstBodyView(s.model->layout, out.samples.back().y).x(2, 0) == Approx(0.1).margin(kLinearSlop + 0.5 * kG * h * h));
 }
 
+/// m1 = 1 kg (restitution ea) at 1 m/s meets m2 = 2 kg (restitution eb) at
+/// -0.5 m/s along x, no gravity, no planes; the pair's restitution is expected to
+/// be e. Newton's law of restitution with momentum conservation gives
+///   v1' = (m1 v1 + m2 v2 + m2 e (v2 - v1)) / (m1 + m2), v2' likewise.
+/// One contact point: the sequential impulses solve it exactly in the first
+/// sweep, so the velocities agree to rounding (1e-12 m/s). Nothing moves off
+/// the line of centres and nothing spins.
+void check_head_on(double ea, double eb, double e) {
+  std::ostringstream yaml;
+  yaml << "duration: 1.0\nsolver: {integrator: rk4, dt: 1.0e-3}\noutput: {rate: 10}\n"
+       << "rigid_bodies:\n"
+       << "  - {name: a, shape: sphere, size: 0.1, mass: 1.0, position: [-0.3, 0, 0], velocity: [1.0, 0, 0],"
+       << " restitution: " << ea << ", friction: 0.0}\n"
+       << "  - {name: b, shape: sphere, size: 0.15, mass: 2.0, position: [0.3, 0, 0], velocity: [-0.5, 0, 0],"
+       << " restitution: " << eb << ", friction: 0.0}\n";
+  const auto s = load(yaml.str());
+  const auto out = run(s);
+  REQUIRE(out.result.exit_code == ExitCode::kSuccess);
+  const double m1 = 1, m2 = 2, v1 = 1, v2 = -0.5;
+  const double v1e = (m1 * v1 + m2 * v2 + m2 * e * (v2 - v1)) / (m1 + m2);
+  const double v2e = (m1 * v1 + m2 * v2 + m1 * e * (v1 - v2)) / (m1 + m2);
+  const ConstBodyView b(s.model->layout, out.samples.back().y);
+  CHECK(b.P(0, 0) / m1 == Approx(v1e).margin(1e-12));
+  CHECK(b.P(0, 1) / m2 == Approx(v2e).margin(1e-12));
+  CHECK(b.P.block(1, 0, 2, 2).norm() < 1e-15);
+  CHECK(b.L.norm() < 1e-15);
+}
+
 TEST_CASE("two spheres head on match the closed form for e = 1, 0.5, 0", "[rigid][contact]") {
-  // No gravity, no planes: m1 = 1 kg at 1 m/s meets m2 = 2 kg at -0.5 m/s along
-  // x. Newton's law of restitution with momentum conservation:
-  //   v1' = (m1 v1 + m2 v2 + m2 e (v2 - v1)) / (m1 + m2), v2' likewise.
-  // One contact point: the sequential impulses solve it exactly in the first
-  // sweep, so the velocities agree to rounding (1e-12 m/s).
   for (double e : {1.0, 0.5, 0.0}) {
     INFO("e = " << e);
-    std::ostringstream yaml;
-    yaml << "duration: 1.0\nsolver: {integrator: rk4, dt: 1.0e-3}\noutput: {rate: 10}\n"
-         << "rigid_bodies:\n"
-         << "  - {name: a, shape: sphere, size: 0.1, mass: 1.0, position: [-0.3, 0, 0], velocity: [1.0, 0, 0],"
-         << " restitution: " << e << ", friction: 0.0}\n"
-         << "  - {name: b, shape: sphere, size: 0.15, mass: 2.0, position: [0.3, 0, 0], velocity: [-0.5, 0, 0],"
-         << " restitution: " << e << ", friction: 0.0}\n";
-    const auto s = load(yaml.str());
-    const auto out = run(s);
-    REQUIRE(out.result.exit_code == ExitCode::kSuccess);
-    const double m1 = 1, m2 = 2, v1 = 1, v2 = -0.5;
-    const double v1e = (m1 * v1 + m2 * v2 + m2 * e * (v2 - v1)) / (m1 + m2);
-    const double v2e = (m1 * v1 + m2 * v2 + m1 * e * (v1 - v2)) / (m1 + m2);
-    const ConstBodyView b(s.model->layout, out.samples.back().y);
-    CHECK(b.P(0, 0) / m1 == Approx(v1e).margin(1e-12));
-    CHECK(b.P(0, 1) / m2 == Approx(v2e).margin(1e-12));
-    CHECK(b.P.block(1, 0, 2, 2).norm() < 1e-15);  // nothing off the line of centres
-    CHECK(b.L.norm() < 1e-15);                    // and no spin
+    check_head_on(e, e, e);
   }
 }
 
 TEST_CASE("two spheres of different restitution bounce with the larger one", "[rigid][contact]") {
-  // The head-on collision above with e_a = 0.2 and e_b = 0.8: the pair's
-  // restitution is the larger, 0.8 (README "Impulse response": the mixing rule
-  // of Box2D's b2MixRestitution, as for particle pairs), in both orders of the
-  // bodies. Same closed form and the same rounding bound as above.
+  // e_a = 0.2 and e_b = 0.8: the pair's restitution is the larger, 0.8 (the
+  // mixing rule of Box2D's b2MixRestitution, as for particle pairs), in both
+  // orders of the bodies.
   for (const bool swapped : {false, true}) {
     INFO("swapped = " << swapped);
-    const double ea = swapped ? 0.8 : 0.2, eb = swapped ? 0.2 : 0.8, e = 0.8;
-    std::ostringstream yaml;
-    yaml << "duration: 1.0\nsolver: {integrator: rk4, dt: 1.0e-3}\noutput: {rate: 10}\n"
-         << "rigid_bodies:\n"
-         << "  - {name: a, shape: sphere, size: 0.1, mass: 1.0, position: [-0.3, 0, 0], velocity: [1.0, 0, 0],"
-         << " restitution: " << ea << ", friction: 0.0}\n"
-         << "  - {name: b, shape: sphere, size: 0.15, mass: 2.0, position: [0.3, 0, 0], velocity: [-0.5, 0, 0],"
-         << " restitution: " << eb << ", friction: 0.0}\n";
-    const auto s = load(yaml.str());
-    const auto out = run(s);
-    REQUIRE(out.result.exit_code == ExitCode::kSuccess);
-    const double m1 = 1, m2 = 2, v1 = 1, v2 = -0.5;
-    const double v1e = (m1 * v1 + m2 * v2 + m2 * e * (v2 - v1)) / (m1 + m2);
-    const double v2e = (m1 * v1 + m2 * v2 + m1 * e * (v1 - v2)) / (m1 + m2);
-    const ConstBodyView b(s.model->layout, out.samples.back().y);
-    CHECK(b.P(0, 0) / m1 == Approx(v1e).margin(1e-12));
-    CHECK(b.P(0, 1) / m2 == Approx(v2e).margin(1e-12));
+    check_head_on(swapped ? 0.8 : 0.2, swapped ? 0.2 : 0.8, 0.8);
   }
 }
 
