@@ -550,6 +550,18 @@ struct OdeintSystem {
   }
 };
 
+/// physim's starting step (Hairer's HINIT) for `p` at rtol = atol = tol, which
+/// odeint starts from.
+double hinit_step(const Problem& p, double tol) {
+  Dopri5Integrator hinit;
+  ErrorControl control;
+  control.rtol = tol;
+  control.atol = tol;
+  hinit.set_error_control(control);
+  int unused = 0;
+  return hinit.initial_step(make_system(p), p.t0, p.y0, p.t_end - p.t0, unused);
+}
+
 /// odeint's controlled Dormand-Prince 5(4), integrate_adaptive from t0 to t_end
 /// (it clips the last step to land there) with the given first step. Its error
 /// check is a max norm, err = max_i |e_i| / (atol + rtol (|x_i| + h |x'_i|)), where
@@ -592,13 +604,7 @@ int print_timing(int repeats, double min_sample) {
 #if PHYSIM_BENCH_HAVE_ODEINT
       // odeint starts from physim's HINIT step, computed once outside the timing
       // (physim's runs pay HINIT's 2 evaluations; odeint's do not).
-      Dopri5Integrator hinit;
-      ErrorControl control;
-      control.rtol = tol;
-      control.atol = tol;
-      hinit.set_error_control(control);
-      int unused = 0;
-      const double h0 = hinit.initial_step(make_system(p), p.t0, p.y0, p.t_end - p.t0, unused);
+      const double h0 = hinit_step(p, tol);
       TimedRun odeint_run;
       Subject odeint_subject([&] { odeint_run = run_odeint_dopri5(p, tol, h0); });
       time_alternating({&physim, &odeint_subject}, repeats, min_sample);
@@ -621,15 +627,7 @@ int print_timing(int repeats, double min_sample) {
   TimedRun run;
 #if PHYSIM_BENCH_HAVE_ODEINT
   double h0 = 0.0;
-  if (odeint_side) {
-    Dopri5Integrator hinit;
-    ErrorControl control;
-    control.rtol = tol;
-    control.atol = tol;
-    hinit.set_error_control(control);
-    int unused = 0;
-    h0 = hinit.initial_step(make_system(p), p.t0, p.y0, p.t_end - p.t0, unused);
-  }
+  if (odeint_side) h0 = hinit_step(p, tol);
   for (int r = 0; r < runs; ++r) run = odeint_side ? run_odeint_dopri5(p, tol, h0) : run_physim_dopri5(p, tol);
 #else
   (void)odeint_side;
