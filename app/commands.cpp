@@ -226,7 +226,7 @@ int run_command(const RunOptions& given) {
       .key("output").value(final_file)
       .key("scene").value(scene.source_path)
       .key("integrator").value(settings.integrator)
-      .key("adaptive").value(sim::step_control_name(scene.solver.control))
+      .key("adaptive").value(integrators::step_control_name(scene.solver.control))
       .key("dt").value(fixed ? grid.dt_effective : settings.dt)
       .key("threads").value(settings.threads)
       .key("accepted_steps").value(result.stats.accepted_steps)

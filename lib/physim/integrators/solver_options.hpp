@@ -2,8 +2,10 @@
 /// The solver settings of a run (the scene's `solver:` block), each default
 /// written once (MuJoCo's mjOption / mj_defaultOption): the scene loader fills
 /// them from the file, the simulator runs with them.
+#include <array>
 #include <limits>
 #include <string>
+#include <string_view>
 
 namespace physim::integrators {
 
@@ -13,6 +15,19 @@ enum class StepControl {
   kDoubling,  ///< doubling: step doubling around a fixed-step explicit method
   kEmbedded,  ///< embedded: the method's embedded error estimate
 };
+
+/// Every step control, in the order the scene's solver.adaptive lists them.
+inline constexpr std::array kStepControls{StepControl::kFixed, StepControl::kDoubling, StepControl::kEmbedded};
+
+/// The scene's name of a step control: "none", "doubling" or "embedded".
+constexpr std::string_view step_control_name(StepControl control) {
+  switch (control) {
+    case StepControl::kDoubling: return "doubling";
+    case StepControl::kEmbedded: return "embedded";
+    case StepControl::kFixed: break;
+  }
+  return "none";
+}
 
 struct SolverOptions {
   std::string integrator = "dopri5";  ///< a name from integrators::registry()

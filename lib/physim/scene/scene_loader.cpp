@@ -378,16 +378,14 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
   const Field* mode_field = solver.find("adaptive");
   if (mode_field == nullptr) return;
   adaptive_given_ = true;
-  if (mode == "none") {
-    s.control = StepControl::kFixed;
-  } else if (mode == "doubling") {
-    s.control = StepControl::kDoubling;
-  } else if (mode == "embedded") {
-    s.control = StepControl::kEmbedded;
+  std::vector<std::string_view> names;
+  for (const StepControl control : integrators::kStepControls) names.push_back(integrators::step_control_name(control));
+  const auto named = std::find(names.begin(), names.end(), mode);
+  if (named != names.end()) {
+    s.control = integrators::kStepControls[static_cast<std::size_t>(named - names.begin())];
   } else {
     sink_.error(mode_field->mark(), solver.path_of("adaptive"),
-                "unknown step-size control '" + mode + "'" +
-                    did_you_mean(mode, std::vector<std::string_view>{"none", "doubling", "embedded"}),
+                "unknown step-size control '" + mode + "'" + did_you_mean(mode, names),
                 "use none, doubling or embedded");
     return;
   }

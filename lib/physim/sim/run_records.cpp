@@ -4,15 +4,6 @@
 
 namespace physim::sim {
 
-std::string_view step_control_name(StepControl control) {
-  switch (control) {
-    case StepControl::kDoubling: return "doubling";
-    case StepControl::kEmbedded: return "embedded";
-    case StepControl::kFixed: break;
-  }
-  return "none";
-}
-
 double reported_dt(const SimulationSettings& settings, const TimeGrid& grid) {
   if (settings.control == StepControl::kFixed) return grid.dt_effective;
   return settings.dt_given ? settings.dt : 0.0;
@@ -27,7 +18,7 @@ output::RunInfo run_info(const scene::SceneDesc& scene, const Model& model, cons
   info.scene_sha256 = sha256_hex(scene.source_text);
   info.overrides = scene.overrides;
   info.integrator = settings.integrator;
-  info.adaptive = std::string(step_control_name(scene.solver.control));
+  info.adaptive = std::string(integrators::step_control_name(scene.solver.control));
   info.rtol = settings.rtol;
   info.atol = settings.atol;
   info.dt_min = settings.dt_min;

@@ -3,17 +3,12 @@
 /// (output::RunInfo: scene, overrides, solver settings) and the fixed topology
 /// of what it simulates (output::ParticleTopology: names, masses, springs,
 /// triangles, bodies), from the loaded scene, its Model and the settings.
-#include <string_view>
-
 #include "physim/model/model.hpp"
 #include "physim/output/trajectory_writer.hpp"
 #include "physim/scene/scene_desc.hpp"
 #include "physim/sim/simulator.hpp"
 
 namespace physim::sim {
-
-/// "none", "doubling" or "embedded": the scene's solver.adaptive.
-std::string_view step_control_name(StepControl control);
 
 /// The step a run reports: dt_effective for fixed steps, the given first step
 /// for adaptive ones (0 when the method chose it).
