@@ -6,7 +6,11 @@
 #include <fstream>
 #include <iostream>
 
+#include "exit_summary.hpp"
+#include "frames_location.hpp"
 #include "frames_pipeline.hpp"
+#include "output_lock.hpp"
+#include "overwrite_policy.hpp"
 #include "json_writer.hpp"
 #include "physim/constraints/constraint_solver.hpp"
 #include "resume.hpp"
@@ -20,6 +24,7 @@
 #include "physim/core/thread_pool.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/output/trajectory_writer.hpp"
+#include "physim/output/run_status_amend.hpp"
 #include "physim/output/xdmf_sidecar.hpp"
 #include "physim/scene/build_model.hpp"
 #include "physim/scene/scene_loader.hpp"
@@ -37,6 +42,7 @@ constexpr double kDtWarnRelative = 1.0e-9;
 
 void print_diagnostics(const SceneError& error) {
   for (const Diagnostic& d : error.diagnostics()) std::cerr << d.format() << '\n';
+  if (!error.diagnostics().empty()) remember_failure(error.diagnostics().front().format());
 }
 
 
@@ -49,17 +55,6 @@ std::string default_output_path(const scene::SceneDesc& scene) {
 double relative_drift(double initial, double final) {
   if (initial == 0.0) return std::nan("");
   return (final - initial) / std::abs(initial);
-}
-
-void write_summary(const std::string& target, const std::string& text) {
-  if (target.empty()) return;
-  if (target == "-") {
-    std::cout << text << '\n' << std::flush;
-    return;
-  }
-  std::ofstream file(target, std::ios::binary | std::ios::trunc);
-  file << text << '\n';
-  if (!file) throw IoError("cannot write summary '" + target + "'");
 }
 
 }  // namespace
@@ -87,30 +82,119 @@ int load_scene_or_report(const std::string& path, const std::vector<std::string>
   }
 }
 
-void print_error(const std::string& message) { std::cerr << "physim: error: " << message << '\n'; }
+void print_error(const std::string& message) {
+  std::cerr << "physim: error: " << message << '\n';
+  remember_failure(message);
+}
 void print_warning(const std::string& message) { std::cerr << "physim: warning: " << message << '\n'; }
 
-int run_command(const RunOptions& given) {
-  const auto wall_start = std::chrono::steady_clock::now();
+namespace {
+
+/// What run_scene() leaves for the summary of an early exit.
+struct RunOutcome {
+  bool summary_written = false;
+  std::string output;  ///< the output the run writes (or would have); empty: not known yet
+};
+
+std::string strip_partial(const std::string& path) {
+  constexpr std::string_view kPartial = ".partial";
+  if (path.size() > kPartial.size() && path.compare(path.size() - kPartial.size(), kPartial.size(), kPartial) == 0) {
+    return path.substr(0, path.size() - kPartial.size());
+  }
+  return path;
+}
+
+/// Takes `lock` at `lock_path` for `what`; 0, or 7 (busy) / 4 after printing why.
+int take_lock(OutputLock& lock, const std::string& lock_path, const std::string& what) {
+  std::string message;
+  switch (lock.acquire(lock_path, message)) {
+    case OutputLock::Outcome::kAcquired: return 0;
+    case OutputLock::Outcome::kBusy:
+      print_error(busy_message(what, message));
+      return to_int(ExitCode::kBusy);
+    case OutputLock::Outcome::kError: break;
+  }
+  print_error(message);
+  return to_int(ExitCode::kIo);
+}
+
+int run_scene(const RunOptions& given, std::chrono::steady_clock::time_point wall_start, RunOutcome& outcome) {
   // One point of a sweep: the manifest supplies overrides and output (sweep_command.cpp).
   RunOptions options = given;
   if (!options.sweep.empty() || options.index >= 0) {
     if (const int code = apply_sweep_point(options); code != 0) return code;
   }
+  if (options.output_path == "-") {
+    print_error("-o -: an HDF5 trajectory cannot be written to stdout; name a file (./- for a file named '-')");
+    return to_int(ExitCode::kUsage);
+  }
+  if (options.force && options.no_clobber) {
+    print_error("--force and --no-clobber contradict each other; give one");
+    return to_int(ExitCode::kUsage);
+  }
   scene::SceneDesc scene;
   if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene); code != 0) return code;
+
+  // The output: -o as given; the scene's output.path or <stem>.h5 under
+  // --output-dir; a resumed run's own file.
+  std::string output_path = options.output_path.empty() ? default_output_path(scene) : options.output_path;
+  if (options.output_path.empty() && !options.output_dir.empty()) {
+    // Scene paths are relative without '..' (the loader checks), so they stay under the directory.
+    const std::filesystem::path resolved = std::filesystem::path(options.output_dir) / output_path;
+    std::error_code error;
+    std::filesystem::create_directories(resolved.parent_path(), error);
+    if (error) {
+      print_error("cannot create '" + resolved.parent_path().string() + "' (--output-dir): " + error.message());
+      return to_int(ExitCode::kIo);
+    }
+    output_path = resolved.string();
+  }
+  if (!options.resume.empty()) {
+    if (!options.output_path.empty() && options.output_path != strip_partial(options.resume)) {
+      print_error("-o '" + options.output_path + "' does not match --resume '" + options.resume +
+                  "': a resumed run keeps its file");
+      return to_int(ExitCode::kUsage);
+    }
+    output_path = strip_partial(options.resume);
+  }
+  outcome.output = output_path;
+  const bool want_frames = scene.output.frames.has_value() || !options.frames_dir.empty();
+  const std::string frames_dir =
+      want_frames ? resolve_frames_dir(scene, options.frames_dir, output_path, !options.sweep.empty()) : "";
+
+  // The lock, for the whole life of the run: before anything is removed,
+  // until the final rename, the sidecar and the summary (output_lock.hpp).
+  OutputLock lock;
+  if (const int code = take_lock(lock, output_lock_path(output_path), output_path); code != 0) return code;
+  OutputLock frames_lock;
+  if (want_frames) {
+    std::error_code error;
+    std::filesystem::create_directories(frames_dir, error);
+    if (error) {
+      print_error("cannot create the frames directory '" + frames_dir + "': " + error.message());
+      return to_int(ExitCode::kIo);
+    }
+    if (const int code = take_lock(frames_lock, frames_lock_path(frames_dir), frames_dir); code != 0) return code;
+  }
+
+  // What the run may replace (overwrite_policy.hpp), checked holding the lock.
+  const RunFiles files{output_path, output_path + ".partial", output::xdmf_path_for(output_path), frames_dir};
+  const bool resuming = !options.resume.empty();
+  {
+    const Clobber clobber = options.force ? Clobber::kForce : options.no_clobber ? Clobber::kNever : Clobber::kPolicy;
+    std::string message;
+    if (const int code = check_overwrite(files, options.scene_path, clobber, resuming, message); code != 0) {
+      print_error(message);
+      return code;
+    }
+  }
 
   // Resource limits, before anything large is allocated (resource_check.cpp).
   const sim::SimulationSettings settings = simulation_settings(scene, options.threads);
   sim::ResourceEstimate estimate;
-  {
-    std::string planned = options.output_path.empty() ? default_output_path(scene) : options.output_path;
-    if (options.output_path.empty() && !options.output_dir.empty()) planned = options.output_dir + "/" + planned;
-    if (!options.resume.empty()) planned = options.resume;
-    const bool frames = !options.frames_dir.empty();
-    if (const int code = check_resources(scene, settings, options.max_memory, planned, estimate, frames); code != 0) {
-      return code;
-    }
+  if (const int code = check_resources(scene, settings, options.max_memory, output_path, estimate, want_frames);
+      code != 0) {
+    return code;
   }
 
   const Model model = scene::build_model(scene);
@@ -130,28 +214,10 @@ int run_command(const RunOptions& given) {
                   " s (" + std::to_string(grid.steps_per_interval) + " steps per sample)");
   }
 
-  std::string output_path = options.output_path.empty() ? default_output_path(scene) : options.output_path;
-  if (options.output_path.empty() && !options.output_dir.empty()) {
-    // Scene paths are relative without '..' (the loader checks), so they stay under the directory.
-    const std::filesystem::path resolved = std::filesystem::path(options.output_dir) / output_path;
-    std::error_code error;
-    std::filesystem::create_directories(resolved.parent_path(), error);
-    if (error) {
-      print_error("cannot create '" + resolved.parent_path().string() + "' (--output-dir): " + error.message());
-      return to_int(ExitCode::kIo);
-    }
-    output_path = resolved.string();
-  }
-
   // Checkpoints and signals (sim/checkpoint.hpp); --resume continues a partial file.
   output::ResumePoint resume;
-  if (!options.resume.empty()) {
-    const std::string asked = options.output_path;
+  if (resuming) {
     if (const int code = load_resume_point(options.resume, scene, resume, output_path); code != 0) return code;
-    if (!asked.empty() && asked != output_path) {
-      print_error("-o '" + asked + "' does not match --resume '" + options.resume + "': a resumed run keeps its file");
-      return to_int(ExitCode::kUsage);
-    }
     try {
       simulator.resume_from(resume.checkpoint);
     } catch (const std::runtime_error& e) {
@@ -163,23 +229,35 @@ int run_command(const RunOptions& given) {
   const output::RunInfo info = sim::run_info(scene, model, settings, grid);
   const output::ParticleTopology topology = sim::particle_topology(model);
 
+  // The previous run of these files goes now, after every check that could
+  // refuse the run: a failed re-run never leaves it beside the new .partial.
+  {
+    std::string message;
+    if (const int code = remove_previous_run(files, resuming, message); code != 0) {
+      print_error(message);
+      return code;
+    }
+  }
+
   sim::RunResult result;
   std::string final_file;
   std::optional<FramePipeline> frames;
   try {
     // Frames, when the scene or --frames asks: made from the samples as they come.
-    if (scene.output.frames || !options.frames_dir.empty()) {
-      const render::FrameSettings frame_options = frame_settings(scene, options.frames_dir);
+    if (want_frames) {
+      const render::FrameSettings frame_options = frame_settings(scene, frames_dir);
+      const render::FrameProvenance provenance =
+          frame_provenance(info.scene_sha256, scene.source_path, scene.overrides, output_path);
       const std::int64_t last = render::last_frame_at_or_before(settings.duration, frame_options.fps);
-      if (options.resume.empty()) {
-        frames.emplace(model, frame_options, sim::frame_state(model, simulator.state().y), info.scene_sha256,
+      if (!resuming) {
+        frames.emplace(model, frame_options, sim::frame_state(model, simulator.state().y), provenance,
                        render::FrameRange{0, last}, last + 1, show_progress(options.quiet));
       } else {
         // Resumed: the camera from the file's first sample, as the first run
         // had it; the frames after the checkpoint, interpolated from its state.
         const double t = resume.checkpoint.time;
         const render::FrameRange range{render::last_frame_at_or_before(t, frame_options.fps) + 1, last};
-        frames.emplace(model, frame_options, first_sample_state(options.resume, model), info.scene_sha256, range,
+        frames.emplace(model, frame_options, first_sample_state(options.resume, model), provenance, range,
                        range.last - range.first + 1, show_progress(options.quiet));
         if (!frames->sequencer().done()) sim::add_frame_sample(model, t, simulator.state().y, frames->sequencer());
       }
@@ -187,21 +265,20 @@ int run_command(const RunOptions& given) {
     output::WriterOptions writer_options;
     writer_options.flush_interval_seconds = options.flush_interval;
     std::unique_ptr<output::TrajectoryWriter> writer_storage =
-        options.resume.empty()
-            ? std::make_unique<output::TrajectoryWriter>(output_path, info, topology, writer_options)
-            : std::make_unique<output::TrajectoryWriter>(
-                  output_path, output::ResumeRows{resume.checkpoint.sample_rows, resume.checkpoint.solver_rows},
-                  writer_options);
+        !resuming ? std::make_unique<output::TrajectoryWriter>(output_path, info, topology, writer_options)
+                  : std::make_unique<output::TrajectoryWriter>(
+                        output_path, output::ResumeRows{resume.checkpoint.sample_rows, resume.checkpoint.solver_rows},
+                        writer_options);
     output::TrajectoryWriter& writer = *writer_storage;
+    outcome.output = writer.partial_path();
     sim::WriterRecorder recorder(writer);
     std::optional<sim::FramesRecorder> framed;
     if (frames) framed.emplace(&recorder, frames->sequencer());
     result = simulator.run(framed ? static_cast<sim::Recorder*>(&*framed) : &recorder);
     if (frames) frames->finish();
-    writer.finish(result.status, result.exit_code, result.reason, result.stats);
+    // A complete run takes its final name last, below: after its sidecar and summary.
+    writer.finish(result.status, result.exit_code, result.reason, result.stats, /*rename=*/false);
     final_file = result.status == output::RunStatus::kComplete ? writer.final_path() : writer.partial_path();
-    // The ParaView sidecar of a complete run (output/xdmf_sidecar.hpp).
-    if (result.status == output::RunStatus::kComplete) output::write_xdmf_sidecar(final_file);
   } catch (const IoError& e) {
     if (frames) frames->finish();
     print_error(e.what());
@@ -218,39 +295,104 @@ int run_command(const RunOptions& given) {
     print_error("numerical failure: " + result.reason + "; the samples written so far are in '" + final_file + "'");
   }
 
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  JsonWriter json;
-  json.begin_object()
-      .key("status").value(output::to_string(result.status))
-      .key("exit_code").value(to_int(result.exit_code))
-      .key("output").value(final_file)
-      .key("scene").value(scene.source_path)
-      .key("integrator").value(settings.integrator)
-      .key("adaptive").value(integrators::step_control_name(scene.solver.control))
-      .key("dt").value(fixed ? grid.dt_effective : settings.dt)
-      .key("threads").value(settings.threads)
-      .key("accepted_steps").value(result.stats.accepted_steps)
-      .key("rejected_steps").value(result.stats.rejected_steps)
-      .key("rhs_evaluations").value(result.stats.rhs_evaluations)
-      .key("samples").value(result.samples)
-      .key("final_time").value(result.stats.final_time)
-      .key("wall_seconds").value(wall)
-      .key("initial_energy").value(result.initial_energy)
-      .key("final_energy").value(result.final_energy)
-      .key("relative_energy_drift").value(relative_drift(result.initial_energy, result.final_energy))
-      .key("estimated_memory_bytes").value(estimate.memory_bytes)
-      .key("estimated_output_bytes").value(estimate.output_bytes)
-      .key("peak_memory_bytes").value(sim::peak_resident_bytes());
-  if (!result.reason.empty()) json.key("failure_reason").value(result.reason);
-  if (frames) json.key("frames").value(frames->frames_written()).key("render_seconds").value(frames->render_seconds());
-  json.end_object();
+  const auto summary = [&](const std::string& status, int exit_code, const std::string& output_file,
+                           const std::string& reason) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    JsonWriter json;
+    json.begin_object()
+        .key("status").value(status)
+        .key("exit_code").value(exit_code)
+        .key("output").value(output_file)
+        .key("scene").value(scene.source_path)
+        .key("integrator").value(settings.integrator)
+        .key("adaptive").value(integrators::step_control_name(scene.solver.control))
+        .key("dt").value(fixed ? grid.dt_effective : settings.dt)
+        .key("threads").value(settings.threads)
+        .key("accepted_steps").value(result.stats.accepted_steps)
+        .key("rejected_steps").value(result.stats.rejected_steps)
+        .key("rhs_evaluations").value(result.stats.rhs_evaluations)
+        .key("samples").value(result.samples)
+        .key("final_time").value(result.stats.final_time)
+        .key("wall_seconds").value(wall)
+        .key("initial_energy").value(result.initial_energy)
+        .key("final_energy").value(result.final_energy)
+        .key("relative_energy_drift").value(relative_drift(result.initial_energy, result.final_energy))
+        .key("estimated_memory_bytes").value(estimate.memory_bytes)
+        .key("estimated_output_bytes").value(estimate.output_bytes)
+        .key("peak_memory_bytes").value(sim::peak_resident_bytes());
+    if (!reason.empty()) json.key("failure_reason").value(reason);
+    if (frames) json.key("frames").value(frames->frames_written()).key("render_seconds").value(frames->render_seconds());
+    json.end_object();
+    return json.str();
+  };
+
+  if (result.status != output::RunStatus::kComplete) {
+    outcome.summary_written = true;
+    try {
+      write_summary_text(options.summary_json,
+                         summary(output::to_string(result.status), to_int(result.exit_code), final_file, result.reason));
+    } catch (const IoError& e) {
+      print_error(e.what());
+      return to_int(ExitCode::kIo);
+    }
+    return to_int(result.exit_code);
+  }
+
+  // Complete: the ParaView sidecar (output/xdmf_sidecar.hpp), the summary,
+  // then the final name. A failure on the way marks the file failed, so it
+  // never claims "complete" for a run that exits 4.
+  const std::string partial = files.partial;
+  std::string sidecar;
   try {
-    write_summary(options.summary_json, json.str());
+    sidecar = output::write_xdmf_sidecar(partial, output_path);
+    write_summary_text(options.summary_json, summary("complete", 0, output_path, ""));
+    std::error_code error;
+    std::filesystem::rename(partial, output_path, error);
+    if (error) throw IoError("cannot rename '" + partial + "' to '" + output_path + "': " + error.message());
   } catch (const IoError& e) {
     print_error(e.what());
+    std::error_code ignored;
+    if (!sidecar.empty()) std::filesystem::remove(sidecar, ignored);
+    try {
+      output::mark_run_failed(partial, ExitCode::kIo, e.what());
+    } catch (const IoError& again) {
+      print_error(again.what());
+    }
+    outcome.output = partial;
+    try {
+      write_summary_text(options.summary_json, summary("failed", to_int(ExitCode::kIo), partial, e.what()));
+      outcome.summary_written = true;
+    } catch (const IoError&) {
+      // The summary's own target failed: nothing more can be written there.
+      outcome.summary_written = true;
+    }
     return to_int(ExitCode::kIo);
   }
-  return to_int(result.exit_code);
+  outcome.summary_written = true;
+  return 0;
+}
+
+}  // namespace
+
+int run_command(const RunOptions& given) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  RunOutcome outcome;
+  const int code = run_scene(given, wall_start, outcome);
+  if (outcome.summary_written || given.summary_json.empty()) return code;
+  // An early exit: the summary still says how the run ended (exit_summary.hpp).
+  EarlyExit exit;
+  exit.exit_code = code;
+  exit.reason = remembered_failure();
+  exit.output = outcome.output;
+  exit.scene = given.scene_path;
+  exit.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  try {
+    write_summary_text(given.summary_json, early_summary_json(exit));
+  } catch (const IoError& e) {
+    print_error(e.what());
+    return code == 0 ? to_int(ExitCode::kIo) : code;
+  }
+  return code;
 }
 
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
@@ -274,11 +416,15 @@ int info_command(const std::string& path, bool json) {
     print_error(e.what());
     return to_int(ExitCode::kIo);
   }
+  // A "running" file nobody writes any more is a dead run (output_lock.hpp).
+  std::string writer;
+  const std::string status = live_status(path, info.status, &writer);
   if (json) {
     JsonWriter w;
     w.begin_object()
         .key("path").value(info.path)
-        .key("status").value(info.status)
+        .key("status").value(status)
+        .key("recorded_status").value(info.status)
         .key("exit_code").value(info.exit_code)
         .key("failure_reason").value(info.failure_reason)
         .key("scene_name").value(info.scene_name)
@@ -287,8 +433,9 @@ int info_command(const std::string& path, bool json) {
         .key("physim_version").value(info.physim_version)
         .key("overrides").begin_array();
     for (const auto& o : info.overrides) w.value(o);
-    w.end_array()
-        .key("particle_count").value(info.particle_count)
+    w.end_array().key("writer");
+    if (writer.empty()) w.null(); else w.value(writer);
+    w.key("particle_count").value(info.particle_count)
         .key("spring_count").value(info.spring_count)
         .key("triangle_count").value(info.triangle_count)
         .key("sample_count").value(info.sample_count)
@@ -304,7 +451,15 @@ int info_command(const std::string& path, bool json) {
     return 0;
   }
   std::cout << "file:        " << info.path << '\n'
-            << "status:      " << info.status << " (exit code " << info.exit_code << ")\n";
+            << "status:      " << status;
+  if (status == "dead") {
+    std::cout << " (the file says running, but no process holds its lock: the run was killed; `--resume` it if it"
+                 " has a checkpoint, else run it again)\n";
+  } else if (!writer.empty()) {
+    std::cout << " (written by " << writer << ")\n";
+  } else {
+    std::cout << " (exit code " << info.exit_code << ")\n";
+  }
   if (!info.failure_reason.empty()) std::cout << "reason:      " << info.failure_reason << '\n';
   std::cout << "scene:       " << info.scene_name << " (sha256 " << info.scene_sha256 << ")\n"
             << "integrator:  " << info.integrator << '\n'

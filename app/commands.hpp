@@ -28,6 +28,8 @@ struct RunOptions {
   std::string sweep;                      ///< --sweep MANIFEST: run one point of a sweep
   long long index = -1;                   ///< --index I: which point
   std::string max_memory;                 ///< --max-memory SIZE; empty: the machine's memory
+  bool force = false;                     ///< --force: replace what the overwrite policy keeps (overwrite_policy.hpp)
+  bool no_clobber = false;                ///< --no-clobber: replace nothing
 };
 
 /// `physim render`: PNG frames from a saved trajectory.

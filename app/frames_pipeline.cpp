@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "physim/core/errors.hpp"
@@ -49,17 +50,32 @@ render::FrameState first_sample_state(const std::string& path, const Model& mode
   return state;
 }
 
+render::FrameProvenance frame_provenance(const std::string& scene_sha256, const std::string& scene_path,
+                                         const std::vector<std::string>& overrides, const std::string& output_path) {
+  render::FrameProvenance p(scene_sha256);
+  p.scene = scene_path;
+  for (const std::string& o : overrides) p.overrides += (p.overrides.empty() ? "--set " : " --set ") + o;
+  // The run's name: its final file name (a resumed or rendered .partial names the same run).
+  std::string name = std::filesystem::path(output_path).filename().string();
+  constexpr std::string_view kPartial = ".partial";
+  if (name.size() > kPartial.size() && name.compare(name.size() - kPartial.size(), kPartial.size(), kPartial) == 0) {
+    name.resize(name.size() - kPartial.size());
+  }
+  p.run = name;
+  return p;
+}
+
 bool show_progress(bool quiet) { return !quiet && isatty(STDERR_FILENO) == 1; }
 
 FramePipeline::FramePipeline(const Model& model, const render::FrameSettings& settings,
-                             const render::FrameState& first, const std::string& scene_sha256,
+                             const render::FrameState& first, const render::FrameProvenance& provenance,
                              render::FrameRange range, std::int64_t frame_count, bool progress)
     : sequencer_(settings.fps, range,
                  [this](std::int64_t frame, double t, const render::FrameState& state) { emit(frame, t, state); }),
       frame_count_(frame_count),
       progress_(progress) {
   const render::SceneGeometry geometry = render::scene_geometry(model);
-  sink_ = render::make_frame_sink({&geometry, &settings, &first, &scene_sha256});
+  sink_ = render::make_frame_sink({&geometry, &settings, &first, &provenance});
 }
 
 FramePipeline::~FramePipeline() = default;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "physim/model/model.hpp"
 #include "physim/render/frame_clock.hpp"
@@ -26,7 +27,7 @@ class FramePipeline {
   /// which there are `frame_count` (for progress).
   /// @throws render::RenderError (no render module, no GL context), IoError.
   FramePipeline(const Model& model, const render::FrameSettings& settings, const render::FrameState& first,
-                const std::string& scene_sha256, render::FrameRange range, std::int64_t frame_count,
+                const render::FrameProvenance& provenance, render::FrameRange range, std::int64_t frame_count,
                 bool progress);
   ~FramePipeline();
 
@@ -51,6 +52,10 @@ class FramePipeline {
 /// The state of sample 0 of the trajectory at `path` (positions, and body
 /// centres and orientations when `model` has bodies). @throws IoError.
 render::FrameState first_sample_state(const std::string& path, const Model& model);
+
+/// What the frames of the run writing `output_path` name (FrameProvenance).
+render::FrameProvenance frame_provenance(const std::string& scene_sha256, const std::string& scene_path,
+                                         const std::vector<std::string>& overrides, const std::string& output_path);
 
 /// True when progress should be shown: not quiet and stderr is a terminal.
 bool show_progress(bool quiet);

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "exit_summary.hpp"
 #include "physim/core/status.hpp"
 #include "physim/core/version.hpp"
 
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--sweep", run.sweep, "run one point of the sweep manifest MANIFEST (physim sweep)");
   run_cmd->add_option("--index", run.index, "the point of --sweep to run, 0-based (e.g. $SLURM_ARRAY_TASK_ID)");
   run_cmd->add_option("--output-dir", run.output_dir, "directory for the scene's output.path or default name (created; -o is used as given)");
+  run_cmd->add_flag("--force", run.force, "replace a checkpointed .partial, the scene file or a file that is not a physim output");
+  run_cmd->add_flag("--no-clobber", run.no_clobber, "replace nothing: refuse (exit 2) when the output, its .partial, sidecar or frames exist");
 
   std::vector<std::string> validate_scenes;
   std::vector<std::string> validate_overrides;
@@ -94,7 +97,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : physim::to_int(physim::ExitCode::kUsage);
+    if (code == 0) return 0;
+    // `run --summary-json PATH` is honoured even when the command line is wrong.
+    write_usage_error_summary(argc, argv, e.what());
+    return physim::to_int(physim::ExitCode::kUsage);
   }
 
   try {

@@ -2,10 +2,13 @@
 // trajectory, made by the same code as the frames of `physim run`.
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
 #include "frames_pipeline.hpp"
+#include "output_lock.hpp"
+#include "overwrite_policy.hpp"
 #include "physim/core/errors.hpp"
 #include "physim/core/format.hpp"
 #include "physim/core/status.hpp"
@@ -85,6 +88,28 @@ int render_command(const RenderOptions& options) {
     }
     const render::FrameSettings settings = frame_settings(scene, options.frames_dir);
 
+    // The directory's lock (output_lock.hpp): shared for a --range (the chunks
+    // of one sequence render side by side), exclusive for the whole sequence,
+    // which first removes the frames of an earlier one (overwrite_policy.hpp).
+    const bool whole = options.range.empty();
+    std::error_code created;
+    std::filesystem::create_directories(settings.dir, created);
+    if (created) {
+      print_error("cannot create the frames directory '" + settings.dir + "': " + created.message());
+      return to_int(ExitCode::kIo);
+    }
+    OutputLock lock;
+    std::string message;
+    switch (lock.acquire(frames_lock_path(settings.dir), message, /*shared=*/!whole)) {
+      case OutputLock::Outcome::kAcquired: break;
+      case OutputLock::Outcome::kBusy:
+        print_error(busy_message(settings.dir, message));
+        return to_int(ExitCode::kBusy);
+      case OutputLock::Outcome::kError:
+        print_error(message);
+        return to_int(ExitCode::kIo);
+    }
+
     // The frames the samples cover, and the requested ones among them.
     const std::int64_t last_frame = render::last_frame_at_or_before(times.back(), settings.fps);
     if (options.range.empty()) range = {0, last_frame};
@@ -93,6 +118,13 @@ int render_command(const RenderOptions& options) {
                   " (t = " + format_number(times.front()) + " to " + format_number(times.back()) + " s at " +
                   format_number(settings.fps) + " fps)");
       return to_int(ExitCode::kUsage);
+    }
+
+    if (whole) {
+      if (const int code = remove_physim_frames(settings.dir, message); code != 0) {
+        print_error(message);
+        return code;
+      }
     }
 
     // Start from the last sample at or before the first frame.
@@ -110,7 +142,9 @@ int render_command(const RenderOptions& options) {
     render::FrameState first;
     trajectory.read_sample(0, first.x, v);
     if (bodies) trajectory.read_body_sample(0, first.body_x, body_v, first.body_q);
-    FramePipeline frames(model, settings, first, trajectory.scene_sha256(), range, range.last - range.first + 1,
+    const render::FrameProvenance provenance =
+        frame_provenance(trajectory.scene_sha256(), trajectory.scene_path(), trajectory.overrides(), options.trajectory);
+    FramePipeline frames(model, settings, first, provenance, range, range.last - range.first + 1,
                          show_progress(options.quiet));
     render::FrameState sample;
     for (std::size_t i = start; i < times.size() && !frames.sequencer().done(); ++i) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "output_lock.hpp"
 #include "physim/core/errors.hpp"
 #include "physim/core/format.hpp"
 #include "physim/core/sha256.hpp"
@@ -152,7 +153,7 @@ int collect(const SweepOptions& options) {
     } catch (const IoError& e) {
       problem = e.what();
     }
-    const std::string status = problem.empty() ? s.info.status : "unreadable";
+    const std::string status = problem.empty() ? live_status(file, s.info.status) : "unreadable";
     if (status != "complete") ++incomplete;
     table << ',' << status << ',' << (problem.empty() ? std::to_string(s.info.exit_code) : "");
     for (const std::string& key : manifest.grid_keys) table << ',' << csv_field(sweep::override_value(point, key));

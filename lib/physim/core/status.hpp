@@ -38,6 +38,7 @@ enum class ExitCode : int {
   kIo = 4,
   kNumerical = 5,
   kResource = 6,
+  kBusy = 7,  ///< another live run holds the output's lock; retry later
   kInterrupted = 75,
 };
 

@@ -570,7 +570,7 @@ void TrajectoryWriter::flush() {
 }
 
 void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::string& reason,
-                              const FinalStats& stats) {
+                              const FinalStats& stats, bool rename) {
   Impl& impl = *impl_;
   if (!impl.file.valid()) {
     throw IoError("cannot finish '" + impl.partial_path + "': the file is already closed");
@@ -600,7 +600,7 @@ void TrajectoryWriter::finish(RunStatus status, ExitCode exit_code, const std::s
   }
 
   // Only a complete run takes the final name (atomic; replaces an old file).
-  if (status == RunStatus::kComplete) {
+  if (status == RunStatus::kComplete && rename) {
     std::error_code error;
     fs::rename(impl.partial_path, impl.final_path, error);
     if (error) {

@@ -151,10 +151,11 @@ class TrajectoryWriter {
   void flush();
 
   /// Records status, exit code, reason and totals in /physim, closes the file,
-  /// and renames it to the final path when status is kComplete.
+  /// and renames it to the final path when status is kComplete and `rename`
+  /// (without it the caller renames, once the sidecar and summary are written).
   /// @throws IoError (the partial file is left in place).
   void finish(RunStatus status, ExitCode exit_code, const std::string& reason,
-              const FinalStats& stats);
+              const FinalStats& stats, bool rename = true);
 
   const std::string& partial_path() const;
   const std::string& final_path() const;

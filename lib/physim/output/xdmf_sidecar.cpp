@@ -33,6 +33,24 @@ std::string exact(double value) {
   return buffer;
 }
 
+/// `text` as XML character data or attribute value: file names such as
+/// `a&b.h5` or `<run>.h5` would otherwise make the sidecar invalid XML.
+std::string xml_escaped(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 /// A DataItem selecting sample k of a [T][N][3] series.
 void slab(std::ostream& out, const std::string& file, const char* dataset, std::int64_t k, std::int64_t t_count,
           std::int64_t n, const char* indent, int components = 3) {
@@ -157,13 +175,16 @@ std::string xdmf_path_for(const std::string& h5_path) {
   return path.string();
 }
 
-std::string write_xdmf_sidecar(const std::string& h5_path) {
-  const Contents c = read_contents(h5_path);
+std::string write_xdmf_sidecar(const std::string& h5_path) { return write_xdmf_sidecar(h5_path, h5_path); }
+
+std::string write_xdmf_sidecar(const std::string& read_from, const std::string& h5_path) {
+  const Contents c = read_contents(read_from);
   if (c.particles == 0 && c.bodies == 0) return "";
 
   const std::string target = xdmf_path_for(h5_path);
   const std::string partial = target + ".partial";
-  const std::string file = fs::path(h5_path).filename().string();
+  // Every DataItem names the file; escaped once here for all of them.
+  const std::string file = xml_escaped(fs::path(h5_path).filename().string());
   {
     std::ofstream out(partial, std::ios::binary | std::ios::trunc);
     if (!out) throw IoError("cannot create '" + partial + "'");

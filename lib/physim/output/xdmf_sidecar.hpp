@@ -18,7 +18,7 @@
 ///       centres from /particles/rigid_bodies/position, with velocity,
 ///       angular_velocity and orientation (w, x, y, z) as node attributes
 ///
-/// The HDF5 file is referenced by its file name only, so the pair can be moved
+/// The HDF5 file is referenced by its file name only (XML-escaped: `a&b.h5`), so the pair can be moved
 /// together. Each time step costs about 1 KB of XML per grid (XDMF 2 has no
 /// compact form for a temporal collection), e.g. 6 MB for 6000 samples with springs.
 #include <string>
@@ -32,6 +32,10 @@ namespace physim::output {
 /// @throws IoError naming the path on any failure. Returns the sidecar's path
 /// ("" when none was written).
 std::string write_xdmf_sidecar(const std::string& h5_path);
+/// The same, reading the trajectory from `read_from` (the `.partial` of a run
+/// about to take its final name `h5_path`), so that the sidecar exists before
+/// the trajectory claims to be complete under its final name.
+std::string write_xdmf_sidecar(const std::string& read_from, const std::string& h5_path);
 
 /// The sidecar path for `h5_path`: "out.h5" -> "out.xmf", "out" -> "out.xmf".
 std::string xdmf_path_for(const std::string& h5_path);

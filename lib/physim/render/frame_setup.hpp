@@ -67,6 +67,19 @@ struct FrameSettings {
   Vec3 up = Vec3::UnitZ();           ///< automatic camera: image up
 };
 
+/// The run a sequence of frames belongs to, named in every PNG (tEXt chunks
+/// physim:scene_sha256, physim:scene, physim:overrides, physim:run).
+struct FrameProvenance {
+  FrameProvenance() = default;
+  /// Only the scene's digest (tests and tools that have no run).
+  FrameProvenance(std::string sha256) : scene_sha256(std::move(sha256)) {}  // NOLINT(google-explicit-constructor)
+  FrameProvenance(const char* sha256) : scene_sha256(sha256) {}  // NOLINT(google-explicit-constructor)
+  std::string scene_sha256;  ///< hex SHA-256 of the scene text
+  std::string scene;         ///< the scene file as the run named it
+  std::string overrides;     ///< "--set A=1 --set B=2", empty without overrides
+  std::string run;           ///< the trajectory's file name (out.h5), which names the run
+};
+
 /// The moving part of one frame.
 struct FrameState {
   Matrix3Xd x;                        ///< [m] particle positions, 3 x N

@@ -71,10 +71,10 @@ std::string frame_file_name(std::int64_t frame) {
 }
 
 FrameWriter::FrameWriter(GlContext& context, SceneGeometry geometry, const FrameSettings& settings,
-                         const FrameState& first, std::string scene_sha256)
+                         const FrameState& first, FrameProvenance provenance)
     : geometry_(std::move(geometry)),
       settings_(settings),
-      scene_sha256_(std::move(scene_sha256)),
+      provenance_(std::move(provenance)),
       renderer_(context, settings.image),
       camera_(CameraDesc{}, 1.0, 0.1, 1.0) {
   // Stage and camera from the first sample's extent.
@@ -171,7 +171,10 @@ void FrameWriter::write(std::int64_t frame, double t, const FrameState& state) {
   const Image image = render(state);
   const PngText text = {
       {"Software", std::string("physim ") + kVersion},
-      {"physim:scene_sha256", scene_sha256_},
+      {"physim:scene_sha256", provenance_.scene_sha256},
+      {"physim:scene", provenance_.scene},
+      {"physim:overrides", provenance_.overrides},
+      {"physim:run", provenance_.run},
       {"physim:frame", std::to_string(frame)},
       {"physim:time", format_time(t)},
   };

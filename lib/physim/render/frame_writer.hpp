@@ -28,14 +28,14 @@ class FrameWriter {
  public:
   /// `first`: the state of the first sample, whose extent fixes the automatic
   /// camera, the checker size and the size of radius-less particles.
-  /// `scene_sha256` goes into every PNG's provenance.
+  /// `provenance` goes into every PNG (tEXt chunks).
   /// @throws RenderError (no GL context), IoError (the directory cannot be created).
   FrameWriter(GlContext& context, SceneGeometry geometry, const FrameSettings& settings,
-              const FrameState& first, std::string scene_sha256);
+              const FrameState& first, FrameProvenance provenance);
   /// Particles only: `x0` the first sample's positions (3 x N).
   FrameWriter(GlContext& context, SceneGeometry geometry, const FrameSettings& settings,
-              const Matrix3Xd& x0, std::string scene_sha256)
-      : FrameWriter(context, std::move(geometry), settings, particles_only(x0), std::move(scene_sha256)) {}
+              const Matrix3Xd& x0, FrameProvenance provenance)
+      : FrameWriter(context, std::move(geometry), settings, particles_only(x0), std::move(provenance)) {}
 
   /// The image of one state.
   Image render(const FrameState& state);
@@ -64,7 +64,7 @@ class FrameWriter {
 
   SceneGeometry geometry_;
   FrameSettings settings_;
-  std::string scene_sha256_;
+  FrameProvenance provenance_;
   Renderer renderer_;
   Camera camera_;
   Stage stage_;

@@ -20,7 +20,7 @@
 namespace physim::render {
 
 /// Bumped whenever ModuleTable, FrameSink or a type in frame_setup.hpp changes.
-inline constexpr std::uint32_t kModuleAbiVersion = 2;
+inline constexpr std::uint32_t kModuleAbiVersion = 3;
 
 /// The exported entry point's name and type.
 inline constexpr const char* kModuleEntryName = "physim_render_module_v1";
@@ -53,7 +53,7 @@ struct FrameRequest {
   const SceneGeometry* geometry = nullptr;
   const FrameSettings* settings = nullptr;
   const FrameState* first = nullptr;
-  const std::string* scene_sha256 = nullptr;
+  const FrameProvenance* provenance = nullptr;
 };
 
 /// A fingerprint of the layouts that cross the boundary: sizes of the types
@@ -64,7 +64,7 @@ inline constexpr std::uint64_t module_layout_fingerprint() {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the sizes
   for (const std::size_t size : {sizeof(SceneGeometry), sizeof(FrameSettings), sizeof(FrameState),
                                  sizeof(FrameRequest), sizeof(ModuleError), sizeof(std::string),
-                                 sizeof(Matrix3Xd), sizeof(RenderPlane), sizeof(BodyGeometry), sizeof(CameraDesc)}) {
+                                 sizeof(Matrix3Xd), sizeof(RenderPlane), sizeof(BodyGeometry), sizeof(CameraDesc), sizeof(FrameProvenance)}) {
     h = (h ^ static_cast<std::uint64_t>(size)) * 1099511628211ull;
   }
   return h;

@@ -34,7 +34,7 @@ class OsmesaFrameSink final : public FrameSink {
  public:
   explicit OsmesaFrameSink(const FrameRequest& request)
       : context_(make_osmesa_context()),
-        writer_(*context_, *request.geometry, *request.settings, *request.first, *request.scene_sha256) {}
+        writer_(*context_, *request.geometry, *request.settings, *request.first, *request.provenance) {}
 
   bool write(std::int64_t frame, double t, const FrameState& state, ModuleError& error) noexcept override {
     return guarded(error, [&] { writer_.write(frame, t, state); });

@@ -32,7 +32,7 @@ struct FramesCameraDesc {
 
 /// PNG frames (`output.frames:`, or `physim run --frames DIR`).
 struct FramesDesc {
-  std::string dir = "frames";  ///< relative to the working directory
+  std::string dir;  ///< empty: `<output stem>_frames` beside the output; relative: beside the output
   double fps = 30.0;           ///< [Hz] frames per simulated second, in (0, 1000]
   int width = 640;             ///< [px] in [16, 8192]
   int height = 480;            ///< [px] in [16, 8192]

@@ -131,7 +131,7 @@ constexpr KeySpec kOutputSpecs[] = {
 
 constexpr KeySpec kFramesSpecs[] = {
     {"dir", KeyShape::kValue, nullptr, false, true,
-     "the directory of the PNG frames, a non-empty string, default frames", "dir: frames"},
+     "the directory of the PNG frames, a non-empty string, relative to the output file's directory; default <output stem>_frames", "dir: frames"},
     {"fps", KeyShape::kValue, nullptr, false, true,
      "frames per simulated second [Hz], > 0 and <= 1000, default 30", "fps: 30"},
     {"size", KeyShape::kValue, nullptr, false, true,

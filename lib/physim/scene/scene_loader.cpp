@@ -466,8 +466,7 @@ void SceneValidator::read_output(const Field& field, const std::string& path) {
         !output_path_is_contained(desc_.output.frames->dir)) {
       sink_.error(f->value["dir"].Mark(), output.path_of("frames") + ".dir",
                   "must be a relative path without '..' segments (got '" + desc_.output.frames->dir + "')",
-                  "a scene writes under the working directory; give --frames DIR on the command line to write "
-                  "elsewhere");
+                  "a scene writes beside its output; give --frames DIR on the command line to write elsewhere");
     }
   }
 }
