@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../schemas/scene.schema.json
 # A double pendulum of stiff springs swinging from a fixed pivot, with PNG frames:
-# `physim run scenes/swinging_pendulum.yaml` writes frames/frame_000000.png ... frame_000060.png
+# `physim run scenes/swinging_pendulum.yaml` writes swinging_pendulum_frames/frame_000000.png ... frame_000060.png
 # (2 s at 30 fps, interpolated between the 60 Hz samples), and
 # `physim render swinging_pendulum.h5 --frames again/` writes the same files again.
 name: swinging_pendulum
@@ -10,7 +10,6 @@ solver: {integrator: dopri5, rtol: 1.0e-8, atol: 1.0e-10}
 output:
   rate: 60
   frames:
-    dir: frames
     fps: 30
     size: [320, 240]
     samples: 2

@@ -194,10 +194,10 @@ def test_a_scene_without_particles_renders_its_sky_through_both_paths(tmp_path):
     with h5py.File(tmp_path / "empty.h5") as f:
         assert "particles" not in f
     physim("render", "empty.h5", "--frames", "again", "--quiet", cwd=tmp_path, code=0)
-    first = digests(tmp_path / "frames")
+    first = digests(tmp_path / "empty_frames")  # the default: <OUT stem>_frames beside OUT
     assert sorted(first) == [f"frame_{k:06d}.png" for k in range(3)]
     assert first == digests(tmp_path / "again")
-    assert len(Image.open(tmp_path / "frames" / "frame_000000.png").getcolors(maxcolors=32 * 24)) > 3
+    assert len(Image.open(tmp_path / "empty_frames" / "frame_000000.png").getcolors(maxcolors=32 * 24)) > 3
 
 
 def test_a_trajectory_without_a_clock_is_an_io_error(trajectory, tmp_path):

@@ -26,7 +26,7 @@ TEST_CASE("a scene without output.frames has no frames, and an empty mapping has
   const SceneDesc s = load_scene_text("duration: 1.0\noutput: {frames: {}}\n", "f.yaml");
   REQUIRE(s.output.frames.has_value());
   const FramesDesc& f = *s.output.frames;
-  CHECK(f.dir == "frames");
+  CHECK(f.dir.empty());  // <output stem>_frames beside the output (app/frames_location.hpp)
   CHECK(f.fps == 30.0);
   CHECK(f.width == 640);
   CHECK(f.height == 480);
