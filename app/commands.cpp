@@ -104,6 +104,20 @@ std::string strip_partial(const std::string& path) {
   return path;
 }
 
+/// Removes `dir` (one the run created) when the run ends if it is empty: a run that stops before
+/// its first frame (a busy output, a refused overwrite, no render module)
+/// leaves no empty frames directory behind. A directory with files stays.
+struct EmptyDirectoryRemover {
+  explicit EmptyDirectoryRemover(std::string path) : dir(std::move(path)) {}
+  ~EmptyDirectoryRemover() {
+    std::error_code error;
+    if (!dir.empty() && std::filesystem::is_empty(dir, error) && !error) std::filesystem::remove(dir, error);
+  }
+  EmptyDirectoryRemover(const EmptyDirectoryRemover&) = delete;
+  EmptyDirectoryRemover& operator=(const EmptyDirectoryRemover&) = delete;
+  std::string dir;
+};
+
 /// Takes `lock` at `lock_path` for `what`; 0, or 7 (busy) / 4 after printing why.
 int take_lock(OutputLock& lock, const std::string& lock_path, const std::string& what) {
   std::string message;
@@ -166,10 +180,12 @@ int run_scene(const RunOptions& given, std::chrono::steady_clock::time_point wal
   // until the final rename, the sidecar and the summary (output_lock.hpp).
   OutputLock lock;
   if (const int code = take_lock(lock, output_lock_path(output_path), output_path); code != 0) return code;
+  // Declared before the frames lock, so that it runs after the lock file is gone.
+  EmptyDirectoryRemover frames_dir_cleanup("");
   OutputLock frames_lock;
   if (want_frames) {
     std::error_code error;
-    std::filesystem::create_directories(frames_dir, error);
+    if (std::filesystem::create_directories(frames_dir, error)) frames_dir_cleanup.dir = frames_dir;
     if (error) {
       print_error("cannot create the frames directory '" + frames_dir + "': " + error.message());
       return to_int(ExitCode::kIo);
@@ -229,16 +245,6 @@ int run_scene(const RunOptions& given, std::chrono::steady_clock::time_point wal
   const output::RunInfo info = sim::run_info(scene, model, settings, grid);
   const output::ParticleTopology topology = sim::particle_topology(model);
 
-  // The previous run of these files goes now, after every check that could
-  // refuse the run: a failed re-run never leaves it beside the new .partial.
-  {
-    std::string message;
-    if (const int code = remove_previous_run(files, resuming, message); code != 0) {
-      print_error(message);
-      return code;
-    }
-  }
-
   sim::RunResult result;
   std::string final_file;
   std::optional<FramePipeline> frames;
@@ -260,6 +266,16 @@ int run_scene(const RunOptions& given, std::chrono::steady_clock::time_point wal
         frames.emplace(model, frame_options, first_sample_state(options.resume, model), provenance, range,
                        range.last - range.first + 1, show_progress(options.quiet));
         if (!frames->sequencer().done()) sim::add_frame_sample(model, t, simulator.state().y, frames->sequencer());
+      }
+    }
+    // The previous run of these files goes now, after every check that could
+    // refuse the run (the render module is loaded): a failed re-run never
+    // leaves it beside the new .partial. The first frame comes with the first sample.
+    {
+      std::string message;
+      if (const int code = remove_previous_run(files, resuming, message); code != 0) {
+        print_error(message);
+        return code;
       }
     }
     output::WriterOptions writer_options;

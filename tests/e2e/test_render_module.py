@@ -116,7 +116,7 @@ def test_a_module_of_another_abi_version_is_refused(tmp_path):
     (tmp_path / "scene.yaml").write_text(SCENE)
     proc = run("run", "scene.yaml", "-o", "out.h5", cwd=tmp_path, env_extra={"PHYSIM_RENDER_MODULE": wrong})
     assert proc.returncode == EXIT_IO, proc.stderr
-    assert "ABI version 1002" in proc.stderr and "needs 2" in proc.stderr
+    assert "ABI version 1003" in proc.stderr and "needs 3" in proc.stderr
 
 
 def test_render_command_also_loads_it_lazily(tmp_path):
@@ -133,7 +133,10 @@ def test_the_explicit_module_path_renders_the_same_frames(tmp_path):
     """PHYSIM_RENDER_MODULE naming the real module gives the same bytes as the default search."""
     (tmp_path / "scene.yaml").write_text(SCENE)
     assert run("run", "scene.yaml", "-o", "a.h5", "-q", "--frames", "a", cwd=tmp_path).returncode == 0
-    assert run("run", "scene.yaml", "-o", "b.h5", "-q", "--frames", "b", cwd=tmp_path,
+    # The same output name (each PNG names its run, physim:run), in another directory.
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "scene.yaml").write_text(SCENE)
+    assert run("run", "scene.yaml", "-o", "a.h5", "-q", "--frames", "../b", cwd=tmp_path / "other",
                env_extra={"PHYSIM_RENDER_MODULE": str(module_path())}).returncode == 0
     a = sorted((tmp_path / "a").iterdir())
     assert a and [p.read_bytes() for p in a] == [(tmp_path / "b" / p.name).read_bytes() for p in a]

@@ -56,9 +56,13 @@ def test_resumed_frames_equal_the_uninterrupted_run(tmp_path):
     resumed = subprocess.run([BIN, "run", "scene.yaml", "--resume", "cut.h5.partial", "-q"], cwd=tmp_path, env=env(),
                              capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
-    whole = subprocess.run([BIN, "run", "scene.yaml", "-o", "whole.h5", "-q", "--frames", "whole"], cwd=tmp_path,
+    # The uninterrupted run under the same names (each PNG names the scene file
+    # and the run's output, physim:scene and physim:run), in its own directory.
+    (tmp_path / "whole").mkdir()
+    (tmp_path / "whole" / "scene.yaml").write_text(SCENE)
+    whole = subprocess.run([BIN, "run", "scene.yaml", "-o", "cut.h5", "-q"], cwd=tmp_path / "whole",
                            env=env(), capture_output=True, text=True, timeout=300)
     assert whole.returncode == 0, whole.stderr
-    expected = digests(tmp_path / "whole")
+    expected = digests(tmp_path / "whole" / "frames")
     assert len(expected) == 16  # k/15 <= 1 s
     assert digests(tmp_path / "frames") == expected
