@@ -247,6 +247,32 @@ def test_a_partial_without_checkpoint_is_replaced(slow):
     assert attrs(out)["samples"] == 6 and not (slow / "out.h5.partial").exists()
 
 
+def test_collect_calls_a_killed_sweep_point_dead(slow):
+    physim("sweep", "slow.yaml", "--grid", "gravity=[0,0,-9.81],[0,0,-1.62]", "-q", cwd=slow, code=0)
+    proc = start("run", "slow.yaml", "--sweep", "slow.sweep.tsv", "--index", "0", "--flush-interval", "0.02", "-q",
+                 cwd=slow)
+    wait_for(lambda: has_rows(slow / "slow_sweep" / "slow_0.h5.partial", 3), what="the point's samples")
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    time.sleep(0.2)
+    table = physim("sweep", "--collect", "slow.sweep.tsv", "-q", cwd=slow, code=0).stdout.splitlines()
+    assert table[1].split(",")[2] == "dead" and table[2].split(",")[2] == "missing"
+
+
+def test_render_into_the_frames_of_a_running_run_exits_7(slow):
+    (slow / "fast.yaml").write_text(FAST)
+    physim("run", "fast.yaml", "-o", "done.h5", "-q", cwd=slow, code=0)
+    proc = start("run", "slow.yaml", "-o", "out.h5", "--frames", "shots", "--flush-interval", "0.02", "-q",
+                 "--set", "output.frames={fps: 5, size: [16, 16], samples: 1}", cwd=slow)
+    wait_for(lambda: (slow / "shots" / "frame_000000.png").exists(), what="the first frame")
+    rendered = physim("render", "done.h5", "--frames", "shots", "-q", cwd=slow)
+    assert proc.poll() is None, "the run ended too soon"
+    assert rendered.returncode == EXIT_BUSY and f"PID {proc.pid}" in rendered.stderr, rendered.stderr
+    assert proc.wait(timeout=120) == EXIT_OK
+    assert png_text(slow / "shots" / "frame_000000.png")["physim:run"] == "out.h5"  # the run's, untouched
+    assert len(frame_names(slow / "shots")) == 11  # k/5 <= 2 s
+
+
 # --- 5. Re-runs over what exists --------------------------------------------
 
 @pytest.fixture
