@@ -241,6 +241,7 @@ int run_scene(const RunOptions& given, std::chrono::steady_clock::time_point wal
       return to_int(ExitCode::kUsage);
     }
   }
+  prepare_signal_summaries(options.summary_json, scene.source_path, output_path);
   simulator.set_checkpoint_policy({options.checkpoint_every, install_interrupt_handlers()});
   const output::RunInfo info = sim::run_info(scene, model, settings, grid);
   const output::ParticleTopology topology = sim::particle_topology(model);

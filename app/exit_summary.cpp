@@ -1,11 +1,18 @@
 #include "exit_summary.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <utility>
 
 #include "json_writer.hpp"
 #include "physim/core/errors.hpp"
@@ -19,7 +26,67 @@ std::string& failure_slot() {
   return reason;
 }
 
+/// Prepared summaries, by signal number; the paths as C strings for the handler.
+struct SignalSummaries {
+  std::array<std::string, 65> text;
+  std::string target;
+  std::string partial;
+};
+
+SignalSummaries& signal_summaries() {
+  static SignalSummaries s;
+  return s;
+}
+
+void write_all(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = write(fd, text.data() + done, text.size() - done);
+    if (n <= 0) return;
+    done += static_cast<std::size_t>(n);
+  }
+}
+
 }  // namespace
+
+void prepare_signal_summaries(const std::string& target, const std::string& scene, const std::string& output) {
+  SignalSummaries& s = signal_summaries();
+  s.target = target;
+  s.partial = target + ".partial";
+  if (target.empty()) return;
+  for (const auto& [number, name] : {std::pair{SIGINT, "SIGINT"}, std::pair{SIGTERM, "SIGTERM"},
+                                     std::pair{SIGHUP, "SIGHUP"}, std::pair{SIGUSR1, "SIGUSR1"}}) {
+    EarlyExit exit;
+    exit.exit_code = 128 + number;
+    exit.reason = std::string("killed by a repeated ") + name + " before its checkpoint; '" + output +
+                  ".partial' holds the samples of its last flush";
+    exit.output = output + ".partial";
+    exit.scene = scene;
+    exit.wall_seconds = std::nan("");
+    exit.measured = false;
+    s.text[static_cast<std::size_t>(number)] = early_summary_json(exit) + '\n';
+  }
+}
+
+void write_signal_summary(int signal_number) noexcept {
+  SignalSummaries& s = signal_summaries();
+  if (signal_number <= 0 || signal_number >= static_cast<int>(s.text.size()) || s.target.empty()) return;
+  const std::string& text = s.text[static_cast<std::size_t>(signal_number)];
+  if (text.empty()) return;
+  if (s.target == "-") {
+    write_all(STDOUT_FILENO, text);
+    return;
+  }
+  // A regular file through its .partial and a rename, like write_summary_text().
+  struct stat info {};
+  const bool special = stat(s.target.c_str(), &info) == 0 && !S_ISREG(info.st_mode);
+  const char* path = special ? s.target.c_str() : s.partial.c_str();
+  const int fd = open(path, O_WRONLY | O_CREAT | (special ? 0 : O_TRUNC) | O_CLOEXEC, 0644);
+  if (fd < 0) return;
+  write_all(fd, text);
+  close(fd);
+  if (!special) rename(s.partial.c_str(), s.target.c_str());
+}
 
 void remember_failure(const std::string& message) {
   if (failure_slot().empty()) failure_slot() = message;
@@ -50,7 +117,7 @@ std::string early_summary_json(const EarlyExit& exit) {
                           "estimated_output_bytes"}) {
     json.key(key).value(unknown);
   }
-  json.key("peak_memory_bytes").value(sim::peak_resident_bytes());
+  json.key("peak_memory_bytes").value(exit.measured ? sim::peak_resident_bytes() : unknown);
   json.key("failure_reason").value(exit.reason.empty() ? std::string("exit code ") + std::to_string(exit.exit_code)
                                                       : exit.reason);
   json.end_object();

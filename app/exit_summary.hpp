@@ -21,7 +21,8 @@ struct EarlyExit {
   std::string reason;
   std::string output;  ///< the output it would have written; empty: not known yet
   std::string scene;
-  double wall_seconds = 0.0;
+  double wall_seconds = 0.0;  ///< NaN: not known (null)
+  bool measured = true;       ///< false: peak_memory_bytes is null (rendered before the end)
 };
 
 /// The summary of an early exit: the keys of the full summary, null where unknown.
@@ -31,6 +32,17 @@ std::string early_summary_json(const EarlyExit& exit);
 /// `--summary-json PATH` (or `--summary-json=PATH`), writes the early summary
 /// of exit 2 there; errors writing it are ignored (the usage error is printed).
 void write_usage_error_summary(int argc, char** argv, const std::string& message);
+
+/// The summary of a run killed by a repeated signal (the process dies of it,
+/// exit status 128 + N in a shell), rendered in advance because a signal
+/// handler may not allocate: prepare_signal_summaries() once the run knows its
+/// target, scene and output; write_signal_summary(N) from the handler. Stats
+/// are null; failure_reason names the signal; the .partial file keeps the
+/// status `running` (`physim info` then calls it dead).
+void prepare_signal_summaries(const std::string& target, const std::string& scene, const std::string& output);
+/// Async-signal-safe (open, write, rename, close): writes the prepared summary of
+/// `signal_number`, if any. Errors are ignored: the process is about to die.
+void write_signal_summary(int signal_number) noexcept;
 
 /// "complete" for 0, "interrupted" for 75, else "failed".
 const char* summary_status(int exit_code);

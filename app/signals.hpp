@@ -8,8 +8,9 @@
 namespace physim::app {
 
 /// Installs the handlers (once per process) and returns the flag they set.
-/// Each handler is one-shot (SA_RESETHAND): a second signal of the same kind
-/// kills the process at once, for a user who does not want to wait.
+/// A second signal of the same kind kills the process at once, for a user who
+/// does not want to wait, after writing the prepared --summary-json
+/// (exit_summary.hpp: prepare_signal_summaries).
 const volatile std::sig_atomic_t* install_interrupt_handlers();
 
 /// The signal number that set the flag, 0 when none has arrived.

@@ -406,6 +406,32 @@ def test_the_summary_of_an_interrupted_run(slow):
     assert s["exit_code"] == EXIT_INTERRUPTED and s["status"] == "interrupted" and s["failure_reason"]
 
 
+def test_the_summary_of_a_run_killed_by_a_second_signal(slow):
+    """Two SIGINTs 20 ms apart: the second kills before the checkpoint the
+    first asked for (exit status 130), and the summary says so; the .partial
+    stays `running`, which `info` calls dead. If the run had checkpointed and
+    exited 75 before the second arrived, the summary must say that instead."""
+    # One sample a second: the checkpoint boundaries of a fixed-step run (its
+    # samples) are 1 s of simulated time, about 0.5 s of wall time, apart.
+    proc = start("run", "slow.yaml", "-o", "out.h5", "--set", "output.rate=1", "--flush-interval", "0.02", "-q",
+                 "--summary-json", "s.json", cwd=slow)
+    wait_for(lambda: has_rows(slow / "out.h5.partial", 1), what="the first sample")
+    os.kill(proc.pid, signal.SIGINT)
+    time.sleep(0.02)  # two pending SIGINTs would merge into one
+    os.kill(proc.pid, signal.SIGINT)
+    code = proc.wait(timeout=60)
+    s = summary(slow / "s.json")
+    if code == EXIT_INTERRUPTED:
+        assert s["exit_code"] == EXIT_INTERRUPTED
+        pytest.skip("the run reached its checkpoint before the second SIGINT (the summary agrees)")
+    assert code == -signal.SIGINT
+    assert s["exit_code"] == 128 + signal.SIGINT and s["status"] == "failed" and "SIGINT" in s["failure_reason"]
+    assert s["output"].endswith("out.h5.partial")
+    time.sleep(0.2)
+    info = json.loads(physim("info", slow / "out.h5.partial", "--json", cwd=slow, code=0).stdout)
+    assert info["status"] == "dead"
+
+
 def test_a_late_failure_never_leaves_a_complete_file(fast):
     """The sidecar cannot be written (a directory is in its temporary name's
     way): exit 4, no OUT.h5, the .partial says failed with exit code 4, and the
