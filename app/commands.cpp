@@ -68,9 +68,10 @@ sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int t
   return sim::settings_from_scene(scene, resolve_thread_count(threads));
 }
 
-int load_scene_or_report(const std::string& path, const std::vector<std::string>& overrides, scene::SceneDesc& out) {
+int load_scene_or_report(const std::string& path, const std::vector<std::string>& overrides, scene::SceneDesc& out,
+                         const scene::LoadChecks* checks) {
   try {
-    out = scene::load_scene_file(path, overrides);
+    out = scene::load_scene_file(path, overrides, checks);
     return 0;
   } catch (const SceneError& e) {
     print_diagnostics(e);
@@ -97,20 +98,24 @@ int run_command(const RunOptions& given) {
   if (!options.sweep.empty() || options.index >= 0) {
     if (const int code = apply_sweep_point(options); code != 0) return code;
   }
+  // Resource limits, before anything large is allocated (resource_check.cpp):
+  // the parse and the generators are checked while the scene loads.
+  ResourcePlan plan;
+  plan.frames = !options.frames_dir.empty();
+  plan.checkpoint_every = options.checkpoint_every;
+  const scene::LoadChecks checks = resource_load_checks(options.max_memory, options.threads, plan);
   scene::SceneDesc scene;
-  if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene); code != 0) return code;
-
-  // Resource limits, before anything large is allocated (resource_check.cpp).
+  if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene, &checks); code != 0) {
+    return code;
+  }
   const sim::SimulationSettings settings = simulation_settings(scene, options.threads);
   sim::ResourceEstimate estimate;
   {
     std::string planned = options.output_path.empty() ? default_output_path(scene) : options.output_path;
     if (options.output_path.empty() && !options.output_dir.empty()) planned = options.output_dir + "/" + planned;
     if (!options.resume.empty()) planned = options.resume;
-    const bool frames = !options.frames_dir.empty();
-    if (const int code = check_resources(scene, settings, options.max_memory, planned, estimate, frames); code != 0) {
-      return code;
-    }
+    plan.output_path = planned;
+    if (const int code = check_resources(scene, settings, options.max_memory, plan, estimate); code != 0) return code;
   }
 
   const Model model = scene::build_model(scene);
@@ -254,12 +259,20 @@ int run_command(const RunOptions& given) {
 }
 
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
-                     bool quiet) {
+                     bool quiet, const std::string& max_memory) {
   int worst = 0;
   for (const std::string& path : scenes) {
+    // The run's resource checks, memory only (validate writes nothing): the same refusals as run.
+    ResourcePlan plan;
+    const scene::LoadChecks checks = resource_load_checks(max_memory, 0, plan);
     scene::SceneDesc scene;
-    const int code = load_scene_or_report(path, overrides, scene);
-    if (code == 0 && !quiet) std::cerr << path << ": ok\n";
+    int code = load_scene_or_report(path, overrides, scene, &checks);
+    sim::ResourceEstimate estimate;
+    if (code == 0) code = check_resources(scene, simulation_settings(scene, 0), max_memory, plan, estimate);
+    if (code == 0 && !quiet) {
+      std::cerr << path << ": ok (estimated peak memory " << sim::format_bytes(estimate.memory_bytes) << ", output "
+                << sim::format_bytes(estimate.output_bytes) << ")\n";
+    }
     // Usage and I/O problems outrank an invalid scene.
     if (code != 0 && (worst == 0 || code != to_int(ExitCode::kInvalidScene))) worst = code;
   }

@@ -8,6 +8,7 @@
 
 #include "physim/render/frame_clock.hpp"
 #include "physim/scene/scene_desc.hpp"
+#include "physim/scene/scene_size.hpp"
 #include "physim/sim/resources.hpp"
 #include "physim/sim/simulator.hpp"
 
@@ -76,14 +77,27 @@ int apply_sweep_point(RunOptions& options);
 
 /// "2G" -> 2e9, "512Mi" -> 536870912, "1e9" -> 1e9. @throws UsageError.
 double parse_byte_size(const std::string& text);
+/// What a run will do beyond its scene, for its resource estimate (resource_check.cpp).
+struct ResourcePlan {
+  std::string output_path;      ///< where the trajectory goes ("": no disk check)
+  bool frames = false;          ///< --frames was given (the scene's output.frames counts as well)
+  double checkpoint_every = 0.0;
+  scene::ParseSize parse;       ///< the scene text's YAML nodes (scene_size.hpp)
+  scene::SceneCounts counts;    ///< what is still to be generated (before the generators run)
+};
+/// The estimate's inputs for `scene` (complete, or partial with `plan.counts`).
+sim::ResourceInputs resource_inputs(const scene::SceneDesc& scene, const sim::SimulationSettings& settings,
+                                    const ResourcePlan& plan);
+/// Loader hooks that throw ResourceError when the parse or the scene before its
+/// generators expand would exceed --max-memory (or the machine's memory).
+/// Records the parse size into `plan` (which must outlive the load).
+scene::LoadChecks resource_load_checks(const std::string& max_memory, int threads, ResourcePlan& plan);
 /// Exit 6, with the estimate, when the run would exceed the memory limit or the
-/// free space where `output_path` goes (resource_check.cpp); else 0. `frames`:
-/// --frames was given (the scene's output.frames counts as well).
+/// free space where `plan.output_path` goes; else 0.
 int check_resources(const scene::SceneDesc& scene, const sim::SimulationSettings& settings,
-                    const std::string& max_memory, const std::string& output_path, sim::ResourceEstimate& estimate,
-                    bool frames = false);
+                    const std::string& max_memory, const ResourcePlan& plan, sim::ResourceEstimate& estimate);
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
-                     bool quiet);
+                     bool quiet, const std::string& max_memory = "");
 int info_command(const std::string& path, bool json);
 int schema_command();
 int integrators_command(bool json);
@@ -93,8 +107,9 @@ sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int t
 
 /// Loads a scene into `out`, printing its diagnostics or error to stderr.
 /// Returns the exit code: 0, or 3 (invalid scene), 2 (bad override), 4 (unreadable).
+/// `checks`: the loader's resource hooks (exit 6 when they refuse).
 int load_scene_or_report(const std::string& path, const std::vector<std::string>& overrides,
-                         scene::SceneDesc& out);
+                         scene::SceneDesc& out, const scene::LoadChecks* checks = nullptr);
 
 /// "A-B" (inclusive, A <= B) or "A" as a frame range; nullopt with `error` set otherwise.
 std::optional<render::FrameRange> parse_frame_range(const std::string& text, std::string& error);

@@ -3,6 +3,7 @@
 // error is a usage error (exit code 2).
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <new>
 #include <iostream>
 
 #include "commands.hpp"
@@ -43,6 +44,8 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("scenes", validate_scenes, "scene files")->required();
   validate_cmd->add_option("--set", validate_overrides, "override as for run (applies to every scene)");
   validate_cmd->add_flag("-q,--quiet", validate_quiet, "print nothing for valid scenes");
+  std::string validate_max_memory;
+  validate_cmd->add_option("--max-memory", validate_max_memory, "fail (exit 6) as run would when the estimate exceeds SIZE");
 
   std::string info_path;
   bool info_json = false;
@@ -102,10 +105,16 @@ int main(int argc, char** argv) {
     if (*study_cmd) return study_command(study);
     if (*render_cmd) return render_command(render);
     if (*sweep_cmd) return sweep_command(sweep);
-    if (*validate_cmd) return validate_command(validate_scenes, validate_overrides, validate_quiet);
+    if (*validate_cmd) return validate_command(validate_scenes, validate_overrides, validate_quiet, validate_max_memory);
     if (*info_cmd) return info_command(info_path, info_json);
     if (*schema_cmd) return schema_command();
     if (*integrators_cmd) return integrators_command(integrators_json);
+  } catch (const std::bad_alloc&) {
+    // Memory ran out despite the estimate (a cgroup or `ulimit -v` below what
+    // the machine reports): a resource limit, not a bug. Nothing more is allocated here.
+    print_error("resource limit: out of memory (an allocation failed); hint: raise the memory limit (ulimit -v, "
+                "the cgroup) or lower the scene's size; --max-memory refuses such runs before they start");
+    return physim::to_int(physim::ExitCode::kResource);
   } catch (const std::exception& e) {
     print_error(std::string("internal error: ") + e.what());
     return physim::to_int(physim::ExitCode::kInternal);

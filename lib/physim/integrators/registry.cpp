@@ -86,12 +86,13 @@ constexpr std::array kRegistry{
     IntegratorInfo{.name = "pbd", .order = 1,
                    .summary = "position-based dynamics (Mueller 2007): springs projected as distance constraints; "
                               "stiffness depends on substeps and iterations",
-                   .make = &make_pbd, .position_based = true, .collisions = true, .rigid_bodies = true},
+                   .make = &make_pbd, .position_based = true, .collisions = true, .rigid_bodies = true,
+                   .state_vectors = 5},
     IntegratorInfo{.name = "xpbd", .order = 1,
                    .summary = "extended position-based dynamics (Macklin 2016): springs as compliant constraints, "
                               "compliance 1/k; stiffness independent of substeps and iterations",
                    .make = &make_xpbd, .position_based = true, .compliant = true, .collisions = true,
-                   .rigid_bodies = true},
+                   .rigid_bodies = true, .state_vectors = 5},
 };
 
 }  // namespace

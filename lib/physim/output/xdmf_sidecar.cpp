@@ -1,5 +1,6 @@
 #include "physim/output/xdmf_sidecar.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +52,7 @@ struct Contents {
   std::int64_t triangles = 0;  ///< cloth surface (/connectivity/triangles)
   std::int64_t bodies = 0;     ///< rigid bodies, drawn as their centres
   std::vector<double> times;   ///< the clock: particles' and bodies' samples are the same frames
+  std::int64_t sample_count = -1;  ///< the series' rows when not times.size() (a size estimate)
   std::vector<const char*> scalars;  ///< per-particle datasets present
 };
 
@@ -104,11 +106,11 @@ void series_attribute(std::ostream& out, const std::string& file, const char* na
 
 /// One temporal collection over every sample.
 void write_collection(std::ostream& out, const Contents& c, const std::string& file, Kind kind) {
-  const auto t_count = static_cast<std::int64_t>(c.times.size());
+  const auto t_count = c.sample_count >= 0 ? c.sample_count : static_cast<std::int64_t>(c.times.size());
   const std::string name = kind_name(kind);
   const std::int64_t nodes = kind == Kind::kBodies ? c.bodies : c.particles;
   out << "    <Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (std::int64_t k = 0; k < t_count; ++k) {
+  for (std::int64_t k = 0; k < static_cast<std::int64_t>(c.times.size()); ++k) {
     out << "      <Grid Name=\"" << name << '_' << k << "\" GridType=\"Uniform\">\n"
         << "        <Time Value=\"" << exact(c.times[static_cast<std::size_t>(k)]) << "\"/>\n";
     if (kind == Kind::kSprings || kind == Kind::kTriangles) {
@@ -148,7 +150,59 @@ void write_collection(std::ostream& out, const Contents& c, const std::string& f
   out << "    </Grid>\n";
 }
 
+/// Characters of sample indices 0 .. n - 1 in decimal.
+double index_digits(double n) {
+  if (!(n > 0.0)) return 0.0;
+  double sum = 1.0;  // "0"
+  for (double low = 1.0, digits = 1.0; low < n; low *= 10.0, digits += 1.0) sum += (std::min(n, 10.0 * low) - low) * digits;
+  return sum;
+}
+
+/// Bytes the XML header and footer take.
+constexpr double kEnvelopeBytes = 112.0;
+
 }  // namespace
+
+double estimate_xdmf_sidecar_bytes(const SidecarShape& shape) {
+  if (!(shape.particles > 0.0) && !(shape.bodies > 0.0)) return 0.0;
+  const double samples = std::max(1.0, shape.samples);
+  // One collection: its envelope (no grid), one grid at k = 0 with time 0, and
+  // the extra digit of k = 10 (the count of k in a grid): the text is linear in them.
+  Contents c;
+  c.particles = static_cast<std::int64_t>(std::min(shape.particles, 9.0e15));
+  c.bodies = static_cast<std::int64_t>(std::min(shape.bodies, 9.0e15));
+  c.springs = static_cast<std::int64_t>(std::min(shape.springs, 9.0e15));
+  c.triangles = static_cast<std::int64_t>(std::min(shape.triangles, 9.0e15));
+  c.sample_count = static_cast<std::int64_t>(std::min(samples, 9.0e15));
+  if (c.particles > 0) c.scalars.push_back(h5md::kPointsMass);
+  if (shape.radius) c.scalars.push_back(h5md::kPointsRadius);
+  if (shape.charge) c.scalars.push_back(h5md::kPointsCharge);
+  const auto text_bytes = [&](Kind kind, std::size_t grids) {
+    std::ostringstream out;
+    c.times.assign(grids, 0.0);
+    write_collection(out, c, shape.h5_file_name, kind);
+    return static_cast<double>(out.tellp());
+  };
+  // Time values: %.17g of k / rate, exact for the first 10^5, their mean beyond.
+  double time_chars = 0.0;
+  const double exact_count = std::min(samples, 1.0e5);
+  for (double k = 0.0; k < exact_count; k += 1.0) time_chars += static_cast<double>(exact(k / shape.rate).size());
+  time_chars *= samples / exact_count;
+
+  double bytes = kEnvelopeBytes;
+  std::vector<Kind> kinds;
+  if (c.particles > 0) kinds.push_back(Kind::kParticles);
+  if (c.springs > 0 && c.particles > 0) kinds.push_back(Kind::kSprings);
+  if (c.triangles > 0 && c.particles > 0) kinds.push_back(Kind::kTriangles);
+  if (c.bodies > 0) kinds.push_back(Kind::kBodies);
+  for (const Kind kind : kinds) {
+    const double envelope = text_bytes(kind, 0);
+    const double grid = text_bytes(kind, 1) - envelope;  // k = 0, time "0"
+    const double per_digit = text_bytes(kind, 11) - envelope - 11.0 * grid;
+    bytes += envelope + samples * (grid - 1.0) + time_chars + per_digit * (index_digits(samples) - samples);
+  }
+  return bytes;
+}
 
 std::string xdmf_path_for(const std::string& h5_path) {
   fs::path path(h5_path);

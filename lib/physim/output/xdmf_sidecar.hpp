@@ -33,6 +33,25 @@ namespace physim::output {
 /// ("" when none was written).
 std::string write_xdmf_sidecar(const std::string& h5_path);
 
+/// What the sidecar of a run will hold, for its size before the run.
+struct SidecarShape {
+  double particles = 0.0;
+  double springs = 0.0;
+  double triangles = 0.0;
+  double bodies = 0.0;
+  bool radius = false;   ///< /particles/points/radius is written
+  bool charge = false;   ///< /particles/points/charge is written
+  double samples = 0.0;  ///< sample times, k / rate for k = 0 .. samples - 1
+  double rate = 0.0;     ///< [Hz]
+  std::string h5_file_name;  ///< the trajectory's file name, as the sidecar names it
+};
+
+/// Bytes of the sidecar write_xdmf_sidecar() would write for a run of `shape`:
+/// the same text writer on one sample per collection, scaled by the sample
+/// count with the widths of the sample index and time added exactly (times
+/// beyond the first 10^5 samples at the mean width of those).
+double estimate_xdmf_sidecar_bytes(const SidecarShape& shape);
+
 /// The sidecar path for `h5_path`: "out.h5" -> "out.xmf", "out" -> "out.xmf".
 std::string xdmf_path_for(const std::string& h5_path);
 

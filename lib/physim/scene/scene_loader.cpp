@@ -52,7 +52,8 @@ struct ParticleInfo {
 /// Validates one parsed tree into a SceneDesc, reporting into a sink.
 class SceneValidator {
  public:
-  SceneValidator(DiagnosticSink& sink, SceneDesc& desc) : sink_(sink), desc_(desc) {}
+  SceneValidator(DiagnosticSink& sink, SceneDesc& desc, const LoadChecks* checks, ParseSize parse)
+      : sink_(sink), desc_(desc), checks_(checks), parse_(parse) {}
 
   void validate(const YAML::Node& root);
 
@@ -81,6 +82,8 @@ class SceneValidator {
 
   DiagnosticSink& sink_;
   SceneDesc& desc_;
+  const LoadChecks* checks_;  ///< may be null
+  ParseSize parse_;
   bool adaptive_given_ = false;
   std::vector<ParticleInfo> info_;
   std::map<std::string, std::size_t> index_of_name_;
@@ -102,6 +105,8 @@ void SceneValidator::validate(const YAML::Node& root) {
   resolve_default_adaptive();
   if (const Field* f = top.find("output")) read_output(*f, top.path_of("output"));
   if (const Field* f = top.find("particles")) read_particles(*f, top.path_of("particles"));
+  // The resource check, from the generators' parameters before they expand (scene_size.hpp).
+  if (checks_ != nullptr && checks_->before_generators) checks_->before_generators(desc_, parse_, count_scene(root));
   // Generators after the particles and before the springs, which may name what they make;
   // their springs follow the scene's own.
   GeneratorReader generators(sink_, desc_, index_of_name_);
@@ -767,12 +772,19 @@ Diagnostic located(const std::string& file, const YAML::Mark& mark, std::string 
 }  // namespace
 
 SceneDesc load_scene_text(const std::string& text, const std::string& file,
-                          const std::vector<std::string>& overrides) {
+                          const std::vector<std::string>& overrides, const LoadChecks* checks) {
   SceneDesc desc;
   desc.source_path = file;
   desc.source_text = text;
   desc.overrides = overrides;
   desc.name = std::filesystem::path(file).stem().string();
+
+  // The parser's memory, from the node count of an event scan, before it builds the tree.
+  ParseSize parse{static_cast<double>(text.size()), 0.0};
+  if (checks != nullptr && checks->before_parse) {
+    parse.nodes = count_yaml_nodes(text);
+    checks->before_parse(parse);
+  }
 
   // Parse: a syntax error stops everything.
   YAML::Node root;
@@ -831,7 +843,7 @@ SceneDesc load_scene_text(const std::string& text, const std::string& file,
     sink.error(root.Mark(), "", "the top level must be a mapping of keys, got " + describe(root),
                "write keys such as `duration: 1.0` and `particles:` at the start of lines");
   } else {
-    SceneValidator(sink, desc).validate(root);
+    SceneValidator(sink, desc, checks, parse).validate(root);
   }
   std::vector<Diagnostic> diagnostics = sink.finish();
   if (!diagnostics.empty()) {
@@ -840,7 +852,8 @@ SceneDesc load_scene_text(const std::string& text, const std::string& file,
   return desc;
 }
 
-SceneDesc load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+SceneDesc load_scene_file(const std::string& path, const std::vector<std::string>& overrides,
+                          const LoadChecks* checks) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw IoError("cannot read scene '" + path + "': it is a directory");
@@ -854,6 +867,8 @@ SceneDesc load_scene_file(const std::string& path, const std::vector<std::string
   if (std::filesystem::is_regular_file(path, ec)) {
     const auto size = std::filesystem::file_size(path, ec);
     if (!ec && size > kMaxSceneBytes) throw too_large(std::to_string(size) + " bytes");
+    // Its size alone, before it is read (the text and the tree's bytes for it).
+    if (!ec && checks != nullptr && checks->before_parse) checks->before_parse({static_cast<double>(size), 0.0});
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot read scene '" + path + "': " + std::strerror(errno));
@@ -864,7 +879,7 @@ SceneDesc load_scene_file(const std::string& path, const std::vector<std::string
     if (bytes.size() > kMaxSceneBytes) throw too_large("longer than that (reading stopped there)");
   }
   if (in.bad()) throw IoError("cannot read scene '" + path + "': read failed");
-  return load_scene_text(bytes, path, overrides);
+  return load_scene_text(bytes, path, overrides, checks);
 }
 
 }  // namespace physim::scene

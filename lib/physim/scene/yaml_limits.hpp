@@ -20,6 +20,8 @@
 #include <cstddef>
 #include <string>
 
+#include "physim/scene/scene_size.hpp"
+
 namespace physim::scene {
 
 inline constexpr std::size_t kMaxSceneBytes = 32u * 1024u * 1024u;
@@ -33,5 +35,8 @@ inline std::size_t node_budget(std::size_t text_bytes) { return kNodesPerByte * 
 /// iteratively, stopping once `budget` is passed. Returns the count (at most
 /// budget + 1) and, when past the budget, the node where it was passed.
 std::size_t count_nodes(const YAML::Node& root, std::size_t budget, YAML::Mark& where);
+
+/// What the generators and lists of the tree `root` will make (scene_size.hpp).
+SceneCounts count_scene(const YAML::Node& root);
 
 }  // namespace physim::scene

@@ -3,55 +3,107 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 
 #include "physim/integrators/registry.hpp"
+#include "physim/output/size_estimate.hpp"
+#include "physim/output/xdmf_sidecar.hpp"
 
 namespace physim::sim {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-/// The process before any scene data: code, libraries, allocator arenas. Measured:
-/// a five-body run without frames peaks at 16.4 MiB resident since the renderer
-/// is a module loaded only for frames (63 MiB while physim linked OSMesa); with
-/// kWriterBytes this keeps the estimate above the measured peak (tests/e2e/test_resources.py).
-constexpr double kFixedBytes = 16.0 * 1024 * 1024;
+/// The process with a one-particle scene: code, libraries, HDF5, allocator
+/// arenas. Measured: 17.46 MB VmHWM for 0.01 s, 17.53 MB for 1 s (Release,
+/// Debian's HDF5 1.10); the renderer is a module loaded only for frames.
+constexpr double kBaselineBytes = 17.5e6;
+/// yaml-cpp's tree (resources.hpp): per node and per byte of text.
+constexpr double kTreeBytesPerNode = 477.0;
+constexpr double kTreeBytesPerByte = 8.9;
+/// Run phase, per particle before the method's vectors, and per state vector entry.
+constexpr double kBytesPerParticle = 520.0;
+constexpr double kBytesPerStateValue = 8.0;
+/// Vectors of adaptive control and sampling beyond the registry's count
+/// (fitted: bs32 +11, dopri5 +12, dop853 +22).
+constexpr double kAdaptiveVectors = 12.0;
+constexpr double kBytesPerSpringExplicit = 135.0;
+constexpr double kBytesPerSpringPositionBased = 245.0;
+constexpr double kBytesPerSpringImplicit = 2040.0;
+/// A rigid body: its description, model rows, contact cache and manifold slots.
+constexpr double kBytesPerBody = 4.0e3;
 /// Frames: the render module with OSMesa, libLLVM, llvmpipe's threads and its
-/// compiled shaders. Measured: a 64 x 48 frames run peaks 79 MiB above the same
-/// run without frames; rounded up by 10%.
-constexpr double kFramesFixedBytes = 88.0 * 1024 * 1024;
-/// Per supersampled pixel of a frame: colour and depth buffers, the read-back,
-/// llvmpipe's tiles, the image and its PNG. Measured: 1280 x 720 at samples 2
-/// (3.7 Mpx) peaks 59 MiB above 64 x 48, 16.9 bytes per pixel; rounded up.
-constexpr double kBytesPerFramePixel = 20.0;
-constexpr double kBytesPerSceneByte = 100.0;
-constexpr double kWriterBytes = 16.0 * 1024 * 1024;
-
-/// State-sized vectors a method keeps (its registry row; an unknown name: generous).
-double state_vectors(const std::string& integrator) {
-  const integrators::IntegratorInfo* info = integrators::find_integrator(integrator);
-  return info != nullptr ? info->state_vectors : 32;
-}
+/// shaders. Measured: swinging_pendulum (320 x 240 at samples 2) peaks 85.5 MB
+/// above the same run without frames, 640 x 480 15.7 MB more: 17 B per
+/// supersampled pixel (buffers, read-back, image, PNG), 80 MB fixed.
+constexpr double kFramesFixedBytes = 80.0e6;
+constexpr double kBytesPerFramePixel = 17.0;
+/// A PNG frame on disk: 6.6 kB + 0.065 B per pixel (swinging_pendulum's 61
+/// frames at 320 x 240 and 640 x 480: 11.7 and 26.7 kB; the sky's gradient and
+/// the checker compress well, a busy frame takes more).
+constexpr double kPngFixedBytes = 6.6e3;
+constexpr double kPngBytesPerPixel = 0.065;
 
 }  // namespace
 
+double baseline_memory_bytes() { return kBaselineBytes; }
+
+double parse_memory_bytes(double bytes, double nodes) { return kTreeBytesPerNode * nodes + kTreeBytesPerByte * bytes; }
+
 ResourceEstimate estimate_resources(const ResourceInputs& in) {
   ResourceEstimate e;
-  const double n = 6.0 * in.particles;
-  const double vectors = state_vectors(in.integrator) + (in.doubling ? 6.0 : 0.0) + 2.0 /* state, scratch */;
-  const double per_particle = 96.0 + 48.0 + 24.0 * (1.0 + (in.pairwise ? in.threads : 0.0));
-  double per_spring = 40.0;
   const integrators::IntegratorInfo* method = integrators::find_integrator(in.integrator);
-  if (method != nullptr && method->implicit) per_spring += 36.0 * 3.0 * 12.0 + 36.0 * 8.0;
-  e.memory_bytes = kFixedBytes + kWriterBytes + kBytesPerSceneByte * in.scene_bytes + in.particles * per_particle + 8.0 * n * vectors + in.springs * per_spring;
-  if (in.frame_pixels > 0.0) e.memory_bytes += kFramesFixedBytes + kBytesPerFramePixel * in.frame_pixels;
 
-  const double sample_bytes = in.particles * 48.0 + 104.0;
-  e.output_bytes = 98304.0 + in.scene_bytes + in.samples * sample_bytes + in.solver_rows * 32.0 +
-                   in.particles * 80.0 + in.springs * 8.0;
+  // Memory: baseline + max(parse, run).
+  const double registry_vectors = method != nullptr ? method->state_vectors : 32.0;
+  const double vectors = registry_vectors + 2.0 /* state, scratch */ + (in.doubling ? 6.0 : 0.0) +
+                         (in.adaptive ? kAdaptiveVectors : 0.0);
+  const double state_values = 6.0 * in.particles + 13.0 * in.bodies;
+  double per_spring = kBytesPerSpringExplicit;
+  if (method != nullptr && method->implicit) per_spring = kBytesPerSpringImplicit;
+  if (method != nullptr && method->position_based) per_spring = kBytesPerSpringPositionBased;
+  const double pairwise = in.pairwise ? 24.0 * in.threads * in.particles : 0.0;
+  double run = in.particles * kBytesPerParticle + kBytesPerStateValue * state_values * vectors + pairwise +
+               in.springs * per_spring + in.bodies * kBytesPerBody + 3.0 * in.scene_bytes;
+  if (in.frame_pixels > 0.0) run += kFramesFixedBytes + kBytesPerFramePixel * in.frame_pixels;
+  const double parse = parse_memory_bytes(in.scene_bytes, in.yaml_nodes);
+  e.parse_bytes = parse > run ? parse : 0.0;
+  e.memory_bytes = kBaselineBytes + std::max(parse, run);
+
+  // Output: the trajectory, its sidecar, the frames.
+  output::FileShape file;
+  file.particles = in.particles;
+  file.bodies = in.bodies;
+  file.springs = in.springs;
+  file.triangles = in.triangles;
+  file.constraints = in.constraints;
+  file.collisions = in.collisions;
+  file.radius = in.radius;
+  file.charge = in.charge;
+  file.samples = in.samples;
+  file.solver_rows = in.solver_rows;
+  file.expected_samples = in.expected_samples;
+  file.expected_steps = in.expected_steps;
+  file.text_bytes = in.scene_bytes + in.override_bytes;
+  file.name_bytes = in.name_bytes;
+  file.checkpoint_values = in.checkpoint_values;
+  e.trajectory_bytes = output::estimate_trajectory_bytes(file);
+  output::SidecarShape sidecar;
+  sidecar.particles = in.particles;
+  sidecar.springs = in.springs;
+  sidecar.triangles = in.triangles;
+  sidecar.bodies = in.bodies;
+  sidecar.radius = in.radius;
+  sidecar.charge = in.charge;
+  sidecar.samples = in.samples;
+  sidecar.rate = in.rate;
+  sidecar.h5_file_name = in.output_name;
+  e.sidecar_bytes = output::estimate_xdmf_sidecar_bytes(sidecar);
+  if (in.frames > 0.0) e.frame_bytes = in.frames * (kPngFixedBytes + kPngBytesPerPixel * in.frame_image_pixels);
+  e.output_bytes = e.trajectory_bytes + e.sidecar_bytes + e.frame_bytes;
   return e;
 }
 

@@ -1,52 +1,92 @@
 #pragma once
-/// Memory and output size of a run, estimated from the scene's counts before
-/// anything large is allocated, so that an impossible run is refused (exit 6)
-/// instead of being killed by the OOM killer or filling the disk hours later.
+/// Memory and output size of a run, estimated from the scene's description
+/// before anything large is allocated (generators are counted from their
+/// parameters, the YAML tree from an event scan of the text), so that an
+/// impossible run is refused (exit 6) instead of being killed by the OOM
+/// killer or filling the disk hours later.
 ///
 /// Everything is computed in double precision from the scene's numbers, which
 /// cannot overflow (a product beyond 1e308 is +inf, which compares as "too
 /// much"); nothing is converted to an integer type.
 ///
-/// Memory model (bytes; N particles, S springs, T threads, n = 6 N):
-///   fixed          24 MiB  binary, libraries, HDF5 and its metadata cache
-///                  (measured: 16.6 MB peak for a 2-particle scene)
-///   scene          100 B per byte of YAML: yaml-cpp's node tree, the loader's
-///                  copies (measured: 81 B per byte, 163 MB for a 1.8 MB scene)
-///   per particle   model 96 + recorder 48 + workspace 24 (1 + T for pairwise kinds)
-///                  + 8 n/N (state) x (state vectors of the method, table below)
-///   per spring     model 40; implicit_euler also its sparse Jacobians and system
-///                  matrix: 36 entries x 3 matrices x 12 B + 36 slot indices x 8 B
-///   writer         16 series x 1 MiB of chunk buffer, at most
-/// The state vectors per method are counted from its stage, scratch and
-/// dense-output buffers (rk4: 4 stages + 2; dopri5: 7 stages + 5 dense + 4, ...).
-/// Output model: 96 KiB (measured: 74 kB for a 2-particle scene) + the scene text (kept in /parameters) + samples x
-/// (N x 48 + 104) + solver rows x 32 + N x 80 (mass, name and its heap object,
-/// radius, charge) + S x 8, where
-/// solver rows is exact for fixed steps and, for adaptive ones, the lower bound
-/// duration/dt_max (0 when dt_max is unlimited): the check against free disk
-/// space never refuses a run that would fit.
+/// Memory (peak resident bytes) = baseline + max(parse, run), because the YAML
+/// tree is freed before the model is built and the allocator reuses its pages:
+///   baseline  the process with an empty scene: code, libraries, HDF5, the
+///             allocator's arenas (measured: 17.5 MB, VmHWM of a one-particle
+///             run); the render module adds its own when frames are written
+///   parse     kTreeBytesPerNode per YAML node + kTreeBytesPerByte per byte of
+///             text (yaml-cpp's node, its shared data and scalar strings;
+///             fitted on 2 000 to 100 000 explicit particles, flow and block
+///             style: 477 B per node, 8.9 B per byte)
+///   run       per particle 520 B (the scene's description and its name, the
+///             name index, model arrays, recorder, workspace) + 48 B per state
+///             vector the method keeps (registry row + state and scratch +
+///             12 more for adaptive control and dense-output sampling); per
+///             spring 135 B (explicit), 245 B (position-based: constraint
+///             colouring), 2 040 B (implicit_euler's Jacobian blocks and
+///             matrix); per rigid body kBytesPerBody; the scene text kept
+///             three times (description, run info, summary); frames: the
+///             render module and 17 B per supersampled pixel
+/// (coefficients from cloth sheets of 4 096 and 65 536 particles with and
+/// without shear and bend springs, per integrator; tools/bench/estimates.py
+/// checks them on every shipped scene).
+///
+/// Output = the trajectory (output/size_estimate.hpp: the series table with the
+/// writer's chunk shapes, HDF5's structures, checkpoints) + the .xmf sidecar
+/// (output/xdmf_sidecar.hpp, from its own text writer) + frames (a PNG of
+/// W x H pixels: 6.6 kB + 0.065 B per pixel, measured on the shipped frames).
+/// Adaptive runs are estimated at the solver rows the writer sizes its chunks
+/// for (duration / solver.dt, or one chunk when dt is not given), at least
+/// duration / dt_max: their count is only known after the run, but a run that
+/// stays within one chunk per column allocates exactly that.
 #include <string>
 
 namespace physim::sim {
 
 struct ResourceInputs {
   double scene_bytes = 0.0;     ///< size of the scene text
+  double override_bytes = 0.0;  ///< size of the --set texts (kept in the output)
+  double yaml_nodes = 0.0;      ///< nodes of its YAML tree (scene/scene_size.hpp); 0: unknown
   double particles = 0.0;
   double springs = 0.0;
+  double triangles = 0.0;
+  double bodies = 0.0;
+  double name_bytes = 0.0;      ///< characters of all particle and body names
+  bool radius = false;          ///< some particle has a collision radius
+  bool charge = false;          ///< some particle has a charge
+  bool constraints = false;
+  bool collisions = false;      ///< the model has a collision pass
   bool pairwise = false;        ///< an all-pairs interaction (per-thread force buffers)
   std::string integrator;       ///< registry name
   bool adaptive = false;        ///< doubling or embedded control
   bool doubling = false;        ///< step doubling (its own buffers on top)
   double threads = 1.0;
   double samples = 0.0;         ///< samples the run writes
-  double solver_rows = 0.0;     ///< accepted steps, or a lower bound for adaptive runs
+  double solver_rows = 0.0;     ///< accepted steps (exact for fixed steps, estimated for adaptive)
+  double expected_samples = 0.0;  ///< the writer's chunk sizing (output/size_estimate.hpp)
+  double expected_steps = 0.0;
+  double rate = 0.0;            ///< [Hz] sample rate (the sidecar's times)
+  double checkpoint_values = 0.0;  ///< doubles per checkpoint; 0: no periodic checkpoints
+  std::string output_name;      ///< the trajectory's file name (named in the sidecar)
   double frame_pixels = 0.0;    ///< frames: pixels drawn per frame (supersampled); 0 without frames
+  double frame_image_pixels = 0.0;  ///< frames: pixels of each PNG
+  double frames = 0.0;          ///< frames written
 };
 
 struct ResourceEstimate {
   double memory_bytes = 0.0;
   double output_bytes = 0.0;
+  double parse_bytes = 0.0;        ///< the YAML tree's part of memory_bytes (when it is the larger)
+  double trajectory_bytes = 0.0;   ///< OUT.h5
+  double sidecar_bytes = 0.0;      ///< OUT.xmf
+  double frame_bytes = 0.0;        ///< the PNG frames
 };
+
+/// The resident bytes of physim before any scene: the baseline of every estimate.
+double baseline_memory_bytes();
+
+/// The YAML tree's resident bytes for a text of `bytes` bytes and `nodes` nodes.
+double parse_memory_bytes(double bytes, double nodes);
 
 ResourceEstimate estimate_resources(const ResourceInputs& inputs);
 

@@ -1,0 +1,150 @@
+#include "physim/scene/scene_size.hpp"
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace physim::scene {
+namespace {
+
+/// Counts the events that become nodes.
+class NodeCounter : public YAML::EventHandler {
+ public:
+  double nodes = 0.0;
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { nodes += 1.0; }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { nodes += 1.0; }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override { nodes += 1.0; }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    nodes += 1.0;
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    nodes += 1.0;
+  }
+  void OnMapEnd() override {}
+};
+
+/// Digits of 0, 1, ..., n - 1 written in decimal (the index parts of generated names).
+double digit_sum(double n) {
+  if (!(n > 0.0)) return 0.0;
+  double sum = 1.0;  // "0"
+  for (double low = 1.0, digits = 1.0; low < n; low *= 10.0, digits += 1.0) sum += (std::min(n, 10.0 * low) - low) * digits;
+  return sum;
+}
+
+/// The integer `key[index]` (or `key` itself when index < 0) of `map`, or NaN.
+double integer_at(const YAML::Node& map, const char* key, int index = -1) {
+  try {
+    const YAML::Node value = map[key];
+    if (!value) return std::nan("");
+    const YAML::Node item = index < 0 ? value : value[static_cast<std::size_t>(index)];
+    if (!item || !item.IsScalar()) return std::nan("");
+    return static_cast<double>(item.as<long long>());
+  } catch (const YAML::Exception&) {
+    return std::nan("");
+  }
+}
+
+/// Whether `map.stiffness.key` (or `map.key`) is a number above 0.
+bool positive_at(const YAML::Node& map, const char* key, bool under_stiffness) {
+  try {
+    const YAML::Node parent = under_stiffness ? map["stiffness"] : map;
+    if (!parent || !parent.IsMap()) return false;
+    const YAML::Node value = parent[key];
+    return value && value.IsScalar() && value.as<double>() > 0.0;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+std::size_t name_length(const YAML::Node& map) {
+  try {
+    const YAML::Node name = map["name"];
+    return name && name.IsScalar() ? name.Scalar().size() : 0;
+  } catch (const YAML::Exception&) {
+    return 0;
+  }
+}
+
+double list_size(const YAML::Node& root, const char* key) {
+  const YAML::Node list = root[key];
+  return list && list.IsSequence() ? static_cast<double>(list.size()) : 0.0;
+}
+
+/// Adds one generator's counts (the formulas of generators.hpp).
+void count_cloth(const YAML::Node& item, SceneCounts& c) {
+  const double nu = integer_at(item, "resolution", 0), nv = integer_at(item, "resolution", 1);
+  if (!(nu >= 2.0 && nv >= 2.0)) return;
+  c.generated_particles += nu * nv;
+  c.generated_springs += (nu - 1.0) * nv + nu * (nv - 1.0);
+  if (positive_at(item, "shear", true)) c.generated_springs += 2.0 * (nu - 1.0) * (nv - 1.0);
+  if (positive_at(item, "bend", true)) c.generated_springs += (nu - 2.0) * nv + nu * (nv - 2.0);
+  c.generated_triangles += 2.0 * (nu - 1.0) * (nv - 1.0);
+  // "NAME[i,j]"
+  c.generated_name_bytes += nu * nv * static_cast<double>(name_length(item) + 3) + nv * digit_sum(nu) + nu * digit_sum(nv);
+  c.generated_radius = c.generated_radius || positive_at(item, "particle_radius", false);
+}
+
+void count_rope(const YAML::Node& item, SceneCounts& c) {
+  const double segments = integer_at(item, "segments");
+  if (!(segments >= 1.0)) return;
+  c.generated_particles += segments + 1.0;
+  c.generated_springs += segments + (positive_at(item, "bend", false) ? segments - 1.0 : 0.0);
+  c.generated_name_bytes += (segments + 1.0) * static_cast<double>(name_length(item) + 2) + digit_sum(segments + 1.0);
+  c.generated_radius = c.generated_radius || positive_at(item, "particle_radius", false);
+}
+
+void count_soft_body(const YAML::Node& item, SceneCounts& c) {
+  const double nx = integer_at(item, "resolution", 0), ny = integer_at(item, "resolution", 1),
+               nz = integer_at(item, "resolution", 2);
+  if (!(nx >= 2.0 && ny >= 2.0 && nz >= 2.0)) return;
+  c.generated_particles += nx * ny * nz;
+  c.generated_springs += (nx - 1.0) * ny * nz + nx * (ny - 1.0) * nz + nx * ny * (nz - 1.0);
+  if (positive_at(item, "shear", true)) {
+    c.generated_springs += 2.0 * ((nx - 1.0) * (ny - 1.0) * nz + (nx - 1.0) * ny * (nz - 1.0) + nx * (ny - 1.0) * (nz - 1.0)) +
+                           4.0 * (nx - 1.0) * (ny - 1.0) * (nz - 1.0);
+  }
+  // "NAME[i,j,k]"
+  c.generated_name_bytes += nx * ny * nz * static_cast<double>(name_length(item) + 4) + ny * nz * digit_sum(nx) +
+                            nx * nz * digit_sum(ny) + nx * ny * digit_sum(nz);
+  c.generated_radius = c.generated_radius || positive_at(item, "particle_radius", false);
+}
+
+}  // namespace
+
+double count_yaml_nodes(const std::string& text) {
+  try {
+    std::istringstream input(text);
+    YAML::Parser parser(input);
+    NodeCounter counter;
+    while (parser.HandleNextDocument(counter)) {
+    }
+    return counter.nodes;
+  } catch (const YAML::Exception&) {
+    return 0.0;
+  }
+}
+
+SceneCounts count_scene(const YAML::Node& root) {
+  SceneCounts c;
+  if (!root.IsMap()) return c;
+  const std::pair<const char*, void (*)(const YAML::Node&, SceneCounts&)> kinds[] = {
+      {"cloth", &count_cloth}, {"rope", &count_rope}, {"soft_body", &count_soft_body}};
+  for (const auto& [key, count] : kinds) {
+    const YAML::Node list = root[key];
+    if (!list || !list.IsSequence()) continue;
+    for (const YAML::Node& item : list) {
+      if (item.IsMap()) count(item, c);
+    }
+  }
+  c.listed_springs = list_size(root, "springs");
+  c.rigid_bodies = list_size(root, "rigid_bodies");
+  return c;
+}
+
+}  // namespace physim::scene
