@@ -3,6 +3,7 @@
 // the machine (or --max-memory) and the free disk space.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -45,6 +46,14 @@ double parse_byte_size(const std::string& text) {
 
 namespace {
 
+/// A count as digits ("1048576"), not in exponent form.
+std::string count_text(double count) {
+  if (!(std::abs(count) < 1e15)) return format_number(count);
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.0f", count);
+  return buffer;
+}
+
 /// The particles' radius and charge flags and their names' characters.
 void particle_facts(const scene::SceneDesc& scene, sim::ResourceInputs& in) {
   double spheres = 0.0;
@@ -75,8 +84,8 @@ double memory_limit(const std::string& max_memory, std::string& source) {
 
 std::string memory_refusal(const sim::ResourceEstimate& e, const sim::ResourceInputs& in, double limit,
                            const std::string& source) {
-  const std::string counts = format_number(in.particles) + " particles, " + format_number(in.springs) + " springs, " +
-                             format_number(in.bodies) + " rigid bodies, " + in.integrator;
+  const std::string counts = count_text(in.particles) + " particles, " + count_text(in.springs) + " springs, " +
+                             count_text(in.bodies) + " rigid bodies, " + in.integrator;
   const std::string parse = e.parse_bytes > 0.0 ? "; most of it the scene's YAML tree, " +
                                                       sim::format_bytes(e.parse_bytes)
                                                 : std::string();
@@ -149,9 +158,9 @@ scene::LoadChecks resource_load_checks(const std::string& max_memory, int thread
     if (size.nodes > 0.0) record->parse = size;
     const double need = sim::baseline_memory_bytes() + sim::parse_memory_bytes(size.bytes, size.nodes);
     if (!(need <= limit)) {
-      const std::string what = size.nodes > 0.0 ? format_number(size.bytes) + " bytes, " +
-                                                      format_number(size.nodes) + " YAML nodes"
-                                                : format_number(size.bytes) + " bytes";
+      const std::string what = size.nodes > 0.0 ? count_text(size.bytes) + " bytes, " +
+                                                      count_text(size.nodes) + " YAML nodes"
+                                                : count_text(size.bytes) + " bytes";
       throw ResourceError("parsing the scene (" + what + ") needs about " + sim::format_bytes(need) +
                           " of memory but " + source + " is " + sim::format_bytes(limit) +
                           "; nothing was parsed; hint: a smaller scene (generators instead of long lists) or a "
@@ -199,8 +208,8 @@ int check_resources(const scene::SceneDesc& scene, const sim::SimulationSettings
   const double free = sim::free_disk_bytes(directory.string());
   if (!(e.output_bytes <= free)) {
     print_error("resource limit: the output would take about " + sim::format_bytes(e.output_bytes) + " (" +
-                format_number(in.samples) + " samples of " + format_number(in.particles) + " particles and " +
-                format_number(in.bodies) + " rigid bodies, " + format_number(in.solver_rows) +
+                count_text(in.samples) + " samples of " + count_text(in.particles) + " particles and " +
+                count_text(in.bodies) + " rigid bodies, " + count_text(in.solver_rows) +
                 " solver rows: trajectory " + sim::format_bytes(e.trajectory_bytes) + ", .xmf " +
                 sim::format_bytes(e.sidecar_bytes) +
                 (e.frame_bytes > 0.0 ? ", frames " + sim::format_bytes(e.frame_bytes) : std::string()) + ") but " +

@@ -36,21 +36,23 @@ void series_bytes(const std::vector<double>& row_shape, double element, double r
   for (const double d : row_shape) row_elements *= d;
   const double row_bytes = row_elements * element;
   // The writer's chunk shape, for a row that fits an integer shape; a row
-  // beyond that is a refusal anyway (the raw bytes decide it).
+  // beyond that is a refusal anyway (the raw bytes decide it). A chunk is
+  // allocated whole, also the last slab of a split row that it only partly covers.
   double chunk_rows = 1.0;
   double chunks_per_row = 1.0;
+  double chunk_bytes = row_bytes;
   if (row_bytes < 1e15) {
     std::vector<hsize_t> shape;
     for (const double d : row_shape) shape.push_back(static_cast<hsize_t>(d));
     const std::vector<hsize_t> chunk = h5::series_chunk_shape(shape, static_cast<std::size_t>(element), expected(expected_rows));
+    chunk_bytes = element;
+    for (const hsize_t d : chunk) chunk_bytes *= static_cast<double>(d);
     chunk_rows = static_cast<double>(chunk[0]);
-    if (chunk.size() > 1 && !row_shape.empty() && static_cast<double>(chunk[1]) < row_shape[0]) {
-      chunks_per_row = std::ceil(row_shape[0] / static_cast<double>(chunk[1]));
-    }
+    if (chunk.size() > 1 && !row_shape.empty()) chunks_per_row = std::ceil(row_shape[0] / static_cast<double>(chunk[1]));
   }
   const double n = std::ceil(rows / chunk_rows) * chunks_per_row;
   chunks += n;
-  bytes += n * (row_bytes * chunk_rows / chunks_per_row);
+  bytes += n * chunk_bytes;
 }
 
 }  // namespace
