@@ -19,13 +19,16 @@ SRC = pathlib.Path(os.environ.get("PHYSIM_SOURCE_DIR", pathlib.Path(__file__).re
 CHAIN = SRC / "scenes" / "hanging_chain.yaml"
 EXIT_SCENE, EXIT_IO = 3, 4
 
-# The tmpfs holds 1 MiB. 40 simulated seconds of the chain with dopri5 at 1e-10
-# write about 2.2 MB, most of it solver rows: an adaptive run's row count is
-# unknown in advance (the resource check counts none without dt_max), so the
-# estimate (0.9 MB) passes the free-space check and the disk fills mid-run.
+# The tmpfs holds 1 MiB. 200 simulated seconds of the chain with dopri5 at
+# 1e-13 take 32 000 steps and write 1.16 MB, almost all of it solver rows. An
+# adaptive run's row count is only known after it: the estimate assumes the
+# chunks the writer sizes from duration / solver.dt, so a first step of 1 s
+# (200 rows expected) and a sample every 5 s make it 0.19 MB, which passes the
+# free-space check, while the run fills the disk mid-way.
 # 200 s with rk4 (10 MB, all of it predictable) is refused up front (exit 6).
-LONG = ["--set", "duration=40", "--set", "solver.integrator=dopri5", "--set", "solver.adaptive=embedded",
-        "--set", "solver.rtol=1e-10", "--set", "solver.atol=1e-10", "-q"]
+LONG = ["--set", "duration=200", "--set", "solver.integrator=dopri5", "--set", "solver.adaptive=embedded",
+        "--set", "solver.rtol=1e-13", "--set", "solver.atol=1e-13", "--set", "solver.dt=1",
+        "--set", "output.rate=0.2", "-q"]
 PREDICTABLE = ["--set", "duration=200", "-q"]
 SHORT = ["--set", "duration=1", "-q"]
 TMPFS_SIZE = "1m"

@@ -15,16 +15,13 @@ BIN = os.environ.get("PHYSIM_BIN", "physim")
 SRC = pathlib.Path(os.environ.get("PHYSIM_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 EXIT_USAGE, EXIT_RESOURCE = 2, 6
 
-# The memory estimate must be an upper bound of the measured peak, and not a
-# wild one: at most MEMORY_SLACK times it (the model is per-byte-of-YAML and
-# per-vector; measured 1.4x on the 20000-bead chain, 2.5x on a 2-particle scene,
-# where the fixed allowances dominate a 17 MB process).
-MEMORY_SLACK = 3.0
-# The output estimate: an upper bound within OUTPUT_SLACK of the file's size
-# (measured 1.13x; the rest is HDF5's object headers and heap slack), plus the
-# estimate's fixed 96 KiB allowance, which alone exceeds a small file's 74 kB.
-OUTPUT_SLACK = 1.5
-OUTPUT_FIXED = 96 * 1024
+# The estimates must be within BOUND of the truth in both directions (the
+# derivation is in test_estimates.py, which checks every shipped scene).
+BOUND = 0.25
+
+
+def written(directory):
+    return sum(p.stat().st_size for p in pathlib.Path(directory).iterdir() if p.suffix in (".h5", ".xmf"))
 
 
 def chain(n, duration=0.05):
@@ -40,7 +37,7 @@ def chain(n, duration=0.05):
 @pytest.mark.parametrize("n,integrator,adaptive", [(2, "rk4", "none"), (10000, "rk4", "none"),
                                                     (10000, "dopri5", "embedded"),
                                                     (10000, "implicit_euler", "none")])
-def test_estimates_bound_the_real_memory_and_output(tmp_path, n, integrator, adaptive):
+def test_estimates_match_the_real_memory_and_output(tmp_path, n, integrator, adaptive):
     (tmp_path / "s.yaml").write_text(chain(n))
     args = ["run", "s.yaml", "-o", "s.h5", "-q", "--set", f"solver.integrator={integrator}",
             "--set", f"solver.adaptive={adaptive}"]
@@ -50,16 +47,16 @@ def test_estimates_bound_the_real_memory_and_output(tmp_path, n, integrator, ada
     # physim's own VmHWM: wait4's ru_maxrss would count the forking Python process
     # that it was before its exec.
     rss = summary["peak_memory_bytes"]
-    size = (tmp_path / "s.h5").stat().st_size
+    size = written(tmp_path)
     memory, output = summary["estimated_memory_bytes"], summary["estimated_output_bytes"]
     # A sanitized binary (tools/sanitize.sh) carries ASan's shadow memory: its RSS says nothing about physim's.
     if not os.environ.get("PHYSIM_SANITIZED"):
-        assert rss <= memory <= MEMORY_SLACK * rss, f"memory: measured {rss}, estimated {memory}"
-    assert size <= output <= OUTPUT_SLACK * size + OUTPUT_FIXED, f"output: written {size}, estimated {output}"
+        assert abs(memory / rss - 1) <= BOUND, f"memory: measured {rss}, estimated {memory}"
+    assert abs(output / size - 1) <= BOUND, f"output: written {size}, estimated {output}"
 
 
 @pytest.mark.parametrize("size,flag", [("[64, 48]", False), ("[1280, 720]", False), (None, True)])
-def test_the_estimate_bounds_a_run_with_frames(tmp_path, size, flag):
+def test_the_estimate_matches_a_run_with_frames(tmp_path, size, flag):
     """Frames load the render module (OSMesa, libLLVM, llvmpipe's threads) and
     draw into supersampled buffers: the estimate counts both, whether frames
     come from output.frames or from --frames."""
@@ -78,16 +75,25 @@ def test_the_estimate_bounds_a_run_with_frames(tmp_path, size, flag):
     assert summary["frames"] > 0
     rss, memory = summary["peak_memory_bytes"], summary["estimated_memory_bytes"]
     if not os.environ.get("PHYSIM_SANITIZED"):
-        assert rss <= memory <= MEMORY_SLACK * rss, f"memory: measured {rss}, estimated {memory}"
+        assert abs(memory / rss - 1) <= BOUND, f"memory: measured {rss}, estimated {memory}"
 
 
 def test_max_memory_refuses_with_the_estimate_and_writes_nothing(tmp_path):
     (tmp_path / "s.yaml").write_text(chain(1000))
+    # The YAML tree of 1000 particles and 999 springs (17 015 nodes) alone takes 8 MB.
     proc = subprocess.run([BIN, "run", "s.yaml", "-o", "s.h5", "--max-memory", "20M"], cwd=tmp_path,
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == EXIT_RESOURCE
-    assert "needs about" in proc.stderr and "--max-memory 20M is 20 MB" in proc.stderr
-    assert "1e+03 particles" in proc.stderr or "1000 particles" in proc.stderr
+    assert "parsing the scene (99547 bytes, 17015 YAML nodes) needs about 26" in proc.stderr
+    assert "--max-memory 20M is 20 MB" in proc.stderr
+    # A generated chain of 20 000 beads (its YAML is 5 lines) is refused before it is made.
+    (tmp_path / "r.yaml").write_text("duration: 0.1\nrope:\n  - {name: r, start: [0, 0, 0], end: [1, 0, 0], "
+                                     "segments: 19999, stiffness: 10.0}\n")
+    proc = subprocess.run([BIN, "run", "r.yaml", "-o", "r.h5", "--max-memory", "20M"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == EXIT_RESOURCE
+    assert "20000 particles, 19999 springs" in proc.stderr and "before the generators ran" in proc.stderr
+    (tmp_path / "r.yaml").unlink()
     assert list(tmp_path.iterdir()) == [tmp_path / "s.yaml"]
     ok = subprocess.run([BIN, "run", "s.yaml", "-o", "s.h5", "--max-memory", "1Gi", "-q"], cwd=tmp_path,
                         capture_output=True, text=True, timeout=60)
