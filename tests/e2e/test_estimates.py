@@ -40,9 +40,11 @@ SANITIZED = bool(os.environ.get("PHYSIM_SANITIZED"))
 TIMEOUT_SCALE = float(os.environ.get("PHYSIM_TIMEOUT_SCALE", "1"))
 EXIT_RESOURCE = 6
 BOUND = 0.25
-# Seconds of simulated time per scene: long enough for hundreds of samples and
-# solver rows (the per-sample terms), short enough for the whole list in ~20 s.
-DURATION = 0.5
+# Seconds of simulated time per scene: long enough for tens of samples and
+# hundreds of solver rows (the per-sample terms), short enough for the whole
+# list in about 20 s (Release); half that under the sanitizers, which check the
+# output estimate only.
+DURATION = 0.25 if SANITIZED else 0.5
 
 # A child Python that runs the command and reports its peak resident set: the
 # child is small (about 9 MB before its exec), so the maximum is physim's.

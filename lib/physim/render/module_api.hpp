@@ -26,9 +26,10 @@ inline constexpr std::uint32_t kModuleAbiVersion = 2;
 inline constexpr const char* kModuleEntryName = "physim_render_module_v1";
 
 /// What went wrong inside the module, for the caller to raise as its own
-/// exception: kRender (no GL context, a shader) or kIo (a directory or a PNG file).
+/// exception: kRender (no GL context, a shader), kIo (a directory or a PNG file)
+/// or kMemory (an allocation failed: std::bad_alloc again on the caller's side).
 struct ModuleError {
-  enum class Kind { kNone, kRender, kIo };
+  enum class Kind { kNone, kRender, kIo, kMemory };
   Kind kind = Kind::kNone;
   std::string message;
 };

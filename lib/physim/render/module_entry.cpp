@@ -3,6 +3,7 @@
 // (and the render tests), with every other symbol hidden.
 #include <exception>
 #include <memory>
+#include <new>
 
 #include "physim/core/errors.hpp"
 #include "physim/core/version.hpp"
@@ -24,6 +25,8 @@ bool guarded(ModuleError& error, Body&& body) noexcept {
     error = {ModuleError::Kind::kIo, e.what()};
   } catch (const RenderError& e) {
     error = {ModuleError::Kind::kRender, e.what()};
+  } catch (const std::bad_alloc&) {
+    error = {ModuleError::Kind::kMemory, "out of memory"};
   } catch (const std::exception& e) {
     error = {ModuleError::Kind::kRender, e.what()};
   }

@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
+#include <new>
 #include <filesystem>
 
 #include "physim/core/errors.hpp"
@@ -100,6 +101,7 @@ const ModuleTable& render_module() {
 
 void raise(const ModuleError& error) {
   if (error.kind == ModuleError::Kind::kIo) throw IoError(error.message);
+  if (error.kind == ModuleError::Kind::kMemory) throw std::bad_alloc();  // exit 6, as anywhere else
   throw RenderError(error.message);
 }
 
