@@ -63,9 +63,10 @@ sim::SimulationSettings simulation_settings(const scene::SceneDesc& scene, int t
   return sim::settings_from_scene(scene, resolve_thread_count(threads));
 }
 
-int load_scene_or_report(const std::string& path, const std::vector<std::string>& overrides, scene::SceneDesc& out) {
+int load_scene_or_report(const std::string& path, const std::vector<std::string>& overrides, scene::SceneDesc& out,
+                         const scene::LoadChecks* checks) {
   try {
-    out = scene::load_scene_file(path, overrides);
+    out = scene::load_scene_file(path, overrides, checks);
     return 0;
   } catch (const SceneError& e) {
     print_diagnostics(e);
@@ -146,8 +147,16 @@ int run_scene(const RunOptions& given, std::chrono::steady_clock::time_point wal
     print_error("--force and --no-clobber contradict each other; give one");
     return to_int(ExitCode::kUsage);
   }
+  // Resource limits, before anything large is allocated (resource_check.cpp):
+  // the parse and the generators are checked while the scene loads.
+  ResourcePlan plan;
+  plan.frames = !options.frames_dir.empty();
+  plan.checkpoint_every = options.checkpoint_every;
+  const scene::LoadChecks checks = resource_load_checks(options.max_memory, options.threads, plan);
   scene::SceneDesc scene;
-  if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene); code != 0) return code;
+  if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene, &checks); code != 0) {
+    return code;
+  }
 
   // The output: -o as given; the scene's output.path or <stem>.h5 under
   // --output-dir; a resumed run's own file.
@@ -208,8 +217,9 @@ int run_scene(const RunOptions& given, std::chrono::steady_clock::time_point wal
   // Resource limits, before anything large is allocated (resource_check.cpp).
   const sim::SimulationSettings settings = simulation_settings(scene, options.threads);
   sim::ResourceEstimate estimate;
-  if (const int code = check_resources(scene, settings, options.max_memory, output_path, estimate, want_frames);
-      code != 0) {
+  plan.output_path = output_path;
+  plan.frames = want_frames;
+  if (const int code = check_resources(scene, settings, options.max_memory, plan, estimate); code != 0) {
     return code;
   }
 
@@ -413,12 +423,20 @@ int run_command(const RunOptions& given) {
 }
 
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
-                     bool quiet) {
+                     bool quiet, const std::string& max_memory) {
   int worst = 0;
   for (const std::string& path : scenes) {
+    // The run's resource checks, memory only (validate writes nothing): the same refusals as run.
+    ResourcePlan plan;
+    const scene::LoadChecks checks = resource_load_checks(max_memory, 0, plan);
     scene::SceneDesc scene;
-    const int code = load_scene_or_report(path, overrides, scene);
-    if (code == 0 && !quiet) std::cerr << path << ": ok\n";
+    int code = load_scene_or_report(path, overrides, scene, &checks);
+    sim::ResourceEstimate estimate;
+    if (code == 0) code = check_resources(scene, simulation_settings(scene, 0), max_memory, plan, estimate);
+    if (code == 0 && !quiet) {
+      std::cerr << path << ": ok (estimated peak memory " << sim::format_bytes(estimate.memory_bytes) << ", output "
+                << sim::format_bytes(estimate.output_bytes) << ")\n";
+    }
     // Usage and I/O problems outrank an invalid scene.
     if (code != 0 && (worst == 0 || code != to_int(ExitCode::kInvalidScene))) worst = code;
   }
