@@ -6,7 +6,10 @@
 #include <fstream>
 #include <iostream>
 
+#include "cpu_budget.hpp"
 #include "frames_pipeline.hpp"
+#include "progress.hpp"
+#include "scene_warnings.hpp"
 #include "json_writer.hpp"
 #include "physim/constraints/constraint_solver.hpp"
 #include "resume.hpp"
@@ -31,9 +34,6 @@
 namespace physim::app {
 
 namespace {
-
-/// A step change smaller than this fraction of the requested dt is not worth a warning.
-constexpr double kDtWarnRelative = 1.0e-9;
 
 void print_diagnostics(const SceneError& error) {
   for (const Diagnostic& d : error.diagnostics()) std::cerr << d.format() << '\n';
@@ -97,11 +97,15 @@ int run_command(const RunOptions& given) {
   if (!options.sweep.empty() || options.index >= 0) {
     if (const int code = apply_sweep_point(options); code != 0) return code;
   }
+  // --resume continues with the run's stored --set and --checkpoint-every (resume.hpp).
+  if (const int code = adopt_stored_options(options); code != 0) return code;
+  if (options.checkpoint_every < 0.0) options.checkpoint_every = 0.0;
   scene::SceneDesc scene;
   if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene); code != 0) return code;
 
   // Resource limits, before anything large is allocated (resource_check.cpp).
-  const sim::SimulationSettings settings = simulation_settings(scene, options.threads);
+  const sim::SimulationSettings settings =
+      simulation_settings(scene, capped_thread_count(options.threads, options.quiet));
   sim::ResourceEstimate estimate;
   {
     std::string planned = options.output_path.empty() ? default_output_path(scene) : options.output_path;
@@ -123,11 +127,8 @@ int run_command(const RunOptions& given) {
 
   const sim::TimeGrid& grid = simulator.grid();
   const bool fixed = settings.control == sim::StepControl::kFixed;
-  if (!options.quiet && fixed && scene.solver.dt_given &&
-      std::abs(grid.dt_effective - settings.dt) > kDtWarnRelative * settings.dt) {
-    print_warning("solver.dt = " + format_number(settings.dt) + " s does not divide the sample interval 1/" +
-                  format_number(settings.rate) + " s; using dt = " + format_number(grid.dt_effective) +
-                  " s (" + std::to_string(grid.steps_per_interval) + " steps per sample)");
+  if (!options.quiet) {
+    for (const std::string& w : scene_warnings(scene, settings)) std::cerr << w << '\n';
   }
 
   std::string output_path = options.output_path.empty() ? default_output_path(scene) : options.output_path;
@@ -160,7 +161,8 @@ int run_command(const RunOptions& given) {
     }
   }
   simulator.set_checkpoint_policy({options.checkpoint_every, install_interrupt_handlers()});
-  const output::RunInfo info = sim::run_info(scene, model, settings, grid);
+  output::RunInfo info = sim::run_info(scene, model, settings, grid);
+  info.checkpoint_every = options.checkpoint_every;
   const output::ParticleTopology topology = sim::particle_topology(model);
 
   sim::RunResult result;
@@ -173,14 +175,14 @@ int run_command(const RunOptions& given) {
       const std::int64_t last = render::last_frame_at_or_before(settings.duration, frame_options.fps);
       if (options.resume.empty()) {
         frames.emplace(model, frame_options, sim::frame_state(model, simulator.state().y), info.scene_sha256,
-                       render::FrameRange{0, last}, last + 1, show_progress(options.quiet));
+                       render::FrameRange{0, last}, last + 1, ProgressMode::kOff);
       } else {
         // Resumed: the camera from the file's first sample, as the first run
         // had it; the frames after the checkpoint, interpolated from its state.
         const double t = resume.checkpoint.time;
         const render::FrameRange range{render::last_frame_at_or_before(t, frame_options.fps) + 1, last};
         frames.emplace(model, frame_options, first_sample_state(options.resume, model), info.scene_sha256, range,
-                       range.last - range.first + 1, show_progress(options.quiet));
+                       range.last - range.first + 1, ProgressMode::kOff);
         if (!frames->sequencer().done()) sim::add_frame_sample(model, t, simulator.state().y, frames->sequencer());
       }
     }
@@ -190,14 +192,24 @@ int run_command(const RunOptions& given) {
         options.resume.empty()
             ? std::make_unique<output::TrajectoryWriter>(output_path, info, topology, writer_options)
             : std::make_unique<output::TrajectoryWriter>(
-                  output_path, output::ResumeRows{resume.checkpoint.sample_rows, resume.checkpoint.solver_rows},
+                  output_path,
+                  output::ResumeRows{resume.checkpoint.sample_rows, resume.checkpoint.solver_rows,
+                                     options.checkpoint_every},
                   writer_options);
     output::TrajectoryWriter& writer = *writer_storage;
     sim::WriterRecorder recorder(writer);
     std::optional<sim::FramesRecorder> framed;
     if (frames) framed.emplace(&recorder, frames->sequencer());
-    result = simulator.run(framed ? static_cast<sim::Recorder*>(&*framed) : &recorder);
+    // Checkpoints complete whatever signal follows (signals.hpp); progress on stderr (progress.hpp).
+    CriticalCheckpointRecorder critical(framed ? static_cast<sim::Recorder*>(&*framed) : &recorder);
+    const double start_time = options.resume.empty() ? 0.0 : resume.checkpoint.time;
+    ProgressMeter meter(progress_mode(options.quiet), options.progress_interval, "run", start_time,
+                        settings.duration, "s", "steps");
+    ProgressRecorder progress(&critical, meter, options.resume.empty() ? 0 : resume.checkpoint.step);
+    result = simulator.run(meter.active() ? static_cast<sim::Recorder*>(&progress) : &critical);
+    meter.finish();
     if (frames) frames->finish();
+    const CriticalWrite critical_finish;
     writer.finish(result.status, result.exit_code, result.reason, result.stats);
     final_file = result.status == output::RunStatus::kComplete ? writer.final_path() : writer.partial_path();
     // The ParaView sidecar of a complete run (output/xdmf_sidecar.hpp).
@@ -212,8 +224,7 @@ int run_command(const RunOptions& given) {
   }
 
   if (result.status == output::RunStatus::kInterrupted) {
-    print_error(result.reason + "; continue with: physim run " + options.scene_path + " --resume " + final_file +
-                (scene.overrides.empty() ? "" : " (and the same --set options)"));
+    print_error(result.reason + "; continue with: " + continue_command(given, final_file));
   } else if (result.exit_code != ExitCode::kSuccess) {
     print_error("numerical failure: " + result.reason + "; the samples written so far are in '" + final_file + "'");
   }
@@ -259,70 +270,17 @@ int validate_command(const std::vector<std::string>& scenes, const std::vector<s
   for (const std::string& path : scenes) {
     scene::SceneDesc scene;
     const int code = load_scene_or_report(path, overrides, scene);
-    if (code == 0 && !quiet) std::cerr << path << ": ok\n";
+    if (code == 0 && !quiet) {
+      // The warnings `run` would print (scene_warnings.hpp), then the verdict.
+      const std::vector<std::string> warnings = scene_warnings(scene, simulation_settings(scene, 1));
+      for (const std::string& w : warnings) std::cerr << w << '\n';
+      std::cerr << path << ": ok" << (warnings.empty() ? "" : " (with " + std::to_string(warnings.size()) + " warnings)")
+                << '\n';
+    }
     // Usage and I/O problems outrank an invalid scene.
     if (code != 0 && (worst == 0 || code != to_int(ExitCode::kInvalidScene))) worst = code;
   }
   return worst;
-}
-
-int info_command(const std::string& path, bool json) {
-  output::TrajectoryInfo info;
-  try {
-    info = output::read_trajectory_info(path);
-  } catch (const IoError& e) {
-    print_error(e.what());
-    return to_int(ExitCode::kIo);
-  }
-  if (json) {
-    JsonWriter w;
-    w.begin_object()
-        .key("path").value(info.path)
-        .key("status").value(info.status)
-        .key("exit_code").value(info.exit_code)
-        .key("failure_reason").value(info.failure_reason)
-        .key("scene_name").value(info.scene_name)
-        .key("scene_sha256").value(info.scene_sha256)
-        .key("integrator").value(info.integrator)
-        .key("physim_version").value(info.physim_version)
-        .key("overrides").begin_array();
-    for (const auto& o : info.overrides) w.value(o);
-    w.end_array()
-        .key("particle_count").value(info.particle_count)
-        .key("spring_count").value(info.spring_count)
-        .key("triangle_count").value(info.triangle_count)
-        .key("sample_count").value(info.sample_count)
-        .key("first_time").value(info.first_time)
-        .key("last_time").value(info.last_time)
-        .key("final_time").value(info.final_time)
-        .key("accepted_steps").value(info.accepted_steps)
-        .key("rhs_evaluations").value(info.rhs_evaluations)
-        .key("groups").begin_array();
-    for (const auto& g : info.groups) w.value(g);
-    w.end_array().end_object();
-    std::cout << w.str() << '\n';
-    return 0;
-  }
-  std::cout << "file:        " << info.path << '\n'
-            << "status:      " << info.status << " (exit code " << info.exit_code << ")\n";
-  if (!info.failure_reason.empty()) std::cout << "reason:      " << info.failure_reason << '\n';
-  std::cout << "scene:       " << info.scene_name << " (sha256 " << info.scene_sha256 << ")\n"
-            << "integrator:  " << info.integrator << '\n'
-            << "particles:   " << info.particle_count << ", springs: " << info.spring_count
-            << (info.triangle_count > 0 ? ", triangles: " + std::to_string(info.triangle_count) : std::string()) << '\n'
-            << "samples:     " << info.sample_count << ", t = " << info.first_time << " .. " << info.last_time << " s\n"
-            << "steps:       " << info.accepted_steps << " accepted, " << info.rhs_evaluations
-            << " derivative evaluations, final t = " << info.final_time << " s\n"
-            << "written by:  physim " << info.physim_version << '\n';
-  if (!info.overrides.empty()) {
-    std::cout << "overrides:  ";
-    for (const auto& o : info.overrides) std::cout << " --set " << o;
-    std::cout << '\n';
-  }
-  std::cout << "groups:     ";
-  for (const auto& g : info.groups) std::cout << ' ' << g;
-  std::cout << '\n';
-  return 0;
 }
 
 int schema_command() {

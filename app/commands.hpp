@@ -18,11 +18,14 @@ struct RunOptions {
   std::string output_path;                ///< -o; empty: from the scene
   std::vector<std::string> overrides;     ///< --set PATH=VALUE
   std::string summary_json;               ///< --summary-json PATH or "-" for stdout
-  int threads = 0;                        ///< 0: one per hardware thread
+  int threads = 0;                        ///< 0: one per usable CPU (cpu_budget.hpp)
   double flush_interval = 1.0;            ///< [s] of wall time
   std::string frames_dir;                 ///< --frames DIR: write PNG frames there (enables output.frames)
   bool quiet = false;
-  double checkpoint_every = 0.0;          ///< [s] of simulated time between checkpoints; 0: none
+  /// [s] of simulated time between checkpoints; 0: none; negative: not given
+  /// (0 for a new run, the file's /parameters@checkpoint_every for --resume).
+  double checkpoint_every = -1.0;
+  double progress_interval = 10.0;        ///< [s] between progress lines when stderr is not a terminal
   std::string resume;                     ///< --resume OUT.h5.partial; empty: a fresh run
   std::string output_dir;                 ///< --output-dir: where scene-derived output paths resolve
   std::string sweep;                      ///< --sweep MANIFEST: run one point of a sweep
@@ -34,8 +37,9 @@ struct RunOptions {
 struct RenderOptions {
   std::string trajectory;                 ///< OUT.h5 (or .partial)
   std::string frames_dir;                 ///< --frames DIR (required)
-  std::string range;                      ///< --range A-B or A; empty: every frame
+  std::string range;                      ///< --range A-B[:STEP] or A; empty: every frame
   bool quiet = false;
+  double progress_interval = 10.0;        ///< [s] between progress lines when stderr is not a terminal
 };
 
 /// `physim sweep`: write a manifest, or collect the outputs of one (sweep/manifest.hpp).
@@ -62,8 +66,9 @@ struct StudyOptions {
   std::vector<std::string> overrides;     ///< --set PATH=VALUE
   std::string csv;                        ///< --csv PATH or "-"
   std::string json;                       ///< --json PATH or "-"
-  int threads = 1;                        ///< 1: timings free of scheduling noise; 0: one per hardware thread
+  int threads = 1;                        ///< 1: timings free of scheduling noise; 0: one per usable CPU
   bool quiet = false;
+  double progress_interval = 10.0;        ///< [s] between progress lines when stderr is not a terminal
 };
 
 int run_command(const RunOptions& options);
@@ -84,7 +89,9 @@ int check_resources(const scene::SceneDesc& scene, const sim::SimulationSettings
                     bool frames = false);
 int validate_command(const std::vector<std::string>& scenes, const std::vector<std::string>& overrides,
                      bool quiet);
-int info_command(const std::string& path, bool json);
+/// `physim info`: what a trajectory holds; with `verify`, every dataset is read
+/// back and checked against its checksums (exit 4 when one fails).
+int info_command(const std::string& path, bool json, bool verify = false);
 int schema_command();
 int integrators_command(bool json);
 

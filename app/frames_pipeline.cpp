@@ -49,15 +49,15 @@ render::FrameState first_sample_state(const std::string& path, const Model& mode
   return state;
 }
 
-bool show_progress(bool quiet) { return !quiet && isatty(STDERR_FILENO) == 1; }
-
 FramePipeline::FramePipeline(const Model& model, const render::FrameSettings& settings,
                              const render::FrameState& first, const std::string& scene_sha256,
-                             render::FrameRange range, std::int64_t frame_count, bool progress)
+                             render::FrameRange range, std::int64_t frame_count, ProgressMode progress,
+                             double progress_interval)
     : sequencer_(settings.fps, range,
                  [this](std::int64_t frame, double t, const render::FrameState& state) { emit(frame, t, state); }),
       frame_count_(frame_count),
-      progress_(progress) {
+      meter_(std::make_unique<ProgressMeter>(progress, progress_interval, "render", 0.0,
+                                             static_cast<double>(frame_count), "frames", "frames")) {
   const render::SceneGeometry geometry = render::scene_geometry(model);
   sink_ = render::make_frame_sink({&geometry, &settings, &first, &scene_sha256});
 }
@@ -69,17 +69,12 @@ void FramePipeline::emit(std::int64_t frame, double t, const render::FrameState&
   render::ModuleError error;
   if (!sink_->write(frame, t, state, error)) render::raise(error);
   render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (progress_) {
-    std::fprintf(stderr, "\rphysim: frame %lld (%lld of %lld)", static_cast<long long>(frame),
-                 static_cast<long long>(sink_->frames_written()), static_cast<long long>(frame_count_));
-    std::fflush(stderr);
-    progress_shown_ = true;
-  }
+  const auto written = static_cast<double>(sink_->frames_written());
+  meter_->update(written, sink_->frames_written());
 }
 
 void FramePipeline::finish() {
-  if (progress_shown_) std::fputc('\n', stderr);
-  progress_shown_ = false;
+  meter_->finish();
 }
 
 }  // namespace physim::app

@@ -12,6 +12,10 @@
 #include "physim/render/module_loader.hpp"
 #include "physim/scene/scene_desc.hpp"
 
+#include <memory>
+
+#include "progress.hpp"
+
 namespace physim::app {
 
 /// The scene's `output.frames` (defaults when it has none), with the
@@ -27,7 +31,7 @@ class FramePipeline {
   /// @throws render::RenderError (no render module, no GL context), IoError.
   FramePipeline(const Model& model, const render::FrameSettings& settings, const render::FrameState& first,
                 const std::string& scene_sha256, render::FrameRange range, std::int64_t frame_count,
-                bool progress);
+                ProgressMode progress, double progress_interval = kDefaultProgressInterval);
   ~FramePipeline();
 
   render::FrameSequencer& sequencer() { return sequencer_; }
@@ -43,16 +47,12 @@ class FramePipeline {
   render::FrameSinkPtr sink_;
   render::FrameSequencer sequencer_;
   std::int64_t frame_count_;
-  bool progress_;
-  bool progress_shown_ = false;
+  std::unique_ptr<ProgressMeter> meter_;  ///< progress in frames
   double render_seconds_ = 0.0;
 };
 
 /// The state of sample 0 of the trajectory at `path` (positions, and body
 /// centres and orientations when `model` has bodies). @throws IoError.
 render::FrameState first_sample_state(const std::string& path, const Model& model);
-
-/// True when progress should be shown: not quiet and stderr is a terminal.
-bool show_progress(bool quiet);
 
 }  // namespace physim::app

@@ -9,6 +9,23 @@
 #include "physim/core/status.hpp"
 #include "physim/core/version.hpp"
 
+namespace {
+
+/// ">= 0" or "> 0" for numeric options. CLI11's NonNegativeNumber and
+/// PositiveNumber print their range with std::to_string, i.e. DBL_MAX in 309 digits.
+CLI::Validator lower_bound(bool strict) {
+  return CLI::Validator(
+      [strict](std::string& input) -> std::string {
+        double value = 0.0;
+        if (!CLI::detail::lexical_cast(input, value)) return "'" + input + "' is not a number";
+        if (strict ? value > 0.0 : value >= 0.0) return {};
+        return std::string("must be ") + (strict ? "> 0" : ">= 0") + " (got " + input + ")";
+      },
+      strict ? "> 0" : ">= 0");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace physim::app;
   CLI::App app{"physim: batch simulator for physically based animation"};
@@ -21,15 +38,18 @@ int main(int argc, char** argv) {
   run_cmd->add_option("-o,--output", run.output_path, "output file (default: the scene's output.path, or <scene stem>.h5)");
   run_cmd->add_option("--set", run.overrides, "override a scene value before validation: PATH=VALUE (repeatable)");
   run_cmd->add_option("--summary-json", run.summary_json, "write a run summary as JSON to PATH, or - for stdout");
-  run_cmd->add_option("--threads", run.threads, "threads for the parallel force kinds (0: one per hardware thread)")
-      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--threads", run.threads, "threads for the parallel force kinds (0: one per usable CPU; capped at them)")
+      ->check(lower_bound(false));
   run_cmd->add_option("--flush-interval", run.flush_interval, "seconds of wall time between output flushes (0: every sample)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(lower_bound(false));
   run_cmd->add_option("--frames", run.frames_dir, "write PNG frames into DIR (overrides output.frames.dir, enables frames)");
   run_cmd->add_flag("-q,--quiet", run.quiet, "no warnings or progress on stderr (errors still print)");
   run_cmd->add_option("--checkpoint-every", run.checkpoint_every,
-                      "seconds of simulated time between checkpoints in the output (0: only on SIGINT/SIGTERM/SIGUSR1)")
-      ->check(CLI::NonNegativeNumber);
+                      "seconds of simulated time between checkpoints in the output (0: only on SIGINT/SIGTERM/SIGHUP/SIGUSR1; "
+                      "--resume: the interrupted run's)")
+      ->check(lower_bound(false));
+  run_cmd->add_option("--progress-interval", run.progress_interval, "seconds between progress lines when stderr is not a terminal (10)")
+      ->check(lower_bound(true));
   run_cmd->add_option("--resume", run.resume, "continue the interrupted run in OUT.h5.partial from its checkpoint");
   run_cmd->add_option("--max-memory", run.max_memory, "refuse (exit 6) a run estimated to need more memory, e.g. 2G, 512Mi");
   run_cmd->add_option("--sweep", run.sweep, "run one point of the sweep manifest MANIFEST (physim sweep)");
@@ -49,6 +69,8 @@ int main(int argc, char** argv) {
   auto* info_cmd = app.add_subcommand("info", "what a trajectory holds and how its run ended");
   info_cmd->add_option("file", info_path, "trajectory (.h5 or .h5.partial)")->required();
   info_cmd->add_flag("--json", info_json, "machine-readable output on stdout");
+  bool info_verify = false;
+  info_cmd->add_flag("--verify", info_verify, "read every dataset back and check its checksums (exit 4 if one fails)");
 
   StudyOptions study;
   auto* study_cmd = app.add_subcommand("study", "work-precision table: integrators x tolerances/steps against a reference");
@@ -59,20 +81,24 @@ int main(int argc, char** argv) {
   study_cmd->add_option("--atol-scale", study.atol_scale, "atol = tol * SCALE (default 1)");
   study_cmd->add_option("--reference", study.reference, "reference trajectory written by physim run (default: a dop853 run)");
   study_cmd->add_option("--repeats", study.repeats, "timed runs per configuration; the median is reported (3)")
-      ->check(CLI::PositiveNumber);
+      ->check(lower_bound(true));
   study_cmd->add_option("--set", study.overrides, "override a scene value: PATH=VALUE (repeatable)");
   study_cmd->add_option("--csv", study.csv, "write the table as CSV to PATH, or - for stdout (the default)");
   study_cmd->add_option("--json", study.json, "write the table as JSON to PATH, or - for stdout");
   study_cmd->add_option("--threads", study.threads, "threads for the parallel force kinds (1; 0: one per hardware thread)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(lower_bound(false));
   study_cmd->add_flag("-q,--quiet", study.quiet, "no notes, warnings or progress on stderr (errors still print)");
+  study_cmd->add_option("--progress-interval", study.progress_interval, "seconds between progress lines when stderr is not a terminal (10)")
+      ->check(lower_bound(true));
 
   RenderOptions render;
   auto* render_cmd = app.add_subcommand("render", "PNG frames from a saved trajectory");
   render_cmd->add_option("trajectory", render.trajectory, "trajectory written by physim run (.h5 or .h5.partial)")->required();
   render_cmd->add_option("--frames", render.frames_dir, "directory for the PNG frames")->required();
-  render_cmd->add_option("--range", render.range, "frames A-B (inclusive) or A; default: every frame");
+  render_cmd->add_option("--range", render.range, "frames A-B[:STEP] (inclusive, clamped to the shot) or A; default: every frame");
   render_cmd->add_flag("-q,--quiet", render.quiet, "no progress or notes on stderr (errors still print)");
+  render_cmd->add_option("--progress-interval", render.progress_interval, "seconds between progress lines when stderr is not a terminal (10)")
+      ->check(lower_bound(true));
   SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "write a parameter-sweep manifest (runs nothing), or --collect its results");
   sweep_cmd->add_option("scene", sweep.scene_path, "scene file (YAML)");
@@ -103,7 +129,7 @@ int main(int argc, char** argv) {
     if (*render_cmd) return render_command(render);
     if (*sweep_cmd) return sweep_command(sweep);
     if (*validate_cmd) return validate_command(validate_scenes, validate_overrides, validate_quiet);
-    if (*info_cmd) return info_command(info_path, info_json);
+    if (*info_cmd) return info_command(info_path, info_json, info_verify);
     if (*schema_cmd) return schema_command();
     if (*integrators_cmd) return integrators_command(integrators_json);
   } catch (const std::exception& e) {

@@ -29,14 +29,21 @@ bool parse_frame_number(std::string_view text, std::int64_t& out) {
 }  // namespace
 
 std::optional<render::FrameRange> parse_frame_range(const std::string& text, std::string& error) {
-  const std::size_t dash = text.find('-');
+  // FIRST-LAST[:STEP] or FIRST.
+  const std::size_t colon = text.find(':');
+  const std::string_view span = std::string_view(text).substr(0, colon);
+  std::int64_t step = 1;
+  const bool step_ok = colon == std::string::npos ||
+                       (parse_frame_number(std::string_view(text).substr(colon + 1), step) && step >= 1);
+  const std::size_t dash = span.find('-');
   std::int64_t first = 0, last = 0;
-  const bool ok = dash == std::string::npos
-                      ? parse_frame_number(text, first) && parse_frame_number(text, last)
-                      : parse_frame_number(std::string_view(text).substr(0, dash), first) &&
-                            parse_frame_number(std::string_view(text).substr(dash + 1), last);
+  const bool ok = step_ok && (dash == std::string::npos
+                                  ? parse_frame_number(span, first) && parse_frame_number(span, last)
+                                  : parse_frame_number(span.substr(0, dash), first) &&
+                                        parse_frame_number(span.substr(dash + 1), last));
   if (!ok) {
-    error = "--range '" + text + "': expected FIRST-LAST, two frame numbers such as 0-99, or one frame number";
+    error = "--range '" + text +
+            "': expected FIRST-LAST[:STEP], frame numbers such as 0-99 or 0-249:2 (STEP >= 1), or one frame number";
     return std::nullopt;
   }
   if (first > last) {
@@ -44,7 +51,7 @@ std::optional<render::FrameRange> parse_frame_range(const std::string& text, std
             std::to_string(last) + ")";
     return std::nullopt;
   }
-  return render::FrameRange{first, last};
+  return render::FrameRange{first, last, step};
 }
 
 int render_command(const RenderOptions& options) {
@@ -88,12 +95,16 @@ int render_command(const RenderOptions& options) {
     // The frames the samples cover, and the requested ones among them.
     const std::int64_t last_frame = render::last_frame_at_or_before(times.back(), settings.fps);
     if (options.range.empty()) range = {0, last_frame};
-    if (range.last > last_frame) {
-      print_error("--range " + options.range + ": the trajectory has frames 0 to " + std::to_string(last_frame) +
-                  " (t = " + format_number(times.front()) + " to " + format_number(times.back()) + " s at " +
-                  format_number(settings.fps) + " fps)");
-      return to_int(ExitCode::kUsage);
+    // Clamped to the shot, so that a farm can cut a sequence into fixed chunks.
+    if (range.first > last_frame) {
+      if (!options.quiet) {
+        std::cerr << "physim: note: --range " << options.range << " starts after the last frame (" << last_frame
+                  << ", t = " << format_number(times.back()) << " s at " << format_number(settings.fps)
+                  << " fps): nothing to render\n";
+      }
+      return 0;
     }
+    range.last = std::min(range.last, last_frame);
 
     // Start from the last sample at or before the first frame.
     const double t_first = render::frame_time(range.first, settings.fps);
@@ -110,8 +121,8 @@ int render_command(const RenderOptions& options) {
     render::FrameState first;
     trajectory.read_sample(0, first.x, v);
     if (bodies) trajectory.read_body_sample(0, first.body_x, body_v, first.body_q);
-    FramePipeline frames(model, settings, first, trajectory.scene_sha256(), range, range.last - range.first + 1,
-                         show_progress(options.quiet));
+    FramePipeline frames(model, settings, first, trajectory.scene_sha256(), range, range.count(),
+                         progress_mode(options.quiet), options.progress_interval);
     render::FrameState sample;
     for (std::size_t i = start; i < times.size() && !frames.sequencer().done(); ++i) {
       trajectory.read_sample(i, x, v);

@@ -3,6 +3,7 @@
 /// run the continuation of the interrupted one (sim/checkpoint.hpp).
 #include <string>
 
+#include "commands.hpp"
 #include "physim/output/checkpoint_io.hpp"
 #include "physim/scene/scene_desc.hpp"
 
@@ -16,5 +17,19 @@ namespace physim::app {
 /// 2 (not resumable as asked), 4 (unreadable).
 int load_resume_point(const std::string& partial_path, const scene::SceneDesc& scene,
                       output::ResumePoint& point, std::string& final_path);
+
+/// `text` as one POSIX shell word: unchanged when it has only safe characters,
+/// else in single quotes (a ' inside as '\'').
+std::string shell_quote(const std::string& text);
+
+/// The command that continues an interrupted run, exactly: `given` as the user
+/// gave it (before a sweep point filled it in) with --resume `partial`, or, for
+/// a sweep point, the same --sweep/--index command (it resumes by itself).
+std::string continue_command(const RunOptions& given, const std::string& partial);
+
+/// --resume without --set or --checkpoint-every: takes them from the file
+/// (/parameters@overrides, @checkpoint_every), so the run continues as it was
+/// started. Returns 0, or the exit code after printing why.
+int adopt_stored_options(RunOptions& options);
 
 }  // namespace physim::app

@@ -14,6 +14,8 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "cpu_budget.hpp"
+#include "progress.hpp"
 #include "json_writer.hpp"
 #include "physim/core/errors.hpp"
 #include "physim/core/sha256.hpp"
@@ -326,7 +328,7 @@ int study_command(const StudyOptions& options) {
 
   const Model model = scene::build_model(scene);
   const State initial = scene::initial_state(scene, model);
-  const sim::SimulationSettings base = simulation_settings(scene, options.threads);
+  const sim::SimulationSettings base = simulation_settings(scene, capped_thread_count(options.threads, options.quiet));
   if (!options.quiet) warn_rounded_steps(runs, base);
 
   Reference reference;
@@ -336,19 +338,17 @@ int study_command(const StudyOptions& options) {
   }
 
   // Every configuration in turn (never in parallel: they would share the cores being timed).
-  const bool progress = !options.quiet && isatty(STDERR_FILENO) == 1;
+  ProgressMeter meter(progress_mode(options.quiet), options.progress_interval, "study", 0.0,
+                      static_cast<double>(runs.size()), "runs", "runs");
   std::vector<Row> rows;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const study::RunConfig& config = runs[i];
-    if (progress) {
-      std::cerr << "\r\033[K[" << i + 1 << "/" << runs.size() << "] " << config.method_label() << ' '
-                << config.setting_label() << std::flush;
-    }
+    meter.update(static_cast<double>(i), static_cast<std::int64_t>(i));
     const study::RunMeasurement m = study::run_configuration(model, initial, base, config, options.repeats);
     const study::ErrorMetrics errors = study::measure_errors(m.trajectory, reference.trajectory);
     rows.push_back(make_row(scene, config, m, errors, reference.description));
   }
-  if (progress) std::cerr << "\r\033[K" << std::flush;
+  meter.finish();
 
   // The table.
   try {

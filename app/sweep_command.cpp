@@ -43,6 +43,14 @@ void write_atomically(const std::string& path, const std::string& text) {
   if (error) throw IoError("cannot rename '" + partial + "' to '" + path + "': " + error.message());
 }
 
+/// A point's output as the manifest at `manifest` names it: relative paths are
+/// relative to the manifest's directory, so runs and --collect work from anywhere.
+std::string point_output(const std::string& manifest, const std::string& output) {
+  const fs::path base = fs::path(manifest).parent_path();
+  if (base.empty() || fs::path(output).is_absolute()) return output;
+  return (base / output).lexically_normal().string();
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot read '" + path + "'");
@@ -82,10 +90,17 @@ int write_manifest(const SweepOptions& options) {
   const std::string stem = fs::path(options.scene_path).stem().string();
   const std::string manifest_path = options.manifest.empty() ? stem + ".sweep.tsv" : options.manifest;
   const std::string output_dir = options.output_dir.empty() ? stem + "_sweep" : options.output_dir;
+  // The manifest names outputs relative to its own directory (point_output).
+  std::string stored_dir = output_dir;
+  if (const fs::path parent = fs::path(manifest_path).parent_path(); !parent.empty() && fs::path(output_dir).is_relative()) {
+    std::error_code error;
+    const fs::path relative = fs::relative(fs::absolute(output_dir), fs::absolute(parent), error);
+    if (!error && !relative.empty()) stored_dir = relative.string();
+  }
   sweep::Manifest manifest;
   try {
     manifest = sweep::make_manifest(options.scene_path, sha256_hex(base.source_text), stem, options.overrides, axes,
-                                    output_dir);
+                                    stored_dir);
   } catch (const UsageError& e) {
     return usage(e.what());
   }
@@ -135,7 +150,7 @@ int collect(const SweepOptions& options) {
            "relative_energy_drift,failure_reason\n";
   std::size_t incomplete = 0;
   for (const sweep::SweepPoint& point : manifest.points) {
-    std::string file = point.output;
+    std::string file = point_output(options.collect, point.output);
     if (!fs::exists(file) && fs::exists(file + ".partial")) file += ".partial";
     table << point.index << ',' << csv_field(file);
     if (!fs::exists(file)) {
@@ -223,10 +238,10 @@ int apply_sweep_point(RunOptions& options) {
   }
   const sweep::SweepPoint& point = manifest.points[static_cast<std::size_t>(options.index)];
   options.overrides = point.overrides;
-  options.output_path = point.output;
+  options.output_path = point_output(options.sweep, point.output);
 
   // Idempotent under requeues: continue this point's checkpointed partial file.
-  const std::string partial = point.output + ".partial";
+  const std::string partial = options.output_path + ".partial";
   if (options.resume.empty() && fs::exists(partial)) {
     try {
       const output::ResumePoint resume = output::read_resume_point(partial);
@@ -242,7 +257,7 @@ int apply_sweep_point(RunOptions& options) {
       // Unreadable (killed before its first flush): start again.
     }
   }
-  const fs::path parent = fs::path(point.output).parent_path();
+  const fs::path parent = fs::path(partial).parent_path();
   std::error_code error;
   if (!parent.empty()) fs::create_directories(parent, error);
   if (error) {

@@ -106,7 +106,7 @@ def test_range_renders_exactly_the_requested_frames(trajectory, tmp_path):
     assert all(again[name] == full[name] for name in again)
 
 
-@pytest.mark.parametrize("bad", ["5-3", "abc", "-3", "3-", "1.5", "2-x", "0-13", "40"])
+@pytest.mark.parametrize("bad", ["5-3", "abc", "-3", "3-", "1.5", "2-x", "0-5:0", "0-5:", "0-5:x", "0-4:-1"])
 def test_bad_ranges_are_usage_errors(trajectory, tmp_path, bad):
     _, out, _ = trajectory
     proc = physim("render", out, "--frames", tmp_path / "f", f"--range={bad}", cwd=tmp_path, code=EXIT_USAGE)
@@ -114,10 +114,19 @@ def test_bad_ranges_are_usage_errors(trajectory, tmp_path, bad):
     assert not (tmp_path / "f").exists() or not any((tmp_path / "f").iterdir())
 
 
-def test_a_range_past_the_end_names_the_available_frames(trajectory, tmp_path):
-    _, out, _ = trajectory
-    proc = physim("render", out, "--frames", tmp_path / "f", "--range", "10-20", cwd=tmp_path, code=EXIT_USAGE)
-    assert "the trajectory has frames 0 to 12" in proc.stderr
+def test_a_range_is_clamped_to_the_shot_and_takes_a_step(trajectory, tmp_path):
+    """Farm chunks: a fixed chunk size whatever the shot's length (frames 0 to 12 here)."""
+    d, out, _ = trajectory
+    full = digests(d / "frames")
+    physim("render", out, "--frames", tmp_path / "f", "--range", "10-20", "--quiet", cwd=tmp_path, code=0)
+    assert sorted(digests(tmp_path / "f")) == [f"frame_{k:06d}.png" for k in (10, 11, 12)]
+    physim("render", out, "--frames", tmp_path / "g", "--range", "1-249:5", "--quiet", cwd=tmp_path, code=0)
+    stepped = digests(tmp_path / "g")
+    assert sorted(stepped) == [f"frame_{k:06d}.png" for k in (1, 6, 11)]
+    assert all(stepped[name] == full[name] for name in stepped)
+    proc = physim("render", out, "--frames", tmp_path / "h", "--range", "40-59", cwd=tmp_path, code=0)
+    assert "starts after the last frame (12" in proc.stderr and "nothing to render" in proc.stderr
+    assert not (tmp_path / "h").exists() or not any((tmp_path / "h").iterdir())
 
 
 def test_render_needs_a_frames_directory(trajectory, tmp_path):

@@ -123,6 +123,28 @@ TEST_CASE("a range starts from the sample before it and gives the same frames", 
   CHECK(ranged.done());
 }
 
+TEST_CASE("a range with a step gives every STEP-th frame of the full sequence", "[render]") {
+  const double rate = 60.0, fps = 24.0;
+  const CubicMotion motion(2);
+  std::vector<std::pair<std::int64_t, Matrix3Xd>> all, part;
+  FrameSequencer full(fps, FrameRange{}, [&](std::int64_t k, double, const FrameState& s) { all.push_back({k, s.x}); });
+  const FrameRange range{5, 17, 3};  // 5, 8, 11, 14, 17
+  FrameSequencer stepped(fps, range, [&](std::int64_t k, double, const FrameState& s) { part.push_back({k, s.x}); });
+  for (int j = 0; j <= 60; ++j) {
+    const double t = j / rate;
+    full.add_sample(t, motion.x(t), motion.v(t));
+    if (!stepped.done()) stepped.add_sample(t, motion.x(t), motion.v(t));
+  }
+  REQUIRE(range.count() == 5);
+  REQUIRE(part.size() == 5);
+  for (std::size_t i = 0; i < part.size(); ++i) {
+    CHECK(part[i].first == 5 + 3 * static_cast<std::int64_t>(i));
+    CHECK(part[i].second == all[static_cast<std::size_t>(part[i].first)].second);  // bit for bit
+  }
+  CHECK(stepped.done());
+  CHECK(FrameRange{3, 2, 1}.count() == 0);
+}
+
 namespace {
 
 /// The unit quaternion (w, x, y, z) of a rotation by `angle` about unit `axis`.

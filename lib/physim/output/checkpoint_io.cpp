@@ -23,7 +23,8 @@ void write_vector(hid_t group, const char* name, const std::vector<double>& valu
     const std::vector<hsize_t> dims = h5::dataset_dims(group, name);
     if (dims.size() == 1 && dims[0] == values.size()) {
       if (values.empty()) return;
-      h5::Dataset dataset(h5::check_id(H5Dopen2(group, name, H5P_DEFAULT), "H5Dopen2", name));
+      const h5::PropertyList dapl = h5::uncached_access_list(name);
+      h5::Dataset dataset(h5::check_id(H5Dopen2(group, name, dapl), "H5Dopen2", name));
       h5::check(H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
                 "H5Dwrite", name);
       return;
@@ -73,8 +74,8 @@ void move_link(hid_t parent, const char* from, const char* to) {
 }  // namespace
 
 // Why two groups. The attributes are metadata: they reach the file only in the
-// (crash-safe, all-or-nothing) flush. The datasets' contiguous raw data does
-// not: H5Dwrite puts it on disk at once. Overwriting the checkpoint's `state`
+// (crash-safe, all-or-nothing) flush. The datasets' raw data does not: with
+// no chunk cache (h5::uncached_access_list) H5Dwrite puts it on disk at once. Overwriting the checkpoint's `state`
 // in place therefore left a window, from that write to the end of the next
 // flush, in which a SIGKILL left the new state under the old attributes (the
 // previous checkpoint's time and counters): a resumed run then repeated the
@@ -153,6 +154,9 @@ ResumePoint read_resume_point(const std::string& path) {
     point.overrides = h5::read_string_array_attribute(parameters, "overrides");
     point.physim_version = h5::read_string_attribute(parameters, "physim_version");
     point.compiler = h5::read_string_attribute(parameters, "compiler");
+    if (h5::has_attribute(parameters, "checkpoint_every")) {
+      point.checkpoint_every = h5::read_double_attribute(parameters, "checkpoint_every");
+    }
     for (const h5md::Element* element : h5md::kClockElements) {
       const char* clock = element->time;
       if (h5::has_link(file, clock)) {

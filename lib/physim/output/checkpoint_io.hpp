@@ -49,6 +49,7 @@ struct ResumePoint {
   std::vector<std::string> overrides;   ///< /parameters@overrides
   std::string physim_version;           ///< /parameters@physim_version
   std::string compiler;                 ///< /parameters@compiler
+  double checkpoint_every = 0.0;        ///< [s] /parameters@checkpoint_every (0 when absent)
   std::int64_t file_sample_rows = 0;    ///< rows of the sample clock in the file
   std::int64_t file_solver_rows = 0;    ///< rows of /physim/solver/time in the file
 };

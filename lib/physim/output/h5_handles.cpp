@@ -58,9 +58,9 @@ Dataspace vector_space(std::size_t size) {
   return Dataspace(check_id(H5Screate_simple(1, dims, nullptr), "H5Screate_simple", "vector"));
 }
 
-/// Creation properties of a contiguous dataset: no timestamps. Its space is
+/// Creation properties of a fixed dataset: no timestamps. Its space is
 /// allocated by its one write, right after creation.
-PropertyList contiguous_creation_list(std::string_view name) {
+PropertyList creation_list(std::string_view name) {
   PropertyList dcpl(check_id(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate", name));
   check(H5Pset_obj_track_times(dcpl, 0), "H5Pset_obj_track_times", name);
   return dcpl;
@@ -116,19 +116,43 @@ Group create_group(hid_t parent, const char* name) {
 
 Dataset write_fixed_dataset(hid_t parent, const char* name, hid_t file_type, hid_t memory_type,
                             const std::vector<hsize_t>& dims, const void* data, hid_t transfer) {
-  PropertyList dcpl = contiguous_creation_list(name);
-  Dataspace space(check_id(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
-                           "H5Screate_simple", name));
-  Dataset dataset(check_id(H5Dcreate2(parent, name, file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
-                           "H5Dcreate2", name));
-  // Contiguous storage is allocated by the first write, so only write when
-  // there is something to write.
   hsize_t elements = 1;
   for (const hsize_t d : dims) elements *= d;
+  // Numbers are checksummed (Fletcher32 needs chunks: rows of at most
+  // kChecksumChunkBytes each); variable-length strings stay contiguous (a
+  // checksum would cover only their heap references), and so does an empty
+  // dataset (nothing to check, and a chunk may not exceed a fixed dimension).
+  const bool checksummed = elements > 0 && H5Tis_variable_str(file_type) <= 0;
+  PropertyList dcpl = creation_list(name);
+  if (checksummed) set_checksummed_chunks(dcpl, dims, H5Tget_size(file_type), name);
+  PropertyList dapl = uncached_access_list(name);
+  Dataspace space(check_id(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                           "H5Screate_simple", name));
+  Dataset dataset(check_id(H5Dcreate2(parent, name, file_type, space, H5P_DEFAULT, dcpl, dapl),
+                           "H5Dcreate2", name));
+  // Storage is allocated by the first write, so only write when there is
+  // something to write.
   if (elements > 0) {
     check(H5Dwrite(dataset, memory_type, H5S_ALL, H5S_ALL, transfer, data), "H5Dwrite", name);
   }
   return dataset;
+}
+
+void set_checksummed_chunks(hid_t dcpl, const std::vector<hsize_t>& dims, std::size_t element_bytes,
+                            std::string_view name) {
+  std::vector<hsize_t> chunk = dims;
+  std::size_t row_bytes = element_bytes;
+  for (std::size_t d = 1; d < dims.size(); ++d) row_bytes *= static_cast<std::size_t>(dims[d]);
+  const hsize_t rows = std::max<hsize_t>(1, kChecksumChunkBytes / std::max<std::size_t>(1, row_bytes));
+  chunk[0] = std::min(dims[0], rows);
+  check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "H5Pset_chunk", name);
+  check(H5Pset_fletcher32(dcpl), "H5Pset_fletcher32", name);
+}
+
+PropertyList uncached_access_list(std::string_view name) {
+  PropertyList dapl(check_id(H5Pcreate(H5P_DATASET_ACCESS), "H5Pcreate", name));
+  check(H5Pset_chunk_cache(dapl, 0, 0, 1.0), "H5Pset_chunk_cache", name);
+  return dapl;
 }
 
 Dataset write_string_dataset(hid_t parent, const char* name, const std::vector<std::string>& values) {

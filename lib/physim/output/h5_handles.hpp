@@ -96,12 +96,27 @@ Datatype fixed_string_type(std::size_t size);
 /// Creates group `name` under `parent`.
 Group create_group(hid_t parent, const char* name);
 
-/// Creates a contiguous dataset of `dims` and writes `data` (memory type
-/// `memory_type`) into it, with transfer properties `transfer`. Zero-sized
-/// dimensions are allowed.
+/// Creates a dataset of `dims` and writes `data` (memory type `memory_type`)
+/// into it, with transfer properties `transfer`. Numeric data is chunked with a
+/// Fletcher32 checksum per chunk (set_checksummed_chunks); strings and empty
+/// datasets are contiguous. Zero-sized dimensions are allowed.
 Dataset write_fixed_dataset(hid_t parent, const char* name, hid_t file_type, hid_t memory_type,
                             const std::vector<hsize_t>& dims, const void* data,
                             hid_t transfer = H5P_DEFAULT);
+
+/// Largest chunk of a checksummed fixed-size dataset [bytes]: the default
+/// chunk cache's size, so a chunk never needs more than one buffer.
+inline constexpr std::size_t kChecksumChunkBytes = 1024 * 1024;
+
+/// Sets chunks of whole rows (at most kChecksumChunkBytes, at least one row)
+/// and the Fletcher32 filter on creation list `dcpl` for a dataset of `dims`
+/// (every dimension > 0) with elements of `element_bytes`.
+void set_checksummed_chunks(hid_t dcpl, const std::vector<hsize_t>& dims, std::size_t element_bytes,
+                            std::string_view name);
+
+/// Access properties with a zero-byte chunk cache: every H5Dwrite reaches the
+/// file at once (checkpoint_io.cpp relies on it), none waits for a flush.
+PropertyList uncached_access_list(std::string_view name);
 
 /// Creates a 1-D variable-length string dataset holding `values`.
 Dataset write_string_dataset(hid_t parent, const char* name,

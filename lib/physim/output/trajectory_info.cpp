@@ -37,6 +37,7 @@ void read_summary(hid_t file, TrajectoryInfo& info) {
   info.final_time = h5::read_double_attribute(physim, "final_time");
   info.accepted_steps = h5::read_int_attribute(physim, "accepted_steps");
   info.rhs_evaluations = h5::read_int_attribute(physim, "rhs_evaluations");
+  info.rejected_steps = h5::read_int_attribute(physim, "rejected_steps");
 
   // Provenance.
   if (h5::has_link(file, h5md::kParameters)) {
@@ -46,12 +47,14 @@ void read_summary(hid_t file, TrajectoryInfo& info) {
     info.integrator = h5::read_string_attribute(parameters, "integrator");
     info.physim_version = h5::read_string_attribute(parameters, "physim_version");
     info.overrides = h5::read_string_array_attribute(parameters, "overrides");
+    if (h5::has_attribute(parameters, "adaptive")) info.adaptive = h5::read_string_attribute(parameters, "adaptive");
   }
 
   // Sizes and the sampled time span.
   info.particle_count = row_count(file, h5md::kPointsMass);
   info.spring_count = row_count(file, h5md::kSprings);
   info.triangle_count = row_count(file, h5md::kTriangles);
+  info.body_count = row_count(file, h5md::kBodiesMass);
   for (const h5md::Element* element : h5md::kClockElements) {
     const char* clock = element->time;
     if (!h5::has_link(file, clock)) continue;
@@ -75,6 +78,22 @@ void read_summary(hid_t file, TrajectoryInfo& info) {
       double rhs_total = 0.0;
       for (const double rhs : h5::read_doubles(file, h5md::kSolverRhsEvaluations)) rhs_total += rhs;
       info.rhs_evaluations = static_cast<std::int64_t>(rhs_total);
+      double rejected_total = 0.0;
+      for (const double r : h5::read_doubles(file, h5md::kSolverRejected)) rejected_total += r;
+      info.rejected_steps = static_cast<std::int64_t>(rejected_total);
+    }
+  }
+
+  // The steps taken, as far as the solver log reached the file.
+  if (h5::has_link(file, h5md::kSolverDt)) {
+    const std::vector<double> dt = h5::read_doubles(file, h5md::kSolverDt);
+    if (!dt.empty()) {
+      const auto [low, high] = std::minmax_element(dt.begin(), dt.end());
+      info.dt_min = *low;
+      info.dt_max = *high;
+      double sum = 0.0;
+      for (const double h : dt) sum += h;
+      info.dt_mean = sum / static_cast<double>(dt.size());
     }
   }
 

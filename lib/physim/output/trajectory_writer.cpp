@@ -459,6 +459,7 @@ void TrajectoryWriter::Impl::write_run_groups(const RunInfo& info) {
   }
   h5::set_attribute(parameters, "rate", info.rate);
   h5::set_attribute(parameters, "duration", info.duration);
+  h5::set_attribute(parameters, "checkpoint_every", info.checkpoint_every);
   h5::set_attribute(parameters, "physim_version", std::string_view(kVersion));
   h5::set_attribute(parameters, "build_type", std::string_view(kBuildType));
   h5::set_attribute(parameters, "compiler", std::string_view(kCompiler));
@@ -657,6 +658,8 @@ void TrajectoryWriter::Impl::reopen_file(const ResumeRows& rows) {
     h5::set_attribute(physim, "status", std::string_view(to_string(RunStatus::kRunning)));
     h5::set_attribute(physim, "exit_code", std::int32_t{0});
     h5::set_attribute(physim, "failure_reason", std::string_view());
+    const h5::Group parameters = open_group(file, h5md::kParameters);
+    h5::set_attribute(parameters, "checkpoint_every", rows.checkpoint_every);
     flush_file();
   });
 }

@@ -35,6 +35,9 @@ struct RunInfo {
   double rate = 0.0;          ///< [Hz] output sample rate
   double duration = 0.0;      ///< [s]
   bool collisions = false;    ///< the model has a collision pass: contact columns are written
+  /// [s] --checkpoint-every of the run (0: none), /parameters@checkpoint_every: a
+  /// resumed run keeps it unless told otherwise.
+  double checkpoint_every = 0.0;
 };
 
 /// Time-independent rigid-body data (/particles/rigid_bodies), written once.
@@ -110,6 +113,7 @@ struct WriterOptions {
 struct ResumeRows {
   std::int64_t sample_rows = 0;  ///< rows kept in every sampled series
   std::int64_t solver_rows = 0;  ///< rows kept in /physim/solver
+  double checkpoint_every = 0.0;  ///< [s] the resumed run's interval, rewritten into /parameters
 };
 
 class TrajectoryWriter {
@@ -178,12 +182,17 @@ struct TrajectoryInfo {
   std::int64_t particle_count = 0;
   std::int64_t spring_count = 0;
   std::int64_t triangle_count = 0;  ///< rows of /connectivity/triangles (generated cloth)
+  std::int64_t body_count = 0;      ///< rigid bodies (/particles/rigid_bodies/mass)
   std::int64_t sample_count = 0;
   double first_time = 0.0;
   double last_time = 0.0;
   std::int64_t accepted_steps = 0;
   std::int64_t rhs_evaluations = 0;
+  std::int64_t rejected_steps = 0;
   double final_time = 0.0;
+  std::string adaptive;             ///< /parameters@adaptive: none | doubling | embedded
+  /// [s] the steps of /physim/solver/dt as far as the file holds them (0 without rows).
+  double dt_min = 0.0, dt_max = 0.0, dt_mean = 0.0;
   std::vector<std::string> groups;  ///< every group path in the file, sorted
 };
 

@@ -92,7 +92,11 @@ void FrameSequencer::advance(double t) {
       slerp(a.body_q, b.body_q, (tf - t_previous_) / (t - t_previous_), frame_.body_q);
       emit_(next_, tf, frame_);
     }
-    ++next_;
+    if (next_ > range_.last - range_.step) {
+      next_ = range_.last + 1;  // done, without overflowing past INT64_MAX
+      break;
+    }
+    next_ += range_.step;
   }
   std::swap(previous_, current_);
   t_previous_ = t;

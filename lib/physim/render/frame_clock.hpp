@@ -41,10 +41,13 @@ void slerp(const Matrix4Xd& q0, const Matrix4Xd& q1, double s, Matrix4Xd& out);
 /// cos of the half-angle between two rotations above which slerp() uses nlerp.
 constexpr double kSlerpLinearCosine = 0.9999;
 
-/// Inclusive range of frame numbers.
+/// Inclusive range of frame numbers, every `step`-th from `first`.
 struct FrameRange {
   std::int64_t first = 0;
   std::int64_t last = std::numeric_limits<std::int64_t>::max();
+  std::int64_t step = 1;  ///< >= 1
+  /// Frames in the range (0 when last < first).
+  std::int64_t count() const { return last < first ? 0 : (last - first) / step + 1; }
 };
 
 /// Receives samples in time order and emits every frame of its range whose

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "physim/core/errors.hpp"
 #include "physim/core/types.hpp"
 #include "physim/model/body_shape.hpp"
 #include "physim/integrators/solver_options.hpp"
@@ -170,6 +171,10 @@ struct SceneDesc {
   std::vector<PlaneDesc> planes;
   CollisionsDesc collisions;
   std::vector<RigidBodyDesc> rigid_bodies;
+  /// Where the scene set solver.rtol, atol, dt_min or dt_max (path and
+  /// position, no message): keys that only step-size control reads, so that a
+  /// fixed-step run can say it ignores them (app/scene_warnings.hpp).
+  std::vector<Diagnostic> step_control_keys;
 
   // Provenance, recorded in /parameters of the output.
   std::string source_path;             ///< the file as named on the command line

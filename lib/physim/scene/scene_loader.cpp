@@ -336,6 +336,9 @@ void SceneValidator::read_solver(const Field& field, const std::string& path) {
   solver.integers("substeps", 1, 1, 10000, &s.substeps);
   solver.integers("iterations", 1, 1, 10000, &s.iterations);
   solver.integers("contact_iterations", 1, 1, 10000, &s.contact_iterations);
+  for (const std::string_view key : {"rtol", "atol", "dt_min", "dt_max"}) {
+    if (const Field* f = solver.find(key)) desc_.step_control_keys.push_back(sink_.locate(f->key.Mark(), solver.path_of(key)));
+  }
   if (dt_min_ok && dt_max_ok && solver.find("dt_max") != nullptr && !(s.dt_min < s.dt_max)) {
     const Field& f = *solver.find("dt_max");
     sink_.error(f.mark(), solver.path_of("dt_max"),

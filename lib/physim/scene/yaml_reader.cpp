@@ -39,10 +39,18 @@ auto position_key(const Diagnostic& d, const std::string& file) {
 
 void DiagnosticSink::error(const YAML::Mark& mark, const std::string& path, std::string message,
                            std::string hint) {
-  Diagnostic d;
-  d.path = path;
+  Diagnostic d = locate(mark, path);
   d.message = std::move(message);
   d.hint = std::move(hint);
+  diagnostics_.push_back(std::move(d));
+
+  // Bound the memory a pathological file can take; finish() sorts again.
+  if (diagnostics_.size() > 8 * static_cast<std::size_t>(kMaxDiagnostics)) sort_and_cap();
+}
+
+Diagnostic DiagnosticSink::locate(const YAML::Mark& mark, const std::string& path) const {
+  Diagnostic d;
+  d.path = path;
 
   // The most specific override that replaced this field (or a parent) owns it.
   const OverrideOrigin* origin = nullptr;
@@ -58,10 +66,7 @@ void DiagnosticSink::error(const YAML::Mark& mark, const std::string& path, std:
     d.line = mark.line >= 0 ? mark.line + 1 : 0;
     d.column = mark.line >= 0 && mark.column >= 0 ? mark.column + 1 : 0;
   }
-  diagnostics_.push_back(std::move(d));
-
-  // Bound the memory a pathological file can take; finish() sorts again.
-  if (diagnostics_.size() > 8 * static_cast<std::size_t>(kMaxDiagnostics)) sort_and_cap();
+  return d;
 }
 
 void DiagnosticSink::sort_and_cap() {

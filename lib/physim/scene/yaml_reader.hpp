@@ -31,6 +31,9 @@ class DiagnosticSink {
   /// Records an error at `mark` (yaml-cpp, 0-based; negative when unknown).
   void error(const YAML::Mark& mark, const std::string& path, std::string message,
              std::string hint = {});
+  /// Where `path` at `mark` is, as a diagnostic without a message (the
+  /// override that set it, when one did), for warnings the app composes.
+  Diagnostic locate(const YAML::Mark& mark, const std::string& path) const;
   bool has_errors() const { return !diagnostics_.empty() || dropped_ > 0; }
   /// The diagnostics sorted by position (file first, then overrides), capped at
   /// kMaxDiagnostics plus one saying how many more were found.

@@ -1,0 +1,144 @@
+// `physim info [--json] [--verify] OUT.h5`.
+#include <iostream>
+#include <optional>
+
+#include "commands.hpp"
+#include "json_writer.hpp"
+#include "physim/core/errors.hpp"
+#include "physim/core/format.hpp"
+#include "physim/core/status.hpp"
+#include "physim/output/checksums.hpp"
+#include "physim/output/trajectory_writer.hpp"
+
+namespace physim::app {
+namespace {
+
+void write_json(const output::TrajectoryInfo& info, const output::VerifyReport* report) {
+  JsonWriter w;
+  w.begin_object()
+      .key("path").value(info.path)
+      .key("status").value(info.status)
+      .key("exit_code").value(info.exit_code)
+      .key("failure_reason").value(info.failure_reason)
+      .key("scene_name").value(info.scene_name)
+      .key("scene_sha256").value(info.scene_sha256)
+      .key("integrator").value(info.integrator)
+      .key("adaptive").value(info.adaptive)
+      .key("physim_version").value(info.physim_version)
+      .key("overrides").begin_array();
+  for (const auto& o : info.overrides) w.value(o);
+  w.end_array()
+      .key("particle_count").value(info.particle_count)
+      .key("body_count").value(info.body_count)
+      .key("spring_count").value(info.spring_count)
+      .key("triangle_count").value(info.triangle_count)
+      .key("sample_count").value(info.sample_count)
+      .key("first_time").value(info.first_time)
+      .key("last_time").value(info.last_time)
+      .key("final_time").value(info.final_time)
+      .key("accepted_steps").value(info.accepted_steps)
+      .key("rejected_steps").value(info.rejected_steps)
+      .key("rhs_evaluations").value(info.rhs_evaluations)
+      .key("dt_min").value(info.dt_min)
+      .key("dt_max").value(info.dt_max)
+      .key("dt_mean").value(info.dt_mean)
+      .key("groups").begin_array();
+  for (const auto& g : info.groups) w.value(g);
+  w.end_array();
+  if (report != nullptr) {
+    const auto bad = report->corrupt();
+    w.key("verify").begin_object()
+        .key("ok").value(bad.empty())
+        .key("datasets").value(static_cast<std::int64_t>(report->datasets.size()))
+        .key("checksummed").value(report->checksummed_count())
+        .key("corrupt").begin_array();
+    for (const output::DatasetVerdict* d : bad) {
+      w.begin_object().key("path").value(d->path).key("error").value(d->error).end_object();
+    }
+    w.end_array().end_object();
+  }
+  w.end_object();
+  std::cout << w.str() << '\n';
+}
+
+void write_text(const output::TrajectoryInfo& info) {
+  std::cout << "file:        " << info.path << '\n'
+            << "status:      " << info.status << " (exit code " << info.exit_code << ")\n";
+  if (!info.failure_reason.empty()) std::cout << "reason:      " << info.failure_reason << '\n';
+  std::cout << "scene:       " << info.scene_name << " (sha256 " << info.scene_sha256 << ")\n"
+            << "integrator:  " << info.integrator
+            << (info.adaptive.empty() ? std::string() : ", step control " + info.adaptive) << '\n';
+  // What the scene has: particles and springs, rigid bodies, cloth triangles.
+  std::string contents;
+  const auto add = [&](std::int64_t count, const char* name) {
+    if (count == 0) return;
+    contents += (contents.empty() ? "" : ", ") + std::to_string(count) + " " + name;
+  };
+  add(info.particle_count, "particles");
+  add(info.spring_count, "springs");
+  add(info.body_count, "rigid bodies");
+  add(info.triangle_count, "triangles");
+  std::cout << "contents:    " << (contents.empty() ? std::string("nothing") : contents) << '\n'
+            << "samples:     " << info.sample_count << ", t = " << info.first_time << " .. " << info.last_time << " s\n"
+            << "steps:       " << info.accepted_steps << " accepted, " << info.rejected_steps << " rejected, "
+            << info.rhs_evaluations << " derivative evaluations, final t = " << info.final_time << " s\n";
+  if (info.dt_max > 0.0) {
+    std::cout << "dt:          " << format_number(info.dt_min) << " .. " << format_number(info.dt_max)
+              << " s, mean " << format_number(info.dt_mean) << " s\n";
+  }
+  std::cout << "written by:  physim " << info.physim_version << '\n';
+  if (!info.overrides.empty()) {
+    std::cout << "overrides:  ";
+    for (const auto& o : info.overrides) std::cout << " --set " << o;
+    std::cout << '\n';
+  }
+  std::cout << "groups:     ";
+  for (const auto& g : info.groups) std::cout << ' ' << g;
+  std::cout << '\n';
+}
+
+void write_verify_text(const output::VerifyReport& report) {
+  const auto bad = report.corrupt();
+  std::cout << "verify:      " << (bad.empty() ? "ok" : "CORRUPT") << ", " << report.datasets.size()
+            << " datasets read (" << report.checksummed_count() << " with checksums)";
+  if (!bad.empty()) std::cout << ", " << bad.size() << " fail";
+  std::cout << '\n';
+  for (const output::DatasetVerdict* d : bad) std::cout << "  " << d->path << ": " << d->error << '\n';
+}
+
+}  // namespace
+
+int info_command(const std::string& path, bool json, bool verify) {
+  // Verify first: a summary read can itself fail on a corrupt chunk.
+  std::optional<output::VerifyReport> report;
+  if (verify) {
+    try {
+      report = output::verify_file(path);
+    } catch (const IoError& e) {
+      print_error(e.what());
+      return to_int(ExitCode::kIo);
+    }
+  }
+  output::TrajectoryInfo info;
+  try {
+    info = output::read_trajectory_info(path);
+  } catch (const IoError& e) {
+    print_error(e.what());
+    if (report) write_verify_text(*report);
+    return to_int(ExitCode::kIo);
+  }
+  if (json) {
+    write_json(info, report ? &*report : nullptr);
+  } else {
+    write_text(info);
+    if (report) write_verify_text(*report);
+  }
+  if (report && !report->corrupt().empty()) {
+    print_error("'" + path + "' is corrupt: " + std::to_string(report->corrupt().size()) +
+                " dataset(s) do not read back (" + output::describe_corruption(*report) + ")");
+    return to_int(ExitCode::kIo);
+  }
+  return 0;
+}
+
+}  // namespace physim::app
