@@ -1,6 +1,7 @@
 #include "scene_warnings.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "physim/core/format.hpp"
 #include "physim/integrators/registry.hpp"
@@ -14,11 +15,13 @@ std::vector<std::string> scene_warnings(const scene::SceneDesc& scene, const sim
   // Step-control keys that a fixed-step run never reads.
   if (fixed) {
     for (const Diagnostic& key : scene.step_control_keys) {
-      std::string where = key.file;
-      if (key.line > 0) where += ":" + std::to_string(key.line) + ":" + std::to_string(key.column);
-      out.push_back(where + ": warning: " + key.path + ": ignored: '" + settings.integrator +
-                    "' takes fixed steps here (solver.adaptive: none)\n  hint: remove it, or set solver.adaptive "
-                    "(doubling for a fixed-step explicit method, embedded for a pair such as dopri5)");
+      std::ostringstream text;
+      text << key.file;
+      if (key.line > 0) text << ':' << key.line << ':' << key.column;
+      text << ": warning: " << key.path << ": ignored: '" << settings.integrator
+           << "' takes fixed steps here (solver.adaptive: none)\n  hint: remove it, or set solver.adaptive "
+              "(doubling for a fixed-step explicit method, embedded for a pair such as dopri5)";
+      out.push_back(text.str());
     }
   }
 

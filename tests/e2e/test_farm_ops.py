@@ -173,8 +173,9 @@ def test_the_continue_command_is_exact_and_resume_keeps_the_checkpoint_interval(
     command = re.search(r"continue with: (.*)$", stderr, re.M).group(1)
     assert "--set 'gravity=[0, 0, -9.5]'" in command and "--checkpoint-every 20" in command, command
     words = shlex.split(command)
-    assert words[0] == "physim"
-    resumed = subprocess.Popen([BIN, *words[1:], "--flush-interval", "0.02"], cwd=tmp_path,
+    assert words[0] == "physim" and words[-2:] == ["--resume", "cut.h5.partial"]
+    assert "--flush-interval 0.02" in command  # start() gave it: every option as given
+    resumed = subprocess.Popen([BIN, *words[1:]], cwd=tmp_path,
                                stderr=subprocess.PIPE, text=True)
     target = int((first_checkpoint + 200) * RATE)
     wait_for_rows(resumed, partial, target)
@@ -193,6 +194,7 @@ def test_the_continue_command_is_exact_and_resume_keeps_the_checkpoint_interval(
 
 def test_a_sweep_point_interrupted_gets_the_sweep_command(tmp_path):
     shutil.copy(CHAIN, tmp_path / "chain.yaml")
+    (tmp_path / "sub").mkdir()
     physim("sweep", "chain.yaml", "--grid", "drag=0.1,0.2", "--set", "duration=2000", "-o", "sub/m.tsv",
            "--output-dir", "sub/out", "-q", cwd=tmp_path, code=0)
     partial = tmp_path / "sub" / "out" / "chain_1.h5.partial"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string_view>
+#include <utility>
 
 #include "physim/core/errors.hpp"
 #include "physim/output/h5_handles.hpp"
@@ -14,13 +15,30 @@ constexpr std::size_t kSlabBytes = 4 * 1024 * 1024;
 
 herr_t collect_dataset(hid_t, const char* name, const H5O_info_t* object, void* data) {
   if (object->type == H5O_TYPE_DATASET) {
-    static_cast<std::vector<std::string>*>(data)->push_back("/" + std::string(name));
+    std::string path(1, '/');
+    path.append(name);
+    static_cast<std::vector<std::string>*>(data)->push_back(std::move(path));
   }
+  return 0;
+}
+
+/// Every description on the HDF5 error stack, innermost first.
+herr_t collect_all(unsigned, const H5E_error2_t* error, void* data) {
+  auto* all = static_cast<std::vector<std::string>*>(data);
+  if (error->desc != nullptr && *error->desc != '\0') all->push_back(error->desc);
   return 0;
 }
 
 /// The error of a failed read, with the checksum case in words.
 std::string read_error_detail() {
+  std::vector<std::string> all;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_all, &all);
+  for (const std::string& d : all) {
+    if (d.find("Fletcher32") != std::string::npos || d.find("checksum") != std::string::npos) {
+      H5Eclear2(H5E_DEFAULT);
+      return "checksum mismatch (the data changed after it was written): " + d;
+    }
+  }
   const std::string detail = h5::take_error_detail();
   std::string lower = detail;
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -68,9 +86,15 @@ void verify_dataset(hid_t file, DatasetVerdict& verdict) {
 
   for (hsize_t first = 0; first < rows; first += slab_rows) {
     const hsize_t count_rows = std::min(slab_rows, rows - first);
-    herr_t status = 0;
+    // CAUTION: every HDF5 API call clears the error stack, so a failed read's
+    // detail is taken before any other call (the dataspaces' closes included).
+    std::string failure;
     if (rank == 0) {
-      status = H5Dread(dataset, memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data());
+      if (H5Dread(dataset, memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0) {
+        failure = read_error_detail();
+      } else if (variable) {
+        H5Dvlen_reclaim(memory, space, H5P_DEFAULT, buffer.data());
+      }
     } else {
       std::vector<hsize_t> start(dims.size(), 0), count = dims;
       start[0] = first;
@@ -80,15 +104,17 @@ void verify_dataset(hid_t file, DatasetVerdict& verdict) {
                 "H5Sselect_hyperslab", verdict.path);
       const h5::Dataspace memory_space(h5::check_id(
           H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), "H5Screate_simple", verdict.path));
-      status = H5Dread(dataset, memory, memory_space, file_space, H5P_DEFAULT, buffer.data());
-      if (status >= 0 && variable) H5Dvlen_reclaim(memory, memory_space, H5P_DEFAULT, buffer.data());
+      if (H5Dread(dataset, memory, memory_space, file_space, H5P_DEFAULT, buffer.data()) < 0) {
+        failure = read_error_detail();
+      } else if (variable) {
+        H5Dvlen_reclaim(memory, memory_space, H5P_DEFAULT, buffer.data());
+      }
     }
-    if (status < 0) {
+    if (!failure.empty()) {
       verdict.error = "rows " + std::to_string(first) + ".." + std::to_string(first + count_rows - 1) +
-                      " do not read: " + read_error_detail();
+                      " do not read: " + failure;
       return;
     }
-    if (rank == 0 && variable) H5Dvlen_reclaim(memory, space, H5P_DEFAULT, buffer.data());
     verdict.bytes += static_cast<std::int64_t>(count_rows * row_elements * element_bytes);
   }
 }
