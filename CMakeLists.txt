@@ -23,6 +23,31 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
 
+# Start-up (tools/bench/README.md "Start-up"): Debian's libhdf5.so needs libcurl
+# and libcrypto for its S3 driver, which physim never uses, and with them krb5,
+# ldap, gnutls...: 40 shared libraries mapped and relocated before main(). The
+# static archive that libhdf5-dev ships beside it links only the objects physim
+# calls, so the S3 driver and its libraries stay out (10 libraries). OFF, or no
+# archive next to the shared library: the shared library as found.
+option(PHYSIM_STATIC_HDF5 "Link HDF5's static archive (libhdf5.a) when one is installed" ON)
+if(PHYSIM_STATIC_HDF5)
+  set(physim_hdf5_static "")
+  foreach(lib IN LISTS HDF5_C_LIBRARIES)
+    if(lib MATCHES "/libhdf5(_serial)?\\.so$")
+      string(REGEX REPLACE "\\.so$" ".a" archive "${lib}")
+      if(EXISTS "${archive}")
+        list(APPEND physim_hdf5_static "${archive}")
+        message(STATUS "HDF5: linking the static archive ${archive}")
+      else()
+        list(APPEND physim_hdf5_static "${lib}")
+      endif()
+    elseif(NOT lib MATCHES "/lib(curl|crypto|ssl)\\.so$")
+      list(APPEND physim_hdf5_static "${lib}")
+    endif()
+  endforeach()
+  set(HDF5_C_LIBRARIES ${physim_hdf5_static})
+endif()
+
 # Precompiled headers (README "Continuous integration"): the standard, Eigen
 # (and in the tests Catch2) headers that nearly every file includes, parsed once
 # per target instead of once per file; about a fifth of each compile. Only

@@ -86,7 +86,7 @@ if(EXISTS ${PHYSIM_PYTHON})
     test_collisions.py=18 test_bad_scenes.py=15 test_deformables.py=15 test_render.py=13
     test_resources.py=13 test_io_faults.py=8 test_constraints.py=7 test_study.py=6
     test_schema.py=6 test_render_module.py=4 test_render_bodies.py=3 test_xdmf.py=3
-    test_sweep.py=2 test_readme.py=1 test_resume_scenes.py=90)
+    test_sweep.py=2 test_readme.py=1 test_resume_scenes.py=90 test_farm_ops.py=60)
   file(GLOB PHYSIM_E2E_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_*.py)
   foreach(file ${PHYSIM_E2E_FILES})
     get_filename_component(name ${file} NAME)

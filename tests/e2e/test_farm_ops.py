@@ -28,6 +28,10 @@ SRC = pathlib.Path(os.environ.get("PHYSIM_SOURCE_DIR", pathlib.Path(__file__).re
 CHAIN = SRC / "scenes" / "hanging_chain.yaml"
 EXIT_IO, EXIT_USAGE, EXIT_INTERRUPTED = 4, 2, 75
 RATE = 30  # output.rate of hanging_chain.yaml
+# Under the sanitizers (10 to 20 times slower) the runs that go to the end are
+# 4 times shorter in simulated time (as in test_checkpoint.py).
+SCALE = 4 if os.environ.get("PHYSIM_SANITIZED") else 1
+FULL = 400 // SCALE  # [s] simulated, the progress runs: about 1 s of wall time in Release
 # A chain long enough (in wall time) for a signal to land mid-run: 2000 s of
 # simulated time at dt = 1 ms is 2e6 rk4 steps, seconds of wall time in Release.
 LONG = ["--set", "duration=2000"]
@@ -156,13 +160,13 @@ def test_the_continue_command_is_exact_and_resume_keeps_the_checkpoint_interval(
     periodic checkpoints went on at the stored interval, so a second resume
     (without any option) continues from late in the resumed run and ends
     with the bits of the uninterrupted run."""
-    settings = ["--set", "duration=600", "--set", "gravity=[0, 0, -9.5]", "--set", "drag=0.125"]
+    settings = ["--set", f"duration={600 // SCALE}", "--set", "gravity=[0, 0, -9.5]", "--set", "drag=0.125"]
     whole = tmp_path / "whole.h5"
     physim("run", CHAIN, "-o", whole, "-q", *settings, cwd=tmp_path, code=0)
 
     partial = tmp_path / "cut.h5.partial"
     proc = start(["run", CHAIN, "-o", "cut.h5", *settings, "--checkpoint-every", "20"], tmp_path)
-    wait_for_rows(proc, partial, 100 * RATE)
+    wait_for_rows(proc, partial, 100 // SCALE * RATE)
     proc.send_signal(signal.SIGTERM)
     _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == EXIT_INTERRUPTED, stderr
@@ -177,13 +181,13 @@ def test_the_continue_command_is_exact_and_resume_keeps_the_checkpoint_interval(
     assert "--flush-interval 0.02" in command  # start() gave it: every option as given
     resumed = subprocess.Popen([BIN, *words[1:]], cwd=tmp_path,
                                stderr=subprocess.PIPE, text=True)
-    target = int((first_checkpoint + 200) * RATE)
+    target = int((first_checkpoint + 200 // SCALE) * RATE)
     wait_for_rows(resumed, partial, target)
     resumed.kill()
     resumed.communicate(timeout=60)
     time.sleep(0.2)  # the crash-safe flush child finishes (output/crash_safe_flush.hpp)
     later = attrs(partial, "physim/checkpoint")["time"]
-    assert later >= first_checkpoint + 180, (first_checkpoint, later)  # checkpoints every 20 s went on
+    assert later >= first_checkpoint + 200 // SCALE - 20, (first_checkpoint, later)  # checkpoints every 20 s went on
 
     # Resume again with no option at all: the file has the overrides and the interval.
     physim("run", CHAIN, "--resume", partial, "-q", cwd=tmp_path, code=0)
@@ -290,12 +294,12 @@ def test_a_huge_thread_count_is_capped_and_finishes(tmp_path):
 
 # --- progress ----------------------------------------------------------------------
 
-PROGRESS_LINE = re.compile(r"^physim: progress: run (\d+\.\d)% t=([0-9.e+-]+)/400 s steps=(\d+) "
+PROGRESS_LINE = re.compile(rf"^physim: progress: run (\d+\.\d)% t=([0-9.e+-]+)/{FULL} s steps=(\d+) "
                            r"rate=([0-9.e+-]+)/s elapsed=([0-9.e+-]+) s eta=([0-9.e+-]+) s$")
 
 
 def test_progress_lines_on_a_pipe_parse_and_do_not_change_the_output(tmp_path):
-    proc = physim("run", CHAIN, "-o", tmp_path / "a.h5", "--set", "duration=400", "--progress-interval", "0.05",
+    proc = physim("run", CHAIN, "-o", tmp_path / "a.h5", "--set", f"duration={FULL}", "--progress-interval", "0.05",
                   cwd=tmp_path, code=0)
     lines = [line for line in proc.stderr.splitlines() if line.startswith("physim: progress:")]
     assert len(lines) >= 3, proc.stderr
@@ -303,10 +307,10 @@ def test_progress_lines_on_a_pipe_parse_and_do_not_change_the_output(tmp_path):
     assert all(parsed), lines
     times = [float(m.group(2)) for m in parsed]
     steps = [int(m.group(3)) for m in parsed]
-    assert times == sorted(times) and steps == sorted(steps) and 0 < times[0] and times[-1] <= 400
+    assert times == sorted(times) and steps == sorted(steps) and 0 < times[0] and times[-1] <= FULL
     for m in parsed:  # fixed steps of 1/30/34 s: steps and t agree
-        assert abs(float(m.group(1)) - 100 * float(m.group(2)) / 400) < 0.1
-    quiet = physim("run", CHAIN, "-o", tmp_path / "b.h5", "--set", "duration=400", "--progress-interval", "0.05",
+        assert abs(float(m.group(1)) - 100 * float(m.group(2)) / FULL) < 0.1
+    quiet = physim("run", CHAIN, "-o", tmp_path / "b.h5", "--set", f"duration={FULL}", "--progress-interval", "0.05",
                    "--quiet", cwd=tmp_path, code=0)
     assert quiet.stderr == ""
     assert (tmp_path / "a.h5").read_bytes() == (tmp_path / "b.h5").read_bytes()
@@ -314,7 +318,7 @@ def test_progress_lines_on_a_pipe_parse_and_do_not_change_the_output(tmp_path):
 
 def test_progress_on_a_terminal_is_one_line_redrawn_in_place(tmp_path):
     master, slave = pty.openpty()
-    proc = subprocess.Popen([BIN, "run", CHAIN, "-o", tmp_path / "a.h5", "--set", "duration=400"], cwd=tmp_path,
+    proc = subprocess.Popen([BIN, "run", CHAIN, "-o", tmp_path / "a.h5", "--set", f"duration={FULL}"], cwd=tmp_path,
                             stderr=slave, stdout=subprocess.DEVNULL)
     os.close(slave)
     text = b""
