@@ -15,10 +15,12 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// The process before any scene data: code, libraries, allocator arenas. Measured:
-/// a five-body run without frames peaks at 16.4 MiB resident since the renderer
-/// is a module loaded only for frames (63 MiB while physim linked OSMesa); with
-/// kWriterBytes this keeps the estimate above the measured peak (tests/e2e/test_resources.py).
-constexpr double kFixedBytes = 16.0 * 1024 * 1024;
+/// the two-particle tools/bench/tiny.yaml run peaks at 10.6 MiB resident with HDF5
+/// linked statically (PHYSIM_STATIC_HDF5), 17.0 MiB with Debian's shared libhdf5
+/// and the 30 libraries it maps; the renderer is a module loaded only for frames
+/// (63 MiB while physim linked OSMesa). With kWriterBytes this keeps the estimate
+/// above the measured peak in both builds (tests/e2e/test_resources.py).
+constexpr double kFixedBytes = 11.0 * 1024 * 1024;
 /// Frames: the render module with OSMesa, libLLVM, llvmpipe's threads and its
 /// compiled shaders. Measured: a 64 x 48 frames run peaks 79 MiB above the same
 /// run without frames; rounded up by 10%.
