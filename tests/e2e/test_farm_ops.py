@@ -383,3 +383,13 @@ def test_option_errors_print_limits_briefly(tmp_path):
     for option in ["--threads", "--checkpoint-every", "--flush-interval", "--progress-interval"]:
         proc = physim("run", CHAIN, option, "-1", cwd=tmp_path, code=EXIT_USAGE)
         assert "179769" not in proc.stderr and len(proc.stderr) < 300, proc.stderr
+
+
+def test_study_reports_progress_in_the_same_style(tmp_path):
+    proc = physim("study", SRC / "scenes" / "spring_oscillator.yaml", "--integrators", "rk4", "--dts",
+                  "5e-3,2.5e-3,1.25e-3", "--repeats", "1", "--progress-interval", "0.0001", cwd=tmp_path, code=0)
+    lines = [line for line in proc.stderr.splitlines() if line.startswith("physim: progress: study")]
+    assert lines and all(re.match(r"physim: progress: study \d+\.\d% done=\d/3 runs runs=\d rate=", line)
+                         for line in lines), proc.stderr
+    assert "progress" not in physim("study", SRC / "scenes" / "spring_oscillator.yaml", "--integrators", "rk4",
+                                    "--dts", "5e-3", "--repeats", "1", "-q", cwd=tmp_path, code=0).stderr

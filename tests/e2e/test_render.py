@@ -5,6 +5,7 @@ import hashlib
 import json
 import os
 import pathlib
+import re
 import subprocess
 
 import h5py
@@ -127,6 +128,17 @@ def test_a_range_is_clamped_to_the_shot_and_takes_a_step(trajectory, tmp_path):
     proc = physim("render", out, "--frames", tmp_path / "h", "--range", "40-59", cwd=tmp_path, code=0)
     assert "starts after the last frame (12" in proc.stderr and "nothing to render" in proc.stderr
     assert not (tmp_path / "h").exists() or not any((tmp_path / "h").iterdir())
+
+
+def test_render_reports_progress_lines_on_a_pipe_and_none_when_quiet(trajectory, tmp_path):
+    _, out, _ = trajectory
+    proc = physim("render", out, "--frames", tmp_path / "f", "--progress-interval", "0.0001", cwd=tmp_path, code=0)
+    lines = [line for line in proc.stderr.splitlines() if line.startswith("physim: progress: render")]
+    assert lines and all(re.match(r"physim: progress: render \d+\.\d% done=\d+/13 frames frames=\d+ ", line)
+                         for line in lines), proc.stderr
+    quiet = physim("render", out, "--frames", tmp_path / "g", "--progress-interval", "0.0001", "-q", cwd=tmp_path,
+                   code=0)
+    assert quiet.stderr == ""
 
 
 def test_render_needs_a_frames_directory(trajectory, tmp_path):
