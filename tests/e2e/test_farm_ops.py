@@ -126,6 +126,20 @@ def test_every_numeric_dataset_carries_a_checksum_and_a_clean_file_verifies(tmp_
     assert report["ok"] and report["corrupt"] == [] and report["checksummed"] == len(numeric)
 
 
+def test_checksummed_files_stay_byte_identical_whatever_the_heap_holds(tmp_path):
+    """Chunks are filled row by row and checksummed whole: a chunk's unwritten
+    tail must not carry heap garbage into the file (MALLOC_PERTURB_ makes glibc
+    fill every allocation with a pattern), nor depend on the thread count."""
+    digests = set()
+    for k, (perturb, threads) in enumerate([("0", "1"), ("165", "1"), ("77", "2")]):
+        out = tmp_path / f"a{k}.h5"
+        env = dict(os.environ, MALLOC_PERTURB_=perturb)
+        physim("run", SRC / "scenes" / "crates_on_floor.yaml", "-o", out, "--set", "duration=0.37", "--threads",
+               threads, "-q", cwd=tmp_path, code=0, env=env)
+        digests.add(out.read_bytes())
+    assert len(digests) == 1
+
+
 def test_a_changed_byte_in_a_trajectory_dataset_is_reported_by_verify(tmp_path):
     out = tmp_path / "a.h5"
     physim("run", CHAIN, "-o", out, "--set", "duration=1", "-q", cwd=tmp_path, code=0)
