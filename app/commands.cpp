@@ -6,7 +6,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "cpu_budget.hpp"
+#include "thread_cap.hpp"
 #include "frames_pipeline.hpp"
 #include "progress.hpp"
 #include "scene_warnings.hpp"

@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "cpu_budget.hpp"
+#include "thread_cap.hpp"
 #include "progress.hpp"
 #include "json_writer.hpp"
 #include "physim/core/errors.hpp"

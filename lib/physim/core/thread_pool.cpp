@@ -6,6 +6,8 @@
 #include <immintrin.h>
 #endif
 
+#include "physim/core/cpu_budget.hpp"
+
 namespace physim {
 
 namespace {
@@ -130,11 +132,7 @@ void ThreadPool::worker_loop(int index) {
   }
 }
 
-int resolve_thread_count(int requested) {
-  if (requested > 0) return requested;
-  const unsigned hardware = std::thread::hardware_concurrency();
-  return hardware == 0 ? 1 : static_cast<int>(hardware);
-}
+int resolve_thread_count(int requested) { return requested > 0 ? requested : usable_cpus(); }
 
 void SpinBarrier::arrive_and_wait() {
   const unsigned phase = phase_.load(std::memory_order_acquire);

@@ -91,7 +91,7 @@ class SpinBarrier {
   std::atomic<unsigned> phase_{0};
 };
 
-/// Threads to use for `requested` (0 means one per hardware thread).
+/// Threads to use for `requested` (0 means one per CPU this process may use, core/cpu_budget.hpp).
 int resolve_thread_count(int requested);
 
 }  // namespace physim
