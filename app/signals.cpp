@@ -10,21 +10,31 @@ namespace physim::app {
 namespace {
 
 volatile std::sig_atomic_t g_interrupt = 0;
-/// Signals received once, by number: the second of a kind kills.
-volatile std::sig_atomic_t g_seen[65] = {};
+/// Nesting depth of CriticalWrite (main thread only; read by the handler).
+volatile std::sig_atomic_t g_critical = 0;
+/// A second SIGINT arrived during a critical write.
+volatile std::sig_atomic_t g_kill_pending = 0;
+
+/// Dies of SIGINT as an unhandled Ctrl-C would (exit status 130 in a shell),
+/// after writing the prepared --summary-json (exit_summary.hpp).
+void die_of_sigint() {
+  write_signal_summary(SIGINT);
+  signal(SIGINT, SIG_DFL);
+  raise(SIGINT);
+}
 
 extern "C" void on_interrupt(int signal_number) {
-  if (signal_number > 0 && signal_number < 65 && g_seen[signal_number] != 0) {
-    // The second of its kind: the summary says so, then the process dies of
-    // it as it would unhandled (signal() and raise() are async-signal-safe;
-    // the signal is blocked in its handler, so it is delivered on return).
-    write_signal_summary(signal_number);
-    signal(signal_number, SIG_DFL);
-    raise(signal_number);
+  if (g_interrupt == 0) {
+    g_interrupt = signal_number;
     return;
   }
-  if (signal_number > 0 && signal_number < 65) g_seen[signal_number] = 1;
-  g_interrupt = signal_number;
+  // Repeats: only Ctrl-C again means "stop now", and not in the middle of a checkpoint.
+  if (signal_number != SIGINT) return;
+  if (g_critical > 0) {
+    g_kill_pending = 1;
+    return;
+  }
+  die_of_sigint();  // signal() and raise() are async-signal-safe
 }
 
 }  // namespace
@@ -35,10 +45,17 @@ const volatile std::sig_atomic_t* install_interrupt_handlers() {
   sigemptyset(&action.sa_mask);
   // SA_RESTART: a write interrupted by the signal resumes instead of failing.
   action.sa_flags = SA_RESTART;
-  for (const int signal_number : {SIGINT, SIGTERM, SIGUSR1}) sigaction(signal_number, &action, nullptr);
+  for (const int signal_number : {SIGINT, SIGTERM, SIGHUP, SIGUSR1}) sigaction(signal_number, &action, nullptr);
   return &g_interrupt;
 }
 
 int interrupt_signal() { return static_cast<int>(g_interrupt); }
+
+CriticalWrite::CriticalWrite() { g_critical = g_critical + 1; }
+
+CriticalWrite::~CriticalWrite() {
+  g_critical = g_critical - 1;
+  if (g_critical == 0 && g_kill_pending != 0) die_of_sigint();
+}
 
 }  // namespace physim::app

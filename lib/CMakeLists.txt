@@ -137,6 +137,11 @@ if(PHYSIM_FUZZ)
   endif()
 endif()
 
+# The memory estimate's fixed term depends on how HDF5 is linked (sim/resources.cpp).
+if(PHYSIM_HDF5_IS_STATIC)
+  target_compile_definitions(physim_lib_sim PRIVATE PHYSIM_HDF5_STATIC=1)
+endif()
+
 # The published scene schema is compiled in, so `physim schema` prints exactly
 # the file in schemas/ (re-configured whenever it changes).
 set(PHYSIM_SCHEMA_FILE ${PROJECT_SOURCE_DIR}/schemas/scene.schema.json)

@@ -18,9 +18,16 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// The process with a one-particle scene: code, libraries, HDF5, allocator
-/// arenas. Measured: 17.46 MB VmHWM for 0.01 s, 17.53 MB for 1 s (Release,
-/// Debian's HDF5 1.10); the renderer is a module loaded only for frames.
+/// arenas; the renderer is a module loaded only for frames. Measured (Release,
+/// Debian's HDF5 1.10): 17.46 MB VmHWM for 0.01 s, 17.53 MB for 1 s with the
+/// shared libhdf5 and the 30 libraries it maps; linking its static archive
+/// (PHYSIM_STATIC_HDF5, the default) maps 6.7 MB less (17.0 -> 10.6 MiB for
+/// tools/bench/tiny.yaml).
+#if defined(PHYSIM_HDF5_STATIC)
+constexpr double kBaselineBytes = 10.8e6;
+#else
 constexpr double kBaselineBytes = 17.5e6;
+#endif
 /// yaml-cpp's tree (resources.hpp): per node and per byte of text.
 constexpr double kTreeBytesPerNode = 477.0;
 constexpr double kTreeBytesPerByte = 8.9;
