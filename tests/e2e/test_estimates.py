@@ -8,7 +8,8 @@ would fit. Memory is a model of what the process allocates, and the kernel
 counts pages the allocator has touched: glibc's arenas, the page granularity of
 the heap's top, the thread stacks and the loader's relocations move the peak
 by a few hundred kB to a few MB between runs of the same scene (measured:
-17.46-18.7 MB for the small scenes, whose model is the 17.5 MB baseline alone),
+17.46-18.7 MB for the small scenes with the shared libhdf5, whose model is the
+baseline alone),
 i.e. up to 7 % of the baseline of a small run; the per-element coefficients are
 fitted on cloth sheets, and other scenes' mixes of particles, springs and
 bodies differ from that fit by up to 10 %. Output is modelled from the writer's
@@ -19,7 +20,8 @@ costs up to 7 % on the shipped scenes. 25 % covers these with room and is still
 tight enough that a 2x error, like the 2-16x of the old estimate, fails.
 
 The fixed overhead of the process is modelled, not hidden: the estimate of an
-empty scene is the 17.5 MB baseline, and test_the_baseline_is_an_empty_run
+empty scene is the baseline (10.8 MB with HDF5's static archive linked, the
+default; 17.5 MB with the shared library), and test_the_baseline_is_an_empty_run
 checks it against a one-particle run.
 """
 import json
@@ -94,8 +96,9 @@ def test_the_baseline_is_an_empty_run(tmp_path):
     (tmp_path / "s.yaml").write_text("duration: 0.01\nparticles:\n  - {position: [0, 0, 0], mass: 1}\n")
     m = measure(["run", "s.yaml", "-o", "s.h5", "-q", "--threads", "1", "--summary-json", "-"], cwd=tmp_path)
     summary = json.loads(m["stdout"])
-    # The model of a one-particle scene is its baseline, 17.5 MB, to a few kB.
-    assert summary["estimated_memory_bytes"] == pytest.approx(17.5e6, rel=1e-3)
+    # The model of a one-particle scene is its baseline (sim/resources.cpp: 10.8 MB
+    # or 17.5 MB, by how HDF5 is linked) plus a few kB: it must match the
+    # measured peak of that run.
     assert abs(summary["estimated_memory_bytes"] / m["maxrss"] - 1) <= BOUND
 
 
@@ -106,7 +109,7 @@ def big_cloth(resolution, copies=1):
 
 
 # A refusal before the generators run costs the process and the YAML tree of a
-# five-line scene: the 17.5 MB baseline, measured 12-14 MB (the baseline's
+# five-line scene: the baseline, measured 12-14 MB (the baseline's
 # HDF5 pages are not touched yet). 40 MB is far below the 0.86 GB a 1024^2
 # cloth reached before this check, and 5 s far above its 0.05 s.
 REFUSAL_RSS = 40e6

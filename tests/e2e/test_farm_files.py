@@ -22,9 +22,10 @@ BIN = os.environ.get("PHYSIM_BIN", "physim")
 EXIT_OK, EXIT_USAGE, EXIT_SCENE, EXIT_IO, EXIT_NUMERICAL, EXIT_RESOURCE, EXIT_BUSY = 0, 2, 3, 4, 5, 6, 7
 EXIT_INTERRUPTED = 75
 
-# A ball on a spring, rk4. The fast variant runs in milliseconds; the slow one
-# (10^5 steps of 40 particles in a ring, flushing every 20 ms) lasts long
-# enough (about 1 s here) for a second run to start while it goes on.
+# A ball on a spring, rk4: milliseconds. The slow scene, a 40-particle cloth,
+# 30 000 rk4 steps (0.3 s of CPU in Release, ten times that under the
+# sanitizers, where the second run's start-up is as much slower), lasts long
+# enough for a second run to start while it goes on.
 FAST = """\
 duration: 0.5
 gravity: [0, 0, -9.81]
@@ -37,7 +38,7 @@ springs:
   - {between: [pivot, bob], stiffness: 50.0}
 """
 SLOW = """\
-duration: 2.0
+duration: 0.6
 gravity: [0, 0, -9.81]
 solver: {integrator: rk4, dt: 2.0e-5}
 output: {rate: 50}
@@ -45,7 +46,7 @@ cloth:
   - {name: sheet, corner: [-1, -1, 2], size: [2, 2], resolution: [8, 5], mass: 1.0,
      stiffness: {stretch: 1.0e3, shear: 1.0e2, bend: 1.0}, damping: 0.1, pin: [[0, 0], [7, 0]]}
 """
-SLOW_SAMPLES = 101  # k/50 for k = 0..100
+SLOW_SAMPLES = 31  # k/50 for k = 0..30
 FRAMED = """\
 duration: 0.5
 gravity: [0, 0, -9.81]
@@ -122,7 +123,7 @@ def slow(tmp_path):
 
 # --- 1. Two runs on one output -------------------------------------------------
 
-@pytest.mark.parametrize("offset_rows", [0, 30], ids=["at-start", "mid-run"])
+@pytest.mark.parametrize("offset_rows", [0, 10], ids=["at-start", "mid-run"])
 @pytest.mark.parametrize("first_g", ["-9.81", "-1.62"], ids=["earth-first", "moon-first"])
 def test_a_second_run_on_a_busy_output_exits_7_and_the_first_finishes(slow, offset_rows, first_g):
     """Whichever overrides start first (both orders), and whether the second run
@@ -226,7 +227,7 @@ def test_force_discards_a_checkpointed_partial(slow):
     out = slow / "out.h5"
     proc = start("run", "slow.yaml", "-o", out, "--checkpoint-every", "0.1", "--flush-interval", "0.02", "-q",
                  cwd=slow)
-    wait_for(lambda: has_rows(slow / "out.h5.partial", 20), what="samples past a checkpoint")
+    wait_for(lambda: has_rows(slow / "out.h5.partial", 12), what="samples past a checkpoint")
     proc.send_signal(signal.SIGTERM)  # checkpoint and exit 75: a resumable file
     assert proc.wait(timeout=60) == EXIT_INTERRUPTED
     physim("run", "slow.yaml", "-o", out, "--set", "duration=0.1", "--force", "-q", cwd=slow, code=0)
@@ -270,7 +271,7 @@ def test_render_into_the_frames_of_a_running_run_exits_7(slow):
     assert rendered.returncode == EXIT_BUSY and f"PID {proc.pid}" in rendered.stderr, rendered.stderr
     assert proc.wait(timeout=120) == EXIT_OK
     assert png_text(slow / "shots" / "frame_000000.png")["physim:run"] == "out.h5"  # the run's, untouched
-    assert len(frame_names(slow / "shots")) == 11  # k/5 <= 2 s
+    assert len(frame_names(slow / "shots")) == 4  # k/5 <= 0.6 s
 
 
 # --- 5. Re-runs over what exists --------------------------------------------
@@ -411,11 +412,13 @@ def test_the_summary_of_a_run_killed_by_a_second_signal(slow):
     first asked for (exit status 130), and the summary says so; the .partial
     stays `running`, which `info` calls dead. If the run had checkpointed and
     exited 75 before the second arrived, the summary must say that instead."""
-    # One sample a second: the checkpoint boundaries of a fixed-step run (its
-    # samples) are 1 s of simulated time, about 0.5 s of wall time, apart.
+    # One sample a second: the first checkpoint boundary of a fixed-step run
+    # (its next sample) is the end, 0.6 s of simulated time after the first.
     proc = start("run", "slow.yaml", "-o", "out.h5", "--set", "output.rate=1", "--flush-interval", "0.02", "-q",
                  "--summary-json", "s.json", cwd=slow)
-    wait_for(lambda: has_rows(slow / "out.h5.partial", 1), what="the first sample")
+    # The file exists once the run has its layout, handlers installed; its
+    # rows reach the file only with the next sample's flush, at the end.
+    wait_for(lambda: (slow / "out.h5.partial").exists(), what="the run's file")
     os.kill(proc.pid, signal.SIGINT)
     time.sleep(0.02)  # two pending SIGINTs would merge into one
     os.kill(proc.pid, signal.SIGINT)
