@@ -103,7 +103,11 @@ sim::ResourceInputs resource_inputs(const scene::SceneDesc& scene, const sim::Si
   for (const std::string& o : scene.overrides) in.override_bytes += static_cast<double>(o.size()) + 1.0;
   in.yaml_nodes = plan.parse.nodes;
   in.particles = static_cast<double>(scene.particles.size()) + plan.counts.generated_particles;
-  in.springs = static_cast<double>(scene.springs.size()) + plan.counts.listed_springs + plan.counts.generated_springs;
+  // Springs between particles (those with a body end are the bodies' own, not in /connectivity).
+  const auto particle_springs = std::count_if(scene.springs.begin(), scene.springs.end(), [](const scene::SpringDesc& s) {
+    return s.body_a < 0 && s.body_b < 0;
+  });
+  in.springs = static_cast<double>(particle_springs) + plan.counts.listed_springs + plan.counts.generated_springs;
   in.triangles = static_cast<double>(scene.triangles.size()) + plan.counts.generated_triangles;
   in.bodies = static_cast<double>(scene.rigid_bodies.size()) + plan.counts.rigid_bodies;
   particle_facts(scene, in);
@@ -123,8 +127,9 @@ sim::ResourceInputs resource_inputs(const scene::SceneDesc& scene, const sim::Si
   in.expected_samples = std::floor(settings.duration * settings.rate + 1e-9) + 1.0;
   if (!in.adaptive) {
     const double steps_per_interval = std::ceil((1.0 / settings.rate) / settings.dt * (1.0 - 1e-9));
-    in.solver_rows = intervals * steps_per_interval;
-    in.expected_steps = std::ceil(settings.duration / ((1.0 / settings.rate) / steps_per_interval));
+    // The last interval ends at the duration, so the steps are ceil(duration / dt), as the writer expects.
+    in.expected_steps = std::ceil(settings.duration / ((1.0 / settings.rate) / steps_per_interval) * (1.0 - 1e-12));
+    in.solver_rows = in.expected_steps;
   } else {
     // The writer sizes its chunks for duration / dt when dt is given, else one
     // chunk; an adaptive run is estimated to stay within them (resources.hpp).

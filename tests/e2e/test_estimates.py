@@ -7,17 +7,16 @@ failure the estimate exists to prevent), an overestimate refuses runs that
 would fit. Memory is a model of what the process allocates, and the kernel
 counts pages the allocator has touched: glibc's arenas, the page granularity of
 the heap's top, the thread stacks and the loader's relocations move the peak
-by a few hundred kB to a few MB between runs of the same scene (measured:
-17.46-18.7 MB for the small scenes with the shared libhdf5, whose model is the
-baseline alone),
-i.e. up to 7 % of the baseline of a small run; the per-element coefficients are
-fitted on cloth sheets, and other scenes' mixes of particles, springs and
-bodies differ from that fit by up to 10 %. Output is modelled from the writer's
-own chunk shapes and the sidecar's own text writer and lands within 1 % on
-most scenes, but an adaptive run's solver rows are only known after it (the
-estimate assumes the writer's chunk sizing holds: one chunk per column), which
-costs up to 7 % on the shipped scenes. 25 % covers these with room and is still
-tight enough that a 2x error, like the 2-16x of the old estimate, fails.
+by up to 1 MB between runs of the same scene (measured with the shared libhdf5:
+17.5-18.7 MB for the small scenes, whose model is the baseline alone), 6 % of a small run;
+the per-element coefficients are fitted on cloth sheets and explicit particle
+lists, and other scenes' mixes of particles, springs and bodies differ from
+that fit by up to 10 % (gas_box: 1.07). Output is modelled from the writer's own
+chunk shapes and the sidecar's own text writer and lands within 1 % on every
+scene at this duration. 25 % covers these with room and still fails a 2x
+error like the old estimate's 2-16x. Not covered: an adaptive run whose steps
+overflow the writer's first chunk per solver column (spinning_top over its full
+6 s, 0.61x, tools/bench/README.md); at 0.5 s every adaptive scene stays within it.
 
 The fixed overhead of the process is modelled, not hidden: the estimate of an
 empty scene is the baseline (10.8 MB with HDF5's static archive linked, the

@@ -24,7 +24,7 @@ particles:
   - {name: lone, position: [5, 5, 5], mass: 1}
 springs:
   - {between: [lone, 'sheet[0,0]'], stiffness: 1.0}
-  - {between: [lone, 'rope[3]'], stiffness: 1.0}
+  - {between: [lone, 'rope[1]'], stiffness: 1.0}
 cloth:
   - {name: sheet, corner: [0, 0, 0], size: [1, 1], resolution: [NU, NV], stiffness: {stretch: 1.0, SHEAR}}
 rope:
@@ -60,8 +60,10 @@ TEST_CASE("the generators' counts from their parameters equal what they make", "
 
 TEST_CASE("malformed generator counts add nothing and leave the error to the validator", "[scene][generators]") {
   const YAML::Node root = YAML::Load(
-      "cloth: [{resolution: [x, 3]}, {resolution: 7}, 3]\nrope: [{segments: -4}, {segments: [1]}]\n"
-      "soft_body: [{resolution: [2, 2]}]\nrigid_bodies: [{}, {}]\n");
+      // The last of each list is beyond the reader's limits: an invalid scene (exit 3), not a resource refusal.
+      "cloth: [{resolution: [x, 3]}, {resolution: 7}, 3, {resolution: [4096, 4096]}, {resolution: [4097, 2]}]\n"
+      "rope: [{segments: -4}, {segments: [1]}, {segments: 1000001}]\n"
+      "soft_body: [{resolution: [2, 2]}, {resolution: [257, 2, 2]}]\nrigid_bodies: [{}, {}]\n");
   const SceneCounts counts = count_scene(root);
   CHECK(counts.generated_particles == 0.0);
   CHECK(counts.generated_springs == 0.0);

@@ -107,8 +107,9 @@ def main():
                   f"{(r['est_output'] or 0) / 1e3:.0f} kB | {ratio(r['est_output'], r['bytes']):.2f} |")
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
-    worst = max((abs(ratio(r["est_memory"], r["rss"]) - 1), abs(ratio(r["est_output"], r["bytes"]) - 1)) for r in rows)
-    print(f"worst deviation: {max(worst):.0%}", file=sys.stderr)
+    memory = max(abs(ratio(r["est_memory"], r["rss"]) - 1) for r in rows)
+    output = max(abs(ratio(r["est_output"], r["bytes"]) - 1) for r in rows)
+    print(f"worst deviation: memory {memory:.0%}, output {output:.0%}", file=sys.stderr)
 
 
 if __name__ == "__main__":

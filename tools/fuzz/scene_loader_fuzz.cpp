@@ -16,7 +16,12 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const physim::scene::SceneDesc scene = physim::scene::load_scene_text(text, "fuzz.yaml");
+    // The resource hooks' counting (scene_size.hpp) runs on the same bytes; they refuse nothing here.
+    physim::scene::LoadChecks checks;
+    checks.before_parse = [](const physim::scene::ParseSize&) {};
+    checks.before_generators = [](const physim::scene::SceneDesc&, const physim::scene::ParseSize&,
+                                  const physim::scene::SceneCounts&) {};
+    const physim::scene::SceneDesc scene = physim::scene::load_scene_text(text, "fuzz.yaml", {}, &checks);
     const physim::Model model = physim::scene::build_model(scene);
     (void)model;
   } catch (const physim::SceneError& e) {

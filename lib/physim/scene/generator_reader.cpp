@@ -14,7 +14,6 @@ namespace {
 
 /// Most particles one generator may make (2^22, a 2048 x 2048 sheet): beyond it
 /// the scene tables alone take gigabytes. Checked by the loader, not the schema.
-constexpr long kMaxGeneratedParticles = 4194304;
 
 /// Reports `count` particles at `resolution` when above kMaxGeneratedParticles.
 bool within_particle_limit(DiagnosticSink& sink, const MapReader& r, long count) {
@@ -260,7 +259,7 @@ void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path
   ok = r.find("corner") != nullptr && r.vec3("corner", spec.corner) && ok;
   ok = r.find("size") != nullptr && r.numbers("size", 2, Bound::kPositive, spec.size.data()) && ok;
   const bool resolution_ok =
-      r.find("resolution") != nullptr && r.integers("resolution", 2, 2, 4096, spec.resolution.data());
+      r.find("resolution") != nullptr && r.integers("resolution", 2, 2, kMaxClothResolution, spec.resolution.data());
   ok = read_axes(sink_, r, spec.axis_u, spec.axis_v) && ok;
   ok = r.number("mass", Bound::kPositive, spec.mass) && ok;
   ok = r.number("damping", Bound::kNonNegative, spec.damping) && ok;
@@ -315,7 +314,7 @@ void GeneratorReader::read_rope(const YAML::Node& item, const std::string& path)
   bool ok = r.string("name", spec.name) && r.find("name") != nullptr;
   const bool ends_ok = r.find("start") != nullptr && r.vec3("start", spec.start) && r.find("end") != nullptr &&
                        r.vec3("end", spec.end);
-  const bool segments_ok = r.find("segments") != nullptr && r.integers("segments", 1, 1, 1000000, &spec.segments);
+  const bool segments_ok = r.find("segments") != nullptr && r.integers("segments", 1, 1, kMaxRopeSegments, &spec.segments);
   ok = r.number("mass", Bound::kPositive, spec.mass) && ok;
   ok = r.find("stiffness") != nullptr && r.number("stiffness", Bound::kPositive, spec.stiffness) && ok;
   ok = r.number("bend", Bound::kNonNegative, spec.bend) && ok;
@@ -382,7 +381,7 @@ void GeneratorReader::read_soft_body(const YAML::Node& item, const std::string& 
   const bool size_ok = r.find("size") != nullptr && r.numbers("size", 3, Bound::kPositive, spec.size.data());
   ok = size_ok && ok;
   const bool resolution_ok =
-      r.find("resolution") != nullptr && r.integers("resolution", 3, 2, 256, spec.resolution.data());
+      r.find("resolution") != nullptr && r.integers("resolution", 3, 2, kMaxSoftBodyResolution, spec.resolution.data());
   ok = r.number("mass", Bound::kPositive, spec.mass) && ok;
   ok = r.number("damping", Bound::kNonNegative, spec.damping) && ok;
   const bool radius_ok = r.number("particle_radius", Bound::kNonNegative, spec.particle_radius);

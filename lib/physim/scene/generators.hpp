@@ -12,6 +12,13 @@
 
 namespace physim::scene {
 
+/// The reader's limits (generator_reader.cpp); a generator beyond them is an
+/// invalid scene, and scene_size.cpp counts it as making nothing.
+inline constexpr long kMaxGeneratedParticles = 4194304;  ///< 2048 x 2048, per generator
+inline constexpr int kMaxClothResolution = 4096;         ///< per axis
+inline constexpr int kMaxRopeSegments = 1000000;
+inline constexpr int kMaxSoftBodyResolution = 256;       ///< per axis
+
 /// What generators add to a scene. Particle indices in springs and triangles
 /// are global (the generator's first particle has index `first_particle`).
 struct Generated {

@@ -1,5 +1,7 @@
 #include "physim/scene/scene_size.hpp"
 
+#include "physim/scene/generators.hpp"
+
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
 #include <yaml-cpp/yaml.h>
@@ -76,10 +78,16 @@ double list_size(const YAML::Node& root, const char* key) {
   return list && list.IsSequence() ? static_cast<double>(list.size()) : 0.0;
 }
 
+/// Whether a count is within the reader's limits (outside, the scene is invalid: it makes nothing).
+bool within(double value, double low, double high) { return value >= low && value <= high; }
+
 /// Adds one generator's counts (the formulas of generators.hpp).
 void count_cloth(const YAML::Node& item, SceneCounts& c) {
   const double nu = integer_at(item, "resolution", 0), nv = integer_at(item, "resolution", 1);
-  if (!(nu >= 2.0 && nv >= 2.0)) return;
+  if (!within(nu, 2.0, kMaxClothResolution) || !within(nv, 2.0, kMaxClothResolution) ||
+      nu * nv > kMaxGeneratedParticles) {
+    return;
+  }
   c.generated_particles += nu * nv;
   c.generated_springs += (nu - 1.0) * nv + nu * (nv - 1.0);
   if (positive_at(item, "shear", true)) c.generated_springs += 2.0 * (nu - 1.0) * (nv - 1.0);
@@ -92,7 +100,7 @@ void count_cloth(const YAML::Node& item, SceneCounts& c) {
 
 void count_rope(const YAML::Node& item, SceneCounts& c) {
   const double segments = integer_at(item, "segments");
-  if (!(segments >= 1.0)) return;
+  if (!within(segments, 1.0, kMaxRopeSegments)) return;
   c.generated_particles += segments + 1.0;
   c.generated_springs += segments + (positive_at(item, "bend", false) ? segments - 1.0 : 0.0);
   c.generated_name_bytes += (segments + 1.0) * static_cast<double>(name_length(item) + 2) + digit_sum(segments + 1.0);
@@ -102,7 +110,10 @@ void count_rope(const YAML::Node& item, SceneCounts& c) {
 void count_soft_body(const YAML::Node& item, SceneCounts& c) {
   const double nx = integer_at(item, "resolution", 0), ny = integer_at(item, "resolution", 1),
                nz = integer_at(item, "resolution", 2);
-  if (!(nx >= 2.0 && ny >= 2.0 && nz >= 2.0)) return;
+  if (!within(nx, 2.0, kMaxSoftBodyResolution) || !within(ny, 2.0, kMaxSoftBodyResolution) ||
+      !within(nz, 2.0, kMaxSoftBodyResolution) || nx * ny * nz > kMaxGeneratedParticles) {
+    return;
+  }
   c.generated_particles += nx * ny * nz;
   c.generated_springs += (nx - 1.0) * ny * nz + nx * (ny - 1.0) * nz + nx * ny * (nz - 1.0);
   if (positive_at(item, "shear", true)) {
