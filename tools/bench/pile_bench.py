@@ -5,12 +5,14 @@ floor inside four walls 2 m apart, density 500, friction 0.5).
 
 Phases: falling (t in [0, 1] s: free fall and the first impacts) and at rest
 (t in [4, 5] s, after the pile has settled). Steps per second are medians of
-`--repeats` runs; physim's are from wall-clock differences of runs of
+`--repeats` rounds, each running physim, MuJoCo and PyBullet once in turn
+(interleaved, so that load from elsewhere hits all three alike; the ratios are
+medians of the per-round ratios); physim's are from wall-clock differences of runs of
 different durations with output at 1 Hz (so process start-up and file writing
 cancel). The ratio to each engine is physim / engine. Also reported: the
 largest body speed at t = 5 s in each engine (has the pile come to rest?).
 
-usage: tools/bench/run_pile [--repeats N]   (the wrapper makes .venv-bench)
+usage: tools/bench/run_pile [--repeats N] [--physim BINARY]   (the wrapper makes .venv-bench)
 """
 import argparse
 import json
@@ -154,20 +156,38 @@ def bench_pybullet(bodies, repeats):
             "rest_steps_per_s": statistics.median(rests), "final_max_speed": speed}
 
 
+def median_of(runs):
+    """Per-key medians of a list of result dicts (numbers only)."""
+    out = dict(runs[-1])
+    for key, value in runs[-1].items():
+        if isinstance(value, (int, float)) and key != "final_max_speed":
+            out[key] = statistics.median(r[key] for r in runs)
+    return out
+
+
 def main():
+    global PHYSIM
     parser = argparse.ArgumentParser()
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="rounds; each runs physim, MuJoCo and PyBullet once, interleaved, so that a "
+                             "load that comes and goes hits every engine alike; medians over the rounds")
+    parser.add_argument("--physim", type=pathlib.Path, default=PHYSIM, help="the physim binary")
     args = parser.parse_args()
+    PHYSIM = args.physim
     scene, bodies = pile_bodies()
     text = make_rigid_scenes.box_pile(duration=REST[1])
     result = {"benchmark": "box_pile_100", "dt": DT, "repeats": args.repeats,
               "load_average_before": os.getloadavg()}
-    result["physim"] = bench_physim(text, args.repeats)
-    result["mujoco"] = bench_mujoco(bodies, args.repeats)
-    result["pybullet"] = bench_pybullet(bodies, args.repeats)
+    runs = {"physim": [], "mujoco": [], "pybullet": []}
+    for _ in range(args.repeats):
+        runs["physim"].append(bench_physim(text, 1))
+        runs["mujoco"].append(bench_mujoco(bodies, 1))
+        runs["pybullet"].append(bench_pybullet(bodies, 1))
+    for engine, engine_runs in runs.items():
+        result[engine] = median_of(engine_runs)
     for engine in ("mujoco", "pybullet"):
         result[f"ratio_to_{engine}"] = {
-            phase: result["physim"][phase] / result[engine][phase]
+            phase: statistics.median(p[phase] / e[phase] for p, e in zip(runs["physim"], runs[engine]))
             for phase in ("falling_steps_per_s", "rest_steps_per_s")}
     result["load_average_after"] = os.getloadavg()
     print(json.dumps(result, indent=1))

@@ -60,6 +60,7 @@ BodyContactSolver::BodyContactSolver(const Model& model)
   hi_.resize(3, model.body_count());
   poses_.resize(n);
   pushed_.resize(total);
+  impact_.resize(total);
   for (std::size_t k = 0; k < n; ++k) poses_[k].shape = model.bodies.shape[k];
   contacts_.reserve(8 * n);
   rows_.reserve(8 * n);
@@ -108,9 +109,6 @@ void BodyContactSolver::add_contact(int a, int b, std::uint64_t pair, const Cont
   c.normal_mass = 1.0 / n.dot(k * n);
   c.t1 = n.unitOrthogonal();
   c.t2 = n.cross(c.t1);
-  Eigen::Matrix<double, 3, 2> t;
-  t << c.t1, c.t2;
-  c.tangent_mass = (t.transpose() * k * t).inverse();
 
   if (a < 0) {
     const Plane& plane = model_.planes[static_cast<std::size_t>(-1 - a + 0)];
@@ -132,6 +130,9 @@ void BodyContactSolver::add_contact(int a, int b, std::uint64_t pair, const Cont
   if (vn < -bounce_speed && -vn * h >= gap) {
     c.target = -c.restitution * vn;
     c.bounce = c.restitution;
+    // Time of impact as a fraction of the step, from the gap at the step's
+    // start estimated as gap - h vn (1 when the gap was already closed).
+    c.impact = gap < 0.0 ? std::clamp((gap - h * vn) / (-h * vn), 0.0, 1.0) : 1.0;
   } else {
     c.target = gap > 0.0 ? -gap / h : 0.0;
   }
@@ -244,6 +245,8 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
                      [](const SolverContact& l, const SolverContact& r) { return l.pair < r.pair; });
   }
 
+  find_patches(y);
+
   // Warm start from the previous solve's contact with the same key. Both lists
   // are sorted by pair (they are built in that order).
   auto lever = [&](const SolverContact& c, int body) { return Vec3(c.point - position(y, body)); };
@@ -272,12 +275,38 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
     match->matched = true;
     c.normal_impulse = match->normal_impulse;
     c.friction_impulse = match->friction_impulse - match->friction_impulse.dot(c.normal) * c.normal;
-    const double limit = c.friction * c.normal_impulse;
-    if (c.friction_impulse.norm() > limit) c.friction_impulse *= limit / c.friction_impulse.norm();
+    c.matched = true;
+    ++stats.warm_started;
+  }
+  // A patch's friction is one impulse at its centre, kept as equal shares of
+  // its points (equal shares at the points have the centre's moment): the
+  // shares' sum, clamped to mu times the patch's normal impulse. A single
+  // point's friction is clamped to its own disc.
+  for (Patch& patch : patches_) {
+    Vec3 sum = Vec3::Zero();
+    double normal = 0.0;
+    for (std::size_t m = patch.begin; m < patch.end; ++m) {
+      sum += contacts_[m].friction_impulse;
+      normal += contacts_[m].normal_impulse;
+    }
+    sum -= sum.dot(patch.normal) * patch.normal;
+    const double limit = patch.friction * normal;
+    if (sum.norm() > limit) sum *= limit / sum.norm();
+    patch.impulse = sum;
+    const Vec3 share = sum / static_cast<double>(patch.end - patch.begin);
+    for (std::size_t m = patch.begin; m < patch.end; ++m) contacts_[m].friction_impulse = share;
+  }
+  for (std::size_t m = 0; m < contacts_.size(); ++m) {
+    SolverContact& c = contacts_[m];
+    if (!c.matched) continue;
+    c.matched = false;
+    if (patch_of_[m] < 0) {
+      const double limit = c.friction * c.normal_impulse;
+      if (c.friction_impulse.norm() > limit) c.friction_impulse *= limit / c.friction_impulse.norm();
+    }
     const Vec3 impulse = c.normal_impulse * c.normal + c.friction_impulse;
     apply(c.a, lever(c, c.a), impulse, -1.0);
     apply(c.b, lever(c, c.b), impulse, 1.0);
-    ++stats.warm_started;
   }
 
   // The rows of the sweeps, once (positions do not move during them): per body
@@ -295,21 +324,13 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
     const auto ib = static_cast<std::size_t>(c.b);
     row.mb = inv_mass_[ib];
     row.rnb = rb.cross(c.normal);
-    row.rt1b = rb.cross(c.t1);
-    row.rt2b = rb.cross(c.t2);
     row.inb = inv_inertia_[ib] * row.rnb;
-    row.it1b = inv_inertia_[ib] * row.rt1b;
-    row.it2b = inv_inertia_[ib] * row.rt2b;
     if (c.a >= 0) {
       const Vec3 ra = c.point - position(y, c.a);
       const auto ia = static_cast<std::size_t>(c.a);
       row.ma = inv_mass_[ia];
       row.rna = ra.cross(c.normal);
-      row.rt1a = ra.cross(c.t1);
-      row.rt2a = ra.cross(c.t2);
       row.ina = inv_inertia_[ia] * row.rna;
-      row.it1a = inv_inertia_[ia] * row.rt1a;
-      row.it2a = inv_inertia_[ia] * row.rt2a;
     }
   }
   for (int sweep = 0; sweep < iterations; ++sweep) {
@@ -320,28 +341,10 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
       auto vb = velocity_.col(row.b);
       auto wb = omega_.col(row.b);
       // Friction first (Box2D's order: the normal impulse, solved last, is then
-      // the most accurate), both tangents at once, inside the Coulomb disc.
-      if (c.friction > 0.0) {
-        Eigen::Vector2d vt(c.t1.dot(vb) + row.rt1b.dot(wb), c.t2.dot(vb) + row.rt2b.dot(wb));
-        if (row.a >= 0) {
-          const auto va = velocity_.col(row.a);
-          const auto wa = omega_.col(row.a);
-          vt -= Eigen::Vector2d(c.t1.dot(va) + row.rt1a.dot(wa), c.t2.dot(va) + row.rt2a.dot(wa));
-        }
-        const Eigen::Vector2d dj = -(c.tangent_mass * vt);
-        Vec3 jt = c.friction_impulse + dj[0] * c.t1 + dj[1] * c.t2;
-        const double limit = c.friction * c.normal_impulse;
-        const double length = jt.norm();
-        if (length > limit) jt *= limit / length;
-        const Vec3 dt = jt - c.friction_impulse;
-        c.friction_impulse = jt;
-        const double d1 = dt.dot(c.t1), d2 = dt.dot(c.t2);
-        vb += row.mb * dt;
-        wb += d1 * row.it1b + d2 * row.it2b;
-        if (row.a >= 0) {
-          velocity_.col(row.a) -= row.ma * dt;
-          omega_.col(row.a) -= d1 * row.it1a + d2 * row.it2a;
-        }
+      // the most accurate): its patch's, once, at the patch's first point.
+      const int patch = patch_of_[m];
+      if (patch >= 0 && patches_[static_cast<std::size_t>(patch)].begin == m) {
+        solve_patch(patches_[static_cast<std::size_t>(patch)]);
       }
       // Normal.
       double vn = n.dot(vb) + row.rnb.dot(wb);
@@ -356,6 +359,11 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
         omega_.col(row.a) -= d * row.ina;
       }
     }
+  }
+
+  for (const Patch& patch : patches_) {
+    const Vec3 share = patch.impulse / static_cast<double>(patch.end - patch.begin);
+    for (std::size_t m = patch.begin; m < patch.end; ++m) contacts_[m].friction_impulse = share;
   }
 
   // Momenta from the impulses: P += J, L += r x J per contact (exact in the
@@ -385,6 +393,14 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
     out.P.col(c.b) += impulse;
     out.L.col(c.b) += (c.point - out.x.col(c.b)).cross(impulse);
   }
+  // The patches' friction went in above as the points' equal shares; their
+  // twisting impulses are pure torques about the normal.
+  for (const Patch& patch : patches_) {
+    const Vec3 torque = patch.twist * patch.normal + patch.roll[0] * patch.t1 + patch.roll[1] * patch.t2;
+    if (torque == Vec3::Zero()) continue;
+    if (patch.a >= 0) out.L.col(patch.a) -= torque;
+    out.L.col(patch.b) += torque;
+  }
   stats.contacts += static_cast<int>(contacts_.size());
   // Bodies that took a resting impulse move from the step's start with their new
   // velocities. Bodies that bounced keep the integrator's end (the position
@@ -398,6 +414,30 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
       if (pushed_[static_cast<std::size_t>(body_count_ + p)] != 1) continue;
       out_particles.x.col(p) = start_particles.x.col(p) + h * out_particles.v.col(p);
     }
+    // A body that bounced leaves from where it struck: the integrator's motion
+    // up to the earliest impact (fraction s of the step), then the new
+    // velocities for the rest, x = x_0 + s (x_1 - x_0) + (1 - s) h v'. Kept
+    // at the integrator's end instead, a 50 m/s sphere at h = 10 ms ended
+    // 0.15 m inside the floor, more than the position pass removes in a step.
+    std::fill(impact_.begin(), impact_.end(), 1.0);
+    for (const SolverContact& c : contacts_) {
+      if (c.bounce > 0.0 && c.normal_impulse > 0.0) {
+        if (c.a >= 0) impact_[static_cast<std::size_t>(c.a)] = std::min(impact_[static_cast<std::size_t>(c.a)], c.impact);
+        impact_[static_cast<std::size_t>(c.b)] = std::min(impact_[static_cast<std::size_t>(c.b)], c.impact);
+      }
+    }
+    for (int k = 0; k < body_count_; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      if (pushed_[i] != 2 || impact_[i] >= 1.0) continue;
+      const double f = impact_[i];
+      out.x.col(k) = start.x.col(k) + f * (out.x.col(k) - start.x.col(k)) +
+                     ((1.0 - f) * h * model_.bodies.inv_mass[i]) * out.P.col(k);
+      const Eigen::Quaterniond q0 = rigid::unit_quaternion(start.q.col(k));
+      const Eigen::Quaterniond struck = q0.slerp(f, rigid::unit_quaternion(out.q.col(k)));
+      const Eigen::Quaterniond q = rigid::rotate_by(struck, inv_inertia_[i] * out.L.col(k), (1.0 - f) * h);
+      out.q.col(k) = rigid::to_wxyz(q);
+      rotation_[i] = q.toRotationMatrix();
+    }
     for (int k = 0; k < static_cast<int>(model_.body_count()); ++k) {
       const auto i = static_cast<std::size_t>(k);
       if (pushed_[i] != 1) continue;
@@ -410,6 +450,160 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
   }
   solve_positions(y);
   return true;
+}
+
+void BodyContactSolver::find_patches(const VectorXd& y) {
+  // A run of at least two points of one pair with one normal (a face on a
+  // plane, a SAT face manifold, a capsule lying down) is a patch. Its friction
+  // acts at the points' centroid: two tangent rows there, clamped to the disc
+  // |J_t| <= mu sum J_n along the slip, and a twisting row about the normal,
+  // |J_tw| <= mu R sum J_n (PhysX's patch friction; Bullet's spinning
+  // friction). Per point, each corner's disc is filled in turn with the
+  // normal impulses of the last sweep and the 2 x 2 solution clipped
+  // radially, which turned the friction off the slip: a box sliding along a
+  // face axis took 4-16 % too little friction and yawed (a tall box 19 deg).
+  // R: the patch as a disc of uniform pressure through its points,
+  // R = 2/3 of their mean distance from the centroid (a disc's torque limit
+  // is 2/3 mu N R).
+  patches_.clear();
+  patch_of_.assign(contacts_.size(), -1);
+  std::size_t begin = 0;
+  while (begin < contacts_.size()) {
+    const SolverContact& first = contacts_[begin];
+    std::size_t end = begin + 1;
+    while (end < contacts_.size() && contacts_[end].pair == first.pair &&
+           contacts_[end].normal.dot(first.normal) > kPatchNormalCosine) {
+      ++end;
+    }
+    const double rolling = angular_friction(first.a, first.b, model_.bodies.rolling_friction);
+    const double torsional = angular_friction(first.a, first.b, model_.bodies.torsional_friction);
+    if (first.friction > 0.0 || rolling > 0.0 || torsional > 0.0) {
+      Patch patch;
+      patch.rolling = rolling;
+      patch.torsional = torsional;
+      patch.begin = begin;
+      patch.end = end;
+      patch.a = first.a;
+      patch.b = first.b;
+      patch.friction = first.friction;
+      patch.normal = first.normal;
+      patch.t1 = first.t1;
+      patch.t2 = first.t2;
+      Vec3 centre = Vec3::Zero();
+      for (std::size_t m = begin; m < end; ++m) centre += contacts_[m].point;
+      centre /= static_cast<double>(end - begin);
+      double spread = 0.0;
+      for (std::size_t m = begin; m < end; ++m) spread += (contacts_[m].point - centre).norm();
+      patch.radius = (2.0 / 3.0) * spread / static_cast<double>(end - begin);
+      const Vec3& n = patch.normal;
+      const Vec3 rb = centre - position(y, first.b);
+      const auto ib = static_cast<std::size_t>(first.b);
+      Matrix3d k = mass_matrix(inv_mass_[ib], inv_inertia_[ib], rb);
+      Vec3 twist = inv_inertia_[ib] * n;
+      patch.mb = inv_mass_[ib];
+      patch.rt1b = rb.cross(patch.t1);
+      patch.rt2b = rb.cross(patch.t2);
+      patch.it1b = inv_inertia_[ib] * patch.rt1b;
+      patch.it2b = inv_inertia_[ib] * patch.rt2b;
+      patch.inb = inv_inertia_[ib] * n;
+      patch.ir1b = inv_inertia_[ib] * patch.t1;
+      patch.ir2b = inv_inertia_[ib] * patch.t2;
+      Matrix3d angular = inv_inertia_[ib];
+      if (first.a >= 0) {
+        const auto ia = static_cast<std::size_t>(first.a);
+        const Vec3 ra = centre - position(y, first.a);
+        k += mass_matrix(inv_mass_[ia], inv_inertia_[ia], ra);
+        twist += inv_inertia_[ia] * n;
+        patch.ma = inv_mass_[ia];
+        patch.rt1a = ra.cross(patch.t1);
+        patch.rt2a = ra.cross(patch.t2);
+        patch.it1a = inv_inertia_[ia] * patch.rt1a;
+        patch.it2a = inv_inertia_[ia] * patch.rt2a;
+        patch.ina = inv_inertia_[ia] * n;
+        patch.ir1a = inv_inertia_[ia] * patch.t1;
+        patch.ir2a = inv_inertia_[ia] * patch.t2;
+        angular += inv_inertia_[ia];
+      }
+      Eigen::Matrix<double, 3, 2> t;
+      t << patch.t1, patch.t2;
+      patch.tangent_mass = (t.transpose() * k * t).inverse();
+      const Eigen::Matrix2d roll = t.transpose() * angular * t;
+      patch.roll_mass = roll.determinant() > 0.0 ? Eigen::Matrix2d(roll.inverse()) : Eigen::Matrix2d::Zero();
+      const double w = n.dot(twist);
+      patch.twist_mass = w > 0.0 ? 1.0 / w : 0.0;
+      if (patch.tangent_mass.allFinite()) {
+        for (std::size_t m = begin; m < end; ++m) patch_of_[m] = static_cast<int>(patches_.size());
+        patches_.push_back(patch);
+      }
+    }
+    begin = end;
+  }
+}
+
+void BodyContactSolver::solve_patch(Patch& patch) {
+  double normal = 0.0;
+  for (std::size_t m = patch.begin; m < patch.end; ++m) normal += contacts_[m].normal_impulse;
+  auto vb = velocity_.col(patch.b);
+  auto wb = omega_.col(patch.b);
+  // Tangents: the impulse that stops the centre's slip, J_t = J_t0 - M_t v_t;
+  // beyond the disc it is mu N against the slip (most dissipation), not the
+  // radial clip of the 2 x 2 solution, which turns away from the slip when
+  // the tangent block is not isotropic (a yawed box).
+  Eigen::Vector2d vt(patch.t1.dot(vb) + patch.rt1b.dot(wb), patch.t2.dot(vb) + patch.rt2b.dot(wb));
+  double spin = patch.normal.dot(wb);
+  if (patch.a >= 0) {
+    const auto va = velocity_.col(patch.a);
+    const auto wa = omega_.col(patch.a);
+    vt -= Eigen::Vector2d(patch.t1.dot(va) + patch.rt1a.dot(wa), patch.t2.dot(va) + patch.rt2a.dot(wa));
+    spin -= patch.normal.dot(wa);
+  }
+  const double limit = patch.friction * normal;
+  const Eigen::Vector2d j0(patch.impulse.dot(patch.t1), patch.impulse.dot(patch.t2));
+  Eigen::Vector2d j = j0 - patch.tangent_mass * vt;
+  if (j.squaredNorm() > limit * limit) {
+    const double slip = vt.norm();
+    j = slip > 0.0 ? Eigen::Vector2d(-(limit / slip) * vt) : Eigen::Vector2d(j * (limit / j.norm()));
+  }
+  const Eigen::Vector2d dj = j - j0;
+  patch.impulse = j[0] * patch.t1 + j[1] * patch.t2;
+  const Vec3 dt = dj[0] * patch.t1 + dj[1] * patch.t2;
+  // Twist: the impulse about n that stops the relative spin, within
+  // (mu R + torsional_friction) N.
+  const double twist_limit = (limit * patch.radius) + patch.torsional * normal;
+  const double twist = std::clamp(patch.twist - patch.twist_mass * spin, -twist_limit, twist_limit);
+  const double dtw = twist - patch.twist;
+  patch.twist = twist;
+  vb += patch.mb * dt;
+  wb += dj[0] * patch.it1b + dj[1] * patch.it2b + dtw * patch.inb;
+  if (patch.a >= 0) {
+    velocity_.col(patch.a) -= patch.ma * dt;
+    omega_.col(patch.a) -= dj[0] * patch.it1a + dj[1] * patch.it2a + dtw * patch.ina;
+  }
+  // Rolling: the angular impulse about the tangents that stops the relative
+  // rolling, within the disc rolling_friction N, against the rolling.
+  if (patch.rolling > 0.0) {
+    Eigen::Vector2d roll(patch.t1.dot(wb), patch.t2.dot(wb));
+    if (patch.a >= 0) roll -= Eigen::Vector2d(patch.t1.dot(omega_.col(patch.a)), patch.t2.dot(omega_.col(patch.a)));
+    const double roll_limit = patch.rolling * normal;
+    const Eigen::Vector2d r0 = patch.roll;
+    Eigen::Vector2d r = r0 - patch.roll_mass * roll;
+    if (r.squaredNorm() > roll_limit * roll_limit) {
+      const double rate = roll.norm();
+      r = rate > 0.0 ? Eigen::Vector2d(-(roll_limit / rate) * roll) : Eigen::Vector2d(r * (roll_limit / r.norm()));
+    }
+    const Eigen::Vector2d dr = r - r0;
+    patch.roll = r;
+    wb += dr[0] * patch.ir1b + dr[1] * patch.ir2b;
+    if (patch.a >= 0) omega_.col(patch.a) -= dr[0] * patch.ir1a + dr[1] * patch.ir2a;
+  }
+}
+
+double BodyContactSolver::angular_friction(int a, int b, const std::vector<double>& values) const {
+  // The larger of the two ends' (a plane and a particle have none).
+  double value = 0.0;
+  if (a >= 0 && a < body_count_) value = material(values, a, 0.0);
+  if (b < body_count_) value = std::max(value, material(values, b, 0.0));
+  return value;
 }
 
 void BodyContactSolver::solve_positions(VectorXd& y) {

@@ -97,6 +97,10 @@ inline constexpr double kWarmStartDistance = 5.0e-3;
 /// 0.5 mm at 20 (and, not understood yet, 4.7 mm and 1.8 mm at 30 and 40,
 /// where the stack keeps rocking at 0.04 m/s).
 inline constexpr int kDefaultContactIterations = 20;
+/// Points of one pair whose normals agree to this cosine form one friction
+/// patch (a SAT manifold and a face on a plane share one normal exactly; 1e-6
+/// admits rounding only).
+inline constexpr double kPatchNormalCosine = 1.0 - 1.0e-6;
 
 /// One contact point of the solver (public for tests and the checkpoint).
 struct SolverContact {
@@ -110,9 +114,9 @@ struct SolverContact {
   double friction = 0.0, restitution = 0.0;
   double target = 0.0;          ///< [m/s] normal speed the impulses aim for
   double bounce = 0.0;          ///< restitution of a bouncing contact (0: none)
+  double impact = 1.0;          ///< a bouncing contact's time of impact, fraction of the step
   double normal_mass = 0.0;     ///< 1/(n K n)
   Vec3 t1 = Vec3::UnitX(), t2 = Vec3::UnitY();
-  Eigen::Matrix2d tangent_mass = Eigen::Matrix2d::Zero();  ///< inverse of the tangent block of K
   double normal_impulse = 0.0;  ///< [N s] accumulated, >= 0
   Vec3 friction_impulse = Vec3::Zero();  ///< [N s] accumulated, |.| <= mu J_n
   bool matched = false;         ///< taken as a warm start by the next solve
@@ -155,6 +159,7 @@ class BodyContactSolver {
   Vec3 velocity_at(int body, const Vec3& r) const;
   void apply(int body, const Vec3& r, const Vec3& impulse, double sign);
   void solve_positions(VectorXd& y);
+  void find_patches(const VectorXd& y);
 
   const Model& model_;
   int plane_count_ = 0;
@@ -174,12 +179,37 @@ class BodyContactSolver {
   struct Row {
     int a = -1, b = -1;
     double ma = 0.0, mb = 0.0;
-    Vec3 rna = Vec3::Zero(), rt1a = Vec3::Zero(), rt2a = Vec3::Zero();
-    Vec3 ina = Vec3::Zero(), it1a = Vec3::Zero(), it2a = Vec3::Zero();
-    Vec3 rnb, rt1b, rt2b, inb, it1b, it2b;
+    Vec3 rna = Vec3::Zero(), ina = Vec3::Zero();
+    Vec3 rnb, inb;
   };
   std::vector<Row> rows_;
+  /// The friction of the points [begin, end) of one pair with one normal (a
+  /// face's manifold, or a single point): two tangent rows at their centroid,
+  /// one twisting row about the normal, two rolling rows (find_patches()).
+  struct Patch {
+    std::size_t begin = 0, end = 0;
+    int a = -1, b = -1;
+    double friction = 0.0;
+    double radius = 0.0;  ///< [m] twisting friction lever: |J_tw| <= mu radius sum J_n
+    Vec3 normal = Vec3::UnitZ(), t1 = Vec3::UnitX(), t2 = Vec3::UnitY();
+    double ma = 0.0, mb = 0.0;
+    Vec3 rt1a = Vec3::Zero(), rt2a = Vec3::Zero(), it1a = Vec3::Zero(), it2a = Vec3::Zero(), ina = Vec3::Zero();
+    Vec3 rt1b = Vec3::Zero(), rt2b = Vec3::Zero(), it1b = Vec3::Zero(), it2b = Vec3::Zero(), inb = Vec3::Zero();
+    Eigen::Matrix2d tangent_mass = Eigen::Matrix2d::Zero();  ///< inverse of the tangent block of K at the centre
+    double twist_mass = 0.0;       ///< 1 / (n (I_a^-1 + I_b^-1) n)
+    Vec3 impulse = Vec3::Zero();   ///< [N s] accumulated tangent impulse on b
+    double twist = 0.0;            ///< [N m s] accumulated twisting impulse on b about n
+    double rolling = 0.0, torsional = 0.0;  ///< [m] rolling_friction, torsional_friction of the pair
+    Vec3 ir1a = Vec3::Zero(), ir2a = Vec3::Zero(), ir1b = Vec3::Zero(), ir2b = Vec3::Zero();  ///< I^-1 t1, I^-1 t2
+    Eigen::Matrix2d roll_mass = Eigen::Matrix2d::Zero();  ///< inverse of t^T (I_a^-1 + I_b^-1) t
+    Eigen::Vector2d roll = Eigen::Vector2d::Zero();       ///< [N m s] accumulated rolling impulse on b (t1, t2)
+  };
+  double angular_friction(int a, int b, const std::vector<double>& values) const;
+  void solve_patch(Patch& patch);
+  std::vector<Patch> patches_;
+  std::vector<int> patch_of_;  ///< per contact: its patch, or -1 (a single point)
   std::vector<char> pushed_;  ///< per body: took a contact impulse in this solve
+  std::vector<double> impact_;  ///< per body: earliest time of impact of its bounces (fraction of the step)
 };
 
 }  // namespace physim::collision

@@ -91,6 +91,11 @@ struct RigidBodySet {
   std::vector<double> angular_damping;           ///< c_w [N m s]: tau = -c_w omega
   std::vector<double> restitution;               ///< body-body contact e in [0, 1]
   std::vector<double> friction;                  ///< body-body contact mu >= 0
+  /// [m] every contact of the body (planes too; a pair takes the larger):
+  /// rolling torque |tau_roll| <= rolling_friction N, twisting torque
+  /// |tau_twist| <= torsional_friction N (MuJoCo's condim 6, in its units).
+  std::vector<double> rolling_friction;
+  std::vector<double> torsional_friction;
   Index size() const { return static_cast<Index>(mass.size()); }
 };
 

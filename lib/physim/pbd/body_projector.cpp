@@ -397,16 +397,25 @@ void BodyProjector::friction_group(std::size_t begin, std::size_t end, const dou
         for (std::size_t j = 0; j < rows; ++j) residual -= k[r][j] * lambda[j];
         lambda[r] += residual / k[r][r];
       }
-      // The disc: the substep's total for the point within mu lambda_n.
-      const double t1 = c.lambda_t1 + lambda[2 * i], t2 = c.lambda_t2 + lambda[2 * i + 1];
-      const double size = std::sqrt(t1 * t1 + t2 * t2);
-      const double limit = c.friction * c.lambda_n;
-      if (size > limit) {
-        lambda[2 * i] = t1 * (limit / size) - c.lambda_t1;
-        lambda[2 * i + 1] = t2 * (limit / size) - c.lambda_t2;
-      }
     }
   }
+  // The cone (paper 3.5), for the pair as a whole (its points share the load
+  // however the singular normal problem split it): when sticking needs more
+  // than mu sum lambda_n, the pair slides and static friction leaves it alone;
+  // its kinetic friction is the velocity pass's. Clamping to the disc instead
+  // spent mu lambda_n here and again in the velocity pass: twice the kinetic
+  // friction (a cube at 2 m/s with mu = 0.3 stopped in 0.340 m, not 0.680).
+  // Judged per point, a box held on a 30 deg slope at mu = 0.7 crept at
+  // 2.5 mm/s (a corner with little of the load slid, the others then did).
+  Vec3 tangential_total = Vec3::Zero();
+  double normal_total = 0.0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const Contact& c = contacts_[begin + i];
+    if (!(c.friction > 0.0) || !(c.lambda_n > 0.0)) continue;
+    tangential_total += (c.lambda_t1 + lambda[2 * i]) * u[2 * i] + (c.lambda_t2 + lambda[2 * i + 1]) * u[2 * i + 1];
+    normal_total += c.lambda_n;
+  }
+  if (tangential_total.norm() > first.friction * normal_total) return;
   Vec3 impulse = Vec3::Zero(), moment_a = Vec3::Zero(), moment_b = Vec3::Zero();
   for (std::size_t r = 0; r < rows; ++r) {
     impulse += lambda[r] * u[r];

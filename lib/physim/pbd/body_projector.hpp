@@ -35,9 +35,11 @@
 ///    stack crept on the floor by 1e-5 m/s: later normal corrections moved
 ///    the anchors after friction had been spent; README): the tangential part dp_t of the relative motion of each
 ///    point's anchors since the substep's start is to be removed (two rows per
-///    point), each point's accumulated tangential multiplier clamped to the
-///    disc |lambda_t| <= mu lambda_n (paper 3.5 stops at the cone instead of
-///    clamping; mu is the contact's one Coulomb coefficient, used as mu_s and mu_d);
+///    point); a pair whose multipliers would leave the cone |sum lambda_t| <=
+///    mu sum lambda_n slides and gets none (paper 3.5: static friction only
+///    where it holds; a sliding pair's friction is the velocity pass's dynamic
+///    friction, so clamping to the disc here would apply kinetic friction
+///    twice); mu is the contact's one Coulomb coefficient, used as mu_s and mu_d;
 ///  finish (after the particles' velocity update): v = (x - x0)/h,
 ///    omega = 2 vec(q q0^-1)/h (the shorter way round); then, for every contact
 ///    active in the substep (lambda_n > 0), the velocity pass (paper 3.6) in

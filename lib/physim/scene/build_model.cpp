@@ -89,6 +89,8 @@ void build_bodies(const SceneDesc& scene, Model& model) {
     set.angular_damping.push_back(b.angular_damping);
     set.restitution.push_back(b.restitution);
     set.friction.push_back(b.friction);
+    set.rolling_friction.push_back(b.rolling_friction);
+    set.torsional_friction.push_back(b.torsional_friction);
     model.body_names.push_back(b.name);
   }
   model.layout.body_count = set.size();

@@ -194,6 +194,8 @@ void read_body(DiagnosticSink& sink, MapReader& r, RigidBodyDesc& b, bool& shape
                "use 0 for no bounce, 1 for a perfectly elastic one");
   }
   r.number("friction", Bound::kNonNegative, b.friction);
+  r.number("rolling_friction", Bound::kNonNegative, b.rolling_friction);
+  r.number("torsional_friction", Bound::kNonNegative, b.torsional_friction);
 }
 
 }  // namespace
@@ -345,6 +347,22 @@ void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDe
                "position-based one (pbd or xpbd)");
   }
   if (!bodies->value.IsSequence()) return;
+  // Rolling and torsional friction are rows of the impulse solver only.
+  if (info != nullptr && info->position_based) {
+    for (std::size_t k = 0; k < bodies->value.size(); ++k) {
+      const YAML::Node& body = bodies->value[k];
+      if (!body.IsMap()) continue;
+      for (const char* key : {"rolling_friction", "torsional_friction"}) {
+        if (!body[key] || k >= desc.rigid_bodies.size()) continue;
+        const RigidBodyDesc& b = desc.rigid_bodies[k];
+        if ((key[0] == 'r' ? b.rolling_friction : b.torsional_friction) == 0.0) continue;
+        sink.error(body[key].Mark(), "rigid_bodies[" + std::to_string(k) + "]." + key,
+                   std::string(key) + " is a row of the impulse contact solver, which integrator '" +
+                       desc.solver.integrator + "' does not use",
+                   "remove it, or use a first-order integrator (rk4, dopri5, ...)");
+      }
+    }
+  }
   check_shape_pairs(sink, bodies->value, desc, index, collision::shape_pair_table());
   // Particle spheres meet bodies in the body contact solver (collision/body_contact_solver.hpp).
   // No body starts inside a plane.

@@ -150,6 +150,8 @@ struct RigidBodyDesc {
   double angular_damping = 0.0;     ///< [N m s] >= 0
   double restitution = 0.0;         ///< body-body contact, in [0, 1]
   double friction = 0.5;            ///< body-body contact, Coulomb mu >= 0
+  double rolling_friction = 0.0;    ///< [m] rolling resistance: |tau_roll| <= this x the normal force
+  double torsional_friction = 0.0;  ///< [m] spin about the normal: |tau_twist| <= this x the normal force
 };
 
 /// A loaded, validated scene.

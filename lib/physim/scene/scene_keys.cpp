@@ -277,6 +277,14 @@ constexpr KeySpec kRigidBodySpecs[] = {
     {"friction", KeyShape::kValue, nullptr, false, true,
      "body-body contact: the Coulomb friction coefficient, >= 0 (a pair uses sqrt(mu_a mu_b)), default 0.5",
      "friction: 0.5"},
+    {"rolling_friction", KeyShape::kValue, nullptr, false, true,
+     "rolling resistance [m] of every contact of the body (planes too; a pair takes the larger): the "
+     "rolling torque is at most this times the normal force, >= 0, default 0",
+     "rolling_friction: 0.002"},
+    {"torsional_friction", KeyShape::kValue, nullptr, false, true,
+     "torsional friction [m] of every contact of the body (planes too; a pair takes the larger): the "
+     "torque about the normal is at most this times the normal force, on top of a face's own, >= 0, default 0",
+     "torsional_friction: 0.01"},
 };
 
 constexpr KeySpec kSpringEndSpecs[] = {
