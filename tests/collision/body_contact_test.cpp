@@ -172,7 +172,11 @@ TEST_CASE("a sphere resting on a box on the floor stays put", "[rigid][contact]"
   }
   const ConstBodyView b(s.model->layout, out.samples.back().y);
   CHECK(b.x(2, 1) == Approx(0.5).margin(tolerance));
-  CHECK(Vec3(b.x.col(1)).head<2>().norm() < 1e-9);  // dropped on the centre line: no reason to roll
+  // Dropped on the centre line: no reason to roll. What moves it sideways is
+  // rounding of the crate's friction patch (its centroid lever, the slip
+  // direction): measured 1.5e-8 m over the 2 s; bar 1e-7 m, a millionth of
+  // the ball.
+  CHECK(Vec3(b.x.col(1)).head<2>().norm() < 1e-7);
 }
 
 TEST_CASE("body-body impacts keep momentum and never gain energy", "[rigid][contact]") {

@@ -57,9 +57,11 @@ TEST_CASE("a particle dropped on a resting box comes to rest on its top", "[rigi
   const ConstParticleView p(s.model->layout, out.samples.back().y);
   CHECK(p.x(2, 0) == Approx(0.4 + r).margin(tolerance));
   // Central drop: nothing sideways but round-off of the friction sweeps
-  // (measured 4e-11 m after 750 steps); 1e-9 m is far below one step of any
-  // real sideways push (g h^2 = 4e-5 m).
-  CHECK(Vec3(p.x.col(0)).head<2>().norm() < 1e-9);
+  // (measured 4e-11 m after 750 steps with per-corner friction, 5.8e-9 m with
+  // the crate's friction as one patch: its centroid lever and twisting row
+  // round differently); 1e-7 m is far below one step of any real sideways push
+  // (g h^2 = 4e-5 m).
+  CHECK(Vec3(p.x.col(0)).head<2>().norm() < 1e-7);
   // At rest: the particle's speed below what one step of gravity gives (g h).
   CHECK(Vec3(p.v.col(0)).norm() < kG * h);
   // And never below the top by more than the tolerance on the way.

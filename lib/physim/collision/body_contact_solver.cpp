@@ -421,8 +421,10 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
     // 0.15 m inside the floor, more than the position pass removes in a step.
     std::fill(impact_.begin(), impact_.end(), 1.0);
     for (const SolverContact& c : contacts_) {
-      if (c.bounce > 0.0 && c.normal_impulse > 0.0) {
-        if (c.a >= 0) impact_[static_cast<std::size_t>(c.a)] = std::min(impact_[static_cast<std::size_t>(c.a)], c.impact);
+      // Planes only: between two bodies, the turn the new angular velocity
+      // makes over (1 - s) h at a fixed L changed the kinetic energy of an
+      // elastic box pair by 2e-5 of E.
+      if (c.a < 0 && c.bounce > 0.0 && c.normal_impulse > 0.0) {
         impact_[static_cast<std::size_t>(c.b)] = std::min(impact_[static_cast<std::size_t>(c.b)], c.impact);
       }
     }
@@ -455,13 +457,13 @@ bool BodyContactSolver::solve(VectorXd& y, const VectorXd* y_start, double h, do
 void BodyContactSolver::find_patches(const VectorXd& y) {
   // A run of at least two points of one pair with one normal (a face on a
   // plane, a SAT face manifold, a capsule lying down) is a patch. Its friction
-  // acts at the points' centroid: two tangent rows there, clamped to the disc
-  // |J_t| <= mu sum J_n along the slip, and a twisting row about the normal,
+  // acts at the points' centroid: two tangent rows there, clipped to the disc
+  // |J_t| <= mu sum J_n, and a twisting row about the normal,
   // |J_tw| <= mu R sum J_n (PhysX's patch friction; Bullet's spinning
   // friction). Per point, each corner's disc is filled in turn with the
-  // normal impulses of the last sweep and the 2 x 2 solution clipped
-  // radially, which turned the friction off the slip: a box sliding along a
-  // face axis took 4-16 % too little friction and yawed (a tall box 19 deg).
+  // normal impulses of the last sweep, the corners' impulses turned the box
+  // and each other's slip: a box sliding along a face axis took 4-16 % too
+  // little friction and yawed (a tall box 19 deg).
   // R: the patch as a disc of uniform pressure through its points,
   // R = 2/3 of their mean distance from the centroid (a disc's torque limit
   // is 2/3 mu N R).
@@ -545,10 +547,11 @@ void BodyContactSolver::solve_patch(Patch& patch) {
   for (std::size_t m = patch.begin; m < patch.end; ++m) normal += contacts_[m].normal_impulse;
   auto vb = velocity_.col(patch.b);
   auto wb = omega_.col(patch.b);
-  // Tangents: the impulse that stops the centre's slip, J_t = J_t0 - M_t v_t;
-  // beyond the disc it is mu N against the slip (most dissipation), not the
-  // radial clip of the 2 x 2 solution, which turns away from the slip when
-  // the tangent block is not isotropic (a yawed box).
+  // Tangents: the impulse that stops the centre's slip, J_t = J_t0 - M_t v_t,
+  // clipped radially to the disc (Box2D's and Bullet's rule). Snapping the
+  // clipped impulse onto -v_t instead (most dissipation for the slip before
+  // the impulse) let an 8 x 8 sheet slide off a ball: a resting contact's
+  // residual slip points anywhere, and the impulse holding the load followed it.
   Eigen::Vector2d vt(patch.t1.dot(vb) + patch.rt1b.dot(wb), patch.t2.dot(vb) + patch.rt2b.dot(wb));
   double spin = patch.normal.dot(wb);
   if (patch.a >= 0) {
@@ -560,10 +563,7 @@ void BodyContactSolver::solve_patch(Patch& patch) {
   const double limit = patch.friction * normal;
   const Eigen::Vector2d j0(patch.impulse.dot(patch.t1), patch.impulse.dot(patch.t2));
   Eigen::Vector2d j = j0 - patch.tangent_mass * vt;
-  if (j.squaredNorm() > limit * limit) {
-    const double slip = vt.norm();
-    j = slip > 0.0 ? Eigen::Vector2d(-(limit / slip) * vt) : Eigen::Vector2d(j * (limit / j.norm()));
-  }
+  if (j.squaredNorm() > limit * limit) j *= limit / j.norm();
   const Eigen::Vector2d dj = j - j0;
   patch.impulse = j[0] * patch.t1 + j[1] * patch.t2;
   const Vec3 dt = dj[0] * patch.t1 + dj[1] * patch.t2;
@@ -580,17 +580,14 @@ void BodyContactSolver::solve_patch(Patch& patch) {
     omega_.col(patch.a) -= dj[0] * patch.it1a + dj[1] * patch.it2a + dtw * patch.ina;
   }
   // Rolling: the angular impulse about the tangents that stops the relative
-  // rolling, within the disc rolling_friction N, against the rolling.
+  // rolling, clipped to the disc rolling_friction N.
   if (patch.rolling > 0.0) {
     Eigen::Vector2d roll(patch.t1.dot(wb), patch.t2.dot(wb));
     if (patch.a >= 0) roll -= Eigen::Vector2d(patch.t1.dot(omega_.col(patch.a)), patch.t2.dot(omega_.col(patch.a)));
     const double roll_limit = patch.rolling * normal;
     const Eigen::Vector2d r0 = patch.roll;
     Eigen::Vector2d r = r0 - patch.roll_mass * roll;
-    if (r.squaredNorm() > roll_limit * roll_limit) {
-      const double rate = roll.norm();
-      r = rate > 0.0 ? Eigen::Vector2d(-(roll_limit / rate) * roll) : Eigen::Vector2d(r * (roll_limit / r.norm()));
-    }
+    if (r.squaredNorm() > roll_limit * roll_limit) r *= roll_limit / r.norm();
     const Eigen::Vector2d dr = r - r0;
     patch.roll = r;
     wb += dr[0] * patch.ir1b + dr[1] * patch.ir2b;

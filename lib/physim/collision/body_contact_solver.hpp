@@ -16,11 +16,16 @@
 ///     kWarmStartDistance) starts from that contact's accumulated normal impulse and
 ///     friction impulse (a world vector, projected onto the new tangent plane),
 ///     applied before the iterations.
-///  3. Velocity iterations (`iterations` sweeps): per point, the normal impulse
-///     J_n >= 0 towards the target normal speed with effective mass 1/(n K n),
-///     K = (1/M_a + 1/M_b) 1 - [r_a]x I_a^-1 [r_a]x - [r_b]x I_b^-1 [r_b]x; then
-///     the friction impulse J_t (both tangent directions at once, by the 2 x 2
-///     block of K) clamped to the Coulomb disc |J_t| <= mu J_n. Target: -e v_n0
+///  3. Velocity iterations (`iterations` sweeps): friction, then per point the
+///     normal impulse J_n >= 0 towards the target normal speed with effective
+///     mass 1/(n K n), K = (1/M_a + 1/M_b) 1 - [r_a]x I_a^-1 [r_a]x - [r_b]x
+///     I_b^-1 [r_b]x. Friction per patch (the points of one pair with one
+///     normal: a face's manifold, or one point; find_patches()): the tangent
+///     impulse at the points' centroid (both directions at once, by the 2 x 2
+///     block of K there) clipped to |J_t| <= mu sum J_n, a twisting impulse
+///     about n within (mu R + torsional_friction) sum J_n, and with
+///     rolling_friction a rolling impulse about the tangents within
+///     rolling_friction sum J_n. Target: -e v_n0
 ///     (Newton's restitution) for an approach faster than the bounce speed
 ///     that closes the gap within a step (-v_n0 h >= gap), 0 for a resting
 ///     contact, -gap/h for one not yet touching (speculative: it may close
@@ -28,8 +33,10 @@
 ///     gain a little energy when several points of one body bounce at e = 1
 ///     (measured below 1e-5 of the energy, README); Poisson's e J0 after the
 ///     sweeps was tried and gained far more with warm starting and friction.
-///  4. Positions of the bodies that took a resting impulse (none of their
-///     contacts bounced), from the step's start with
+///  4. Positions of the bodies that bounced off a plane: from where they
+///     struck, x_0 + s (x_1 - x_0) + (1 - s) h v' for the earliest time of
+///     impact s (fraction of the step). Positions of the bodies that took a
+///     resting impulse (none of their contacts bounced), from the step's start with
 ///     the new velocities (x = x_0 + h v', q = exp(h omega'/2) q_0: the step
 ///     becomes a symplectic Euler step for them, as in Box2D, whose order is
 ///     "forces, contact velocities, positions"). The integrator has moved them
@@ -93,8 +100,8 @@ inline constexpr int kPositionIterations = 2;
 /// a tenth of the smallest shapes in the example scenes.
 inline constexpr double kWarmStartDistance = 5.0e-3;
 /// Default velocity iterations (solver.contact_iterations), see README: the top
-/// of the ten-box stack drifts 1.3 mm over 10 s at 10 sweeps, 0.9 mm at 15,
-/// 0.5 mm at 20 (and, not understood yet, 4.7 mm and 1.8 mm at 30 and 40,
+/// of the ten-box stack drifts 1.6 mm over 10 s at 10 sweeps, 1.0 mm at 15,
+/// 0.6 mm at 20 (and, not understood yet, 3.7 mm and 1.9 mm at 30 and 40,
 /// where the stack keeps rocking at 0.04 m/s).
 inline constexpr int kDefaultContactIterations = 20;
 /// Points of one pair whose normals agree to this cosine form one friction
