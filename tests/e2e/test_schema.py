@@ -194,7 +194,8 @@ particles:
 rigid_bodies:
   - {name: crate, shape: box, size: [1, 0.5, 0.25], density: 500, inertia: [[2, 0, 0], [0, 3, 0], [0, 0, 4]],
      position: [0, 0, 1], orientation: [1, 0, 0, 0], velocity: [0, 0, 0], angular_velocity: [0, 0, 1],
-     linear_damping: 0.1, angular_damping: 0.01, restitution: 0.5, friction: 0.4}
+     linear_damping: 0.1, angular_damping: 0.01, restitution: 0.5, friction: 0.4, rolling_friction: 0.002,
+     torsional_friction: 0.001}
   - {name: ball, shape: sphere, size: 0.1, mass: 1, position: [1, 0, 1]}
 solver: {contact_iterations: 30}
 springs:

@@ -173,7 +173,7 @@ def main():
                              "load that comes and goes hits every engine alike; medians over the rounds")
     parser.add_argument("--physim", type=pathlib.Path, default=PHYSIM, help="the physim binary")
     args = parser.parse_args()
-    PHYSIM = args.physim
+    PHYSIM = args.physim.resolve()  # the runs start in a scratch directory
     scene, bodies = pile_bodies()
     text = make_rigid_scenes.box_pile(duration=REST[1])
     result = {"benchmark": "box_pile_100", "dt": DT, "repeats": args.repeats,
