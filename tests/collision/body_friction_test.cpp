@@ -11,6 +11,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "constraints/constraint_test_support.hpp"
 #include "physim/collision/body_contact_solver.hpp"
@@ -293,6 +294,95 @@ TEST_CASE("fast bodies never show a sample inside the floor", "[rigid][contact]"
             CHECK(deepest <= bound);
           }
         }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace physim::collision
+
+namespace physim::collision {
+namespace {
+
+/// Heights above the floor of body 0's centre at every sample: a `shape`
+/// (sphere of radius 0.1 or a 0.2 m cube) of mass m dropped with its bottom
+/// 1 m above a floor (e), everything moved by (D, D, D).
+std::vector<double> drop_heights(const std::string& shape, double e, double mass, double offset, double duration) {
+  std::ostringstream y;
+  y.precision(17);
+  y << "duration: " << duration << "\ngravity: [0, 0, -9.81]\nsolver: {integrator: rk4, dt: 1.0e-3}\n"
+    << "output: {rate: 100}\nplanes:\n  - {point: [" << offset << ", " << offset << ", " << offset
+    << "], normal: [0, 0, 1], restitution: " << e << ", friction: 0.3}\n"
+    << "rigid_bodies:\n  - {name: b, shape: " << shape << ", size: " << (shape == "box" ? "[0.2, 0.2, 0.2]" : "0.1")
+    << ", mass: " << mass << ", position: [" << offset << ", " << offset << ", " << offset + 1.1 << "]}\n";
+  const auto scene = load(y.str());
+  const auto out = run(scene);
+  REQUIRE(out.result.exit_code == ExitCode::kSuccess);
+  std::vector<double> heights;
+  for (const Sample& s : out.samples) heights.push_back(ConstBodyView(scene.model->layout, s.y).x(2, 0) - offset);
+  return heights;
+}
+
+TEST_CASE("a rigid sphere and box bounce down a Zeno series, the same for any mass", "[rigid][contact]") {
+  // Dropped from h0 = 1 m (bottom above the floor) at h = 1 ms, e = 0, 0.5, 1.
+  // Impact at t1 = sqrt(2 h0 / g) with v1 = g t1. First apex e^2 h0 above the
+  // rest height: the bounce leaves at the time of impact with e times the
+  // step-end speed, up to g h faster than v1, so the apex is high by up to
+  // e^2 v1 g h / g + v1 h (sampling at 100 Hz misses the top by g (5 ms)^2 / 2):
+  // bar 2 v1 h + 1.3e-4 m. Rest (e < 1) at t1 (1 + e) / (1 - e), minus what
+  // the bounce threshold v_b = 0.05 m/s cuts off the series, at most
+  // 2 v_b / (g (1 - e)), within a sample interval (10 ms); late by at most
+  // the last landing's hover: an inelastic landing restarts the body from the
+  // step's start, up to v h above the floor (v = v1 for e = 0, below v_b
+  // otherwise), which it falls in sqrt(2 v h / g) (measured 40 ms at e = 0).
+  // Masses 1e-9 and 1e9 kg: every impulse scales with the mass, so the heights
+  // agree with 1 kg's to rounding (bar 1e-9 m). Offsets of 1 km and 1e6 m: the
+  // coordinates round at 1.1e-13 and 1.2e-10 m, which decides where in the
+  // resting band (the slop plus one step's fall g h^2/2, which the position
+  // pass leaves) a body settles: measured g h^2/2 = 4.9e-6 m; bar the band.
+  const double h0 = 1.0, g = 9.81, h = 1e-3, vb = kBodyBounceSpeed;
+  const double t1 = std::sqrt(2 * h0 / g), v1 = g * t1, duration = 3.0;
+  for (const std::string shape : {"sphere", "box"}) {
+    for (const double e : {0.0, 0.5, 1.0}) {
+      const std::vector<double> ref = drop_heights(shape, e, 1.0, 0.0, duration);
+      const double rest = ref.front() - h0;  // the centre's height at rest
+      INFO(shape << ", e = " << e);
+      if (e > 0.0) {
+        double apex = 0.0;
+        for (std::size_t k = 0; k < ref.size(); ++k) {
+          const double t = 0.01 * static_cast<double>(k);
+          if (t > t1 + 0.05 && t < t1 + 2 * e * v1 / g + 0.05) apex = std::max(apex, ref[k] - rest);
+        }
+        INFO("first apex " << apex << " m, expected " << e * e * h0);
+        CHECK(std::abs(apex - e * e * h0) < 2 * v1 * h + 1.3e-4);
+      }
+      if (e < 1.0) {
+        const double t_rest = t1 * (1 + e) / (1 - e);
+        double settled = -1.0;
+        for (std::size_t k = ref.size(); k-- > 0;) {
+          if (std::abs(ref[k] - rest) > kLinearSlop + 0.5 * g * h * h) break;
+          settled = 0.01 * static_cast<double>(k);
+        }
+        INFO("at rest from " << settled << " s, expected " << t_rest);
+        CHECK(settled <= t_rest + std::sqrt(2 * (e == 0.0 ? v1 : vb) * h / g) + 0.01);
+        CHECK(settled >= t_rest - 2 * vb / (g * (1 - e)) - 0.01);
+      }
+      for (const double mass : {1e-9, 1e9}) {
+        const std::vector<double> other = drop_heights(shape, e, mass, 0.0, duration);
+        REQUIRE(other.size() == ref.size());
+        double worst = 0.0;
+        for (std::size_t k = 0; k < ref.size(); ++k) worst = std::max(worst, std::abs(other[k] - ref[k]));
+        INFO("mass " << mass << " kg: largest height difference " << worst << " m");
+        CHECK(worst < 1e-9);
+      }
+      for (const double offset : {1e3, 1e6}) {
+        const std::vector<double> other = drop_heights(shape, e, 1.0, offset, duration);
+        REQUIRE(other.size() == ref.size());
+        double worst = 0.0;
+        for (std::size_t k = 0; k < ref.size(); ++k) worst = std::max(worst, std::abs(other[k] - ref[k]));
+        INFO("offset " << offset << " m: largest height difference " << worst << " m");
+        CHECK(worst < kLinearSlop + 0.5 * g * h * h);
       }
     }
   }
