@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Dense>
+
 #include "physim/collision/geometry.hpp"
 #include "physim/collision/impulse.hpp"
 
@@ -16,30 +18,136 @@ std::vector<int> sphere_particles(const Model& model) {
   return ids;
 }
 
+namespace {
+
+/// Contacts of one particle solved at once (at most this many planes; more are
+/// solved in groups of this size, in order).
+constexpr int kMaxJointContacts = 4;
+
+/// The normal multipliers of one particle's k contacts, the small LCP of
+/// Baraff 1994 for a point mass: lambda >= 0, n_i.(a + sum_j lambda_j n_j) >= 0,
+/// complementary. With the Gram matrix G = N^T N (unit diagonal) and b = N^T a,
+/// it is w = G lambda + b >= 0, lambda >= 0, lambda.w = 0: solved exactly by
+/// trying the 2^k active sets (k <= 4), the smallest first, and taking the first
+/// whose solution is feasible. Gram systems of dependent normals (two planes
+/// with the same normal) are skipped; their single-plane sets cover them.
+/// Returns false when no set is feasible (only for degenerate, contradictory
+/// normals, e.g. two opposing planes squeezing the particle).
+bool solve_contact_lcp(int k, const Vec3* n, const Vec3& a, double* lambda) {
+  double b[kMaxJointContacts];
+  for (int i = 0; i < k; ++i) b[i] = n[i].dot(a);
+  // Sets in order of size, so that the first feasible one is the sparsest.
+  for (int size = 0; size <= k; ++size) {
+    for (unsigned mask = 0; mask < (1u << k); ++mask) {
+      if (__builtin_popcount(mask) != size) continue;
+      int idx[kMaxJointContacts];
+      int m = 0;
+      for (int i = 0; i < k; ++i) {
+        if ((mask >> i) & 1u) idx[m++] = i;
+      }
+      Eigen::Matrix4d g = Eigen::Matrix4d::Identity();
+      Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+      for (int r = 0; r < m; ++r) {
+        rhs[r] = -b[idx[r]];
+        for (int c = 0; c < m; ++c) g(r, c) = n[idx[r]].dot(n[idx[c]]);
+      }
+      Eigen::Vector4d x = Eigen::Vector4d::Zero();
+      if (m > 0) {
+        const Eigen::LDLT<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>> ldlt(g.topLeftCorner(m, m));  // no allocation
+        // Dependent normals: a pivot at round-off level of the unit diagonal.
+        if (ldlt.info() != Eigen::Success || ldlt.vectorD().cwiseAbs().minCoeff() < 1.0e-9) continue;
+        x.head(m) = ldlt.solve(rhs.head(m));
+      }
+      bool feasible = true;
+      for (int r = 0; r < m && feasible; ++r) feasible = x[r] >= 0.0;
+      // Inactive contacts must not be pushed into: w_i = b_i + sum lambda_j G_ij >= 0,
+      // to round-off of the terms (1e-12 of |a|).
+      const double roundoff = 1.0e-12 * a.norm();
+      for (int i = 0; i < k && feasible; ++i) {
+        if ((mask >> i) & 1u) continue;
+        double w = b[i];
+        for (int r = 0; r < m; ++r) w += x[r] * n[i].dot(n[idx[r]]);
+        feasible = w >= -roundoff;
+      }
+      if (!feasible) continue;
+      for (int i = 0; i < k; ++i) lambda[i] = 0.0;
+      for (int r = 0; r < m; ++r) lambda[idx[r]] = x[r];
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 void add_resting_accelerations(const Model& model, const std::vector<RestingContact>& contacts,
-                               const ConstParticleView& p, Points& a) {
-  for (const RestingContact& c : contacts) {
-    const auto i = static_cast<Index>(c.particle);
+                               const ConstParticleView& p, Points& a, std::vector<Vec3>* forces) {
+  if (forces != nullptr) forces->assign(contacts.size(), Vec3::Zero());
+  // Contacts of one particle are adjacent (the resting set is kept sorted by particle).
+  for (std::size_t first = 0; first < contacts.size();) {
+    const auto i = static_cast<Index>(contacts[first].particle);
+    std::size_t last = first + 1;
+    while (last < contacts.size() && last - first < kMaxJointContacts && contacts[last].particle == contacts[first].particle) {
+      ++last;
+    }
+    const int k = static_cast<int>(last - first);
+    const std::size_t group = first;
+    first = last;
     if (model.particles.inv_mass[static_cast<size_t>(i)] == 0.0) continue;
-    const Plane& plane = model.planes[static_cast<size_t>(c.plane)];
-    const Vec3& n = plane.normal;
-    Vec3 ai = a.col(i);
-    const double an = n.dot(ai);
-    if (!(an < 0.0)) continue;  // pulled away: no contact force
-    ai -= an * n;
-    const double limit = plane.friction * -an;  // mu |a_n|
-    if (limit > 0.0) {
-      if (c.sticking) {
-        const double at = ai.norm();
-        ai -= (at <= limit ? 1.0 : limit / at) * ai;
-      } else {
-        const Vec3 v = p.v.col(i);
-        const Vec3 vt = v - n.dot(v) * n;
-        const double slip = vt.norm();
-        ai -= limit * (vt.dot(c.slide) > 0.0 && slip > 0.0 ? Vec3(vt / slip) : c.slide);
+    // A plane acts only where it is: past a finite plane's edge its contact
+    // pushes no more (a zero normal, so its multiplier is 0), so f(t, y) itself
+    // lets the particle fall at the edge, inside the step, and the step's error
+    // control (or the fixed step) sees the fall from there on.
+    Vec3 n[kMaxJointContacts];
+    const Vec3 xi = p.x.col(i);
+    for (int c = 0; c < k; ++c) {
+      const Plane& plane = model.planes[static_cast<size_t>(contacts[group + static_cast<size_t>(c)].plane)];
+      n[c] = within_extent(plane, xi) ? plane.normal : Vec3::Zero();
+    }
+    const Vec3 a_applied = a.col(i);
+    double lambda[kMaxJointContacts] = {0.0, 0.0, 0.0, 0.0};
+    if (!solve_contact_lcp(k, n, a_applied, lambda)) continue;
+    Vec3 ai = a_applied;
+    double budget = 0.0;  // sum mu_c lambda_c: the friction the contacts can give
+    bool sticking = true;
+    Vec3 slide = Vec3::Zero();
+    for (int c = 0; c < k; ++c) {
+      const RestingContact& rc = contacts[group + static_cast<size_t>(c)];
+      ai += lambda[c] * n[c];
+      budget += model.planes[static_cast<size_t>(rc.plane)].friction * lambda[c];
+      if (!rc.sticking && lambda[c] > 0.0) {
+        sticking = false;
+        slide = rc.slide;
       }
     }
-    a.col(i) = ai;
+    // Friction. The remaining acceleration and the slip lie in the tangent plane
+    // of every pressed contact, so each contact's friction acts along the same
+    // line and they add: at most sum mu_c lambda_c, cancelling the tangential
+    // acceleration while sticking, against the slip while sliding.
+    Vec3 friction = Vec3::Zero();
+    if (budget > 0.0) {
+      if (sticking) {
+        const double at = ai.norm();
+        friction = -(at <= budget ? 1.0 : budget / at) * ai;
+      } else {
+        Vec3 v = p.v.col(i);
+        for (int c = 0; c < k; ++c) {
+          if (lambda[c] > 0.0) v -= n[c].dot(v) * n[c];
+        }
+        const double slip = v.norm();
+        friction = -budget * (v.dot(slide) > 0.0 && slip > 0.0 ? Vec3(v / slip) : slide);
+      }
+    }
+    a.col(i) = ai + friction;
+    if (forces != nullptr) {
+      // Each contact's force [N]: its normal part, and its share of the friction.
+      const double m = model.particles.mass[static_cast<size_t>(i)];
+      for (int c = 0; c < k; ++c) {
+        const RestingContact& rc = contacts[group + static_cast<size_t>(c)];
+        const double share = budget > 0.0 ? model.planes[static_cast<size_t>(rc.plane)].friction * lambda[c] / budget : 0.0;
+        (*forces)[group + static_cast<size_t>(c)] = m * (lambda[c] * n[c] + share * friction);
+      }
+    }
   }
 }
 
@@ -137,8 +245,8 @@ int count_contacts(const Model& model, const ConstParticleView& p, ContactScratc
     const Vec3 x = p.x.col(i);
     const double r = ps.radius[static_cast<size_t>(i)];
     for (const Plane& plane : model.planes) {
-      if (plane_gap(plane, x, r) <= contact_slop(x.norm(), r) && within_extent(plane, x) &&
-          plane.normal.dot(x - plane.point) >= -r) {
+      const double tol = contact_tolerance(model.collisions->length_scale, plane_coordinate(plane, x));
+      if (plane_gap(plane, x, r) <= tol && within_extent(plane, x) && plane.normal.dot(x - plane.point) >= -r - tol) {
         ++count;
       }
     }
@@ -147,7 +255,9 @@ int count_contacts(const Model& model, const ConstParticleView& p, ContactScratc
   sphere_candidates(model, p.x, p.x, scratch);
   for (const auto& [i, j] : scratch.pairs) {
     const double rs = ps.radius[static_cast<size_t>(i)] + ps.radius[static_cast<size_t>(j)];
-    if (sphere_gap(p.x.col(i), p.x.col(j), rs) <= contact_slop(p.x.col(i).norm(), rs)) ++count;
+    const double tol = contact_tolerance(model.collisions->length_scale,
+                                         std::max(p.x.col(i).lpNorm<Eigen::Infinity>(), p.x.col(j).lpNorm<Eigen::Infinity>()));
+    if (sphere_gap(p.x.col(i), p.x.col(j), rs) <= tol) ++count;
   }
   return count;
 }

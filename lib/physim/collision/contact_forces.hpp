@@ -32,15 +32,19 @@ struct ContactScratch {
 /// The particles with radius > 0, in index order.
 std::vector<int> sphere_particles(const Model& model);
 
-/// Adds the resting-contact accelerations to `a` (3 x N): for each contact,
-/// with a_n = n.a < 0 (pressed onto the plane), a_c = -a_n n cancels it, and
-/// friction of magnitude mu |a_n| acts along the tangent: against the slip
+/// Adds the resting-contact accelerations to `a` (3 x N). The contacts of one
+/// particle (adjacent in `contacts`, which is sorted by particle) are solved
+/// together: the normal multipliers are the small LCP of Baraff 1994 ("Fast
+/// contact force computation for nonpenetrating rigid bodies") for a point
+/// mass, lambda >= 0 with n_i.a' >= 0 and lambda_i n_i.a' = 0 for
+/// a' = a + sum lambda_i n_i, solved exactly over the active sets; then Coulomb
+/// friction of at most sum mu_i lambda_i along the common tangent: cancelling
+/// the tangential acceleration while sticking, against the slip while sliding
 /// (the step-start slip direction once the slip would reverse, so that f(t, y)
-/// stays smooth up to the stop event), or, when sticking, cancelling the
-/// tangential acceleration if |a_t| <= mu |a_n|. Contacts of one particle are
-/// applied in order (exact for orthogonal planes, such as a box's corner).
+/// stays smooth up to the stop event). `forces`, when given, receives each
+/// contact's force [N] (normal part and its share mu_i lambda_i of the friction).
 void add_resting_accelerations(const Model& model, const std::vector<RestingContact>& contacts,
-                               const ConstParticleView& p, Points& a);
+                               const ConstParticleView& p, Points& a, std::vector<Vec3>* forces = nullptr);
 
 /// Adds the penalty accelerations to `a`: for a gap d < 0 to a plane,
 /// f = max(0, -k d - c v_n) n plus regularised Coulomb friction

@@ -4,6 +4,7 @@
 /// collision detection; the course's swept sphere against a capsule).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "physim/core/types.hpp"
 #include "physim/model/model.hpp"
@@ -61,6 +62,24 @@ inline double sphere_gap(const Vec3& xi, const Vec3& xj, double radius_sum) {
 /// scene resolves.
 inline double contact_slop(double scale, double radius_sum) {
   return 1.0e-10 * (1.0 + std::abs(scale) + radius_sum);
+}
+
+/// Event tolerance [m] of the particle contact machinery: a gap below it counts
+/// as touching. It follows the scene's length scale L (CollisionModel::length_scale),
+/// 1e-10 L, so that a scene moved anywhere keeps its tolerance; only where the
+/// coordinates' own rounding is coarser does that take over: 64 eps |X| (about
+/// 32 ulps of the largest coordinate X entering the gap, the rounding of a gap
+/// n.(x - p) plus that of a step's position update, with room to spare). A
+/// gap of 1e-10 L is far below anything a scene resolves.
+inline double contact_tolerance(double length_scale, double coordinate) {
+  constexpr double kRelative = 1.0e-10;
+  constexpr double kRounding = 64.0 * std::numeric_limits<double>::epsilon();
+  return std::max(kRelative * length_scale, kRounding * std::abs(coordinate));
+}
+
+/// The coordinate magnitude entering a plane gap at x: max(|x|_inf, |p|_inf).
+inline double plane_coordinate(const Plane& plane, const Vec3& x) {
+  return std::max(x.lpNorm<Eigen::Infinity>(), plane.point.lpNorm<Eigen::Infinity>());
 }
 
 /// The swept-sphere test. Two spheres move linearly over a step, with relative

@@ -75,6 +75,11 @@ struct CollisionModel {
   double damping = 10.0;         ///< penalty c [N s/m]
   double resting_speed = 1.0e-3; ///< [m/s] impacts slower than this come to rest on a plane
   bool spheres = false;          ///< at least two particles have radius > 0: pairs collide
+  /// [m] the scene's length scale L, from which the event tolerances follow
+  /// (collision/geometry.hpp contact_tolerance): the largest of the radii, the
+  /// particles' initial spread, their initial gaps to the planes and the finite
+  /// planes' sizes (1 m when all are 0); independent of where the scene sits.
+  double length_scale = 1.0;
   /// Per particle, for pairs: e_ij = max(e_i, e_j), mu_ij = sqrt(mu_i mu_j).
   std::vector<double> restitution;
   std::vector<double> friction;

@@ -1,6 +1,8 @@
 #include "physim/scene/build_model.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "physim/collision/geometry.hpp"
 #include "physim/integrators/registry.hpp"
@@ -96,6 +98,30 @@ void build_bodies(const SceneDesc& scene, Model& model) {
 
 }  // namespace
 
+namespace {
+
+/// The scene's length scale L (CollisionModel::length_scale): differences of
+/// positions and the distances the run covers, never a position itself, so it
+/// does not change when the scene is moved, nor with the duration (a longer
+/// run has the same beginning). 1 m when the scene names no length.
+double scene_length_scale(const SceneDesc& scene, const Model& model) {
+  double scale = 0.0;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const ParticleDesc& p : scene.particles) {
+    scale = std::max(scale, p.radius);
+    lo = lo.cwiseMin(p.position);
+    hi = hi.cwiseMax(p.position);
+    for (const Plane& plane : model.planes) scale = std::max(scale, std::abs(collision::plane_gap(plane, p.position, p.radius)));
+  }
+  if (!scene.particles.empty()) scale = std::max(scale, (hi - lo).norm());
+  for (const Plane& plane : model.planes) {
+    if (plane.finite) scale = std::max({scale, 2.0 * plane.half_u, 2.0 * plane.half_v});
+  }
+  return scale > 0.0 && std::isfinite(scale) ? scale : 1.0;
+}
+
+}  // namespace
+
 Model build_model(const SceneDesc& scene) {
   Model model;
   const auto n = static_cast<Index>(scene.particles.size());
@@ -176,6 +202,7 @@ Model build_model(const SceneDesc& scene) {
     collisions.damping = c.damping;
     collisions.resting_speed = c.resting_speed;
     collisions.spheres = spheres >= 2;
+    collisions.length_scale = scene_length_scale(scene, model);
     for (const ParticleDesc& p : scene.particles) {
       collisions.restitution.push_back(p.restitution.value_or(c.restitution));
       collisions.friction.push_back(p.friction.value_or(c.friction));

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
+
 #include "physim/collision/geometry.hpp"
 #include "physim/collision/impulse.hpp"
 #include "physim/core/format.hpp"
@@ -11,7 +13,6 @@
 
 namespace physim::sim {
 
-using collision::contact_slop;
 using collision::plane_gap;
 using collision::within_extent;
 
@@ -122,6 +123,26 @@ bool CollisionEvents::is_resting(int particle, int plane) const {
                      [&](const collision::RestingContact& c) { return c.particle == particle && c.plane == plane; });
 }
 
+double CollisionEvents::plane_tolerance(const Plane& plane, const Vec3& x) const {
+  return collision::contact_tolerance(settings_.length_scale, collision::plane_coordinate(plane, x));
+}
+
+double CollisionEvents::pair_tolerance(const Vec3& xi, const Vec3& xj) const {
+  return collision::contact_tolerance(settings_.length_scale,
+                                      std::max(xi.lpNorm<Eigen::Infinity>(), xj.lpNorm<Eigen::Infinity>()));
+}
+
+double CollisionEvents::candidate_tolerance(const Candidate& c, const VectorXd& y) const {
+  const ConstParticleView p(model_.layout, y);
+  const Vec3 x = p.x.col(c.i);
+  switch (c.kind) {
+    case CollisionRecord::Kind::kPair: return pair_tolerance(x, p.x.col(c.j));
+    case CollisionRecord::Kind::kPlane: return plane_tolerance(model_.planes[static_cast<size_t>(c.j)], x);
+    case CollisionRecord::Kind::kStop: break;
+  }
+  return collision::contact_tolerance(settings_.length_scale, x.lpNorm<Eigen::Infinity>());
+}
+
 double CollisionEvents::rest_threshold(double an, double h) const {
   // Project detects at the step's end, by when a particle resting on the plane
   // has gained |a_n| h of normal speed: bounces shorter than about two steps
@@ -141,7 +162,7 @@ Status CollisionEvents::start(double t, VectorXd& y, StepProbe& probe) {
       const Plane& plane = model_.planes[k];
       const Vec3 x = p.x.col(i), v = p.v.col(i);
       const double r = model_.particles.radius[si];
-      if (std::abs(plane_gap(plane, x, r)) > contact_slop(x.norm(), r) || !within_extent(plane, x)) continue;
+      if (std::abs(plane_gap(plane, x, r)) > plane_tolerance(plane, x) || !within_extent(plane, x)) continue;
       if (std::abs(plane.normal.dot(v)) > settings_.resting_speed) continue;
       if (!derivative_known) {
         if (Status s = probe.derivative(t, y, dydt_); !s.is_ok()) return s;
@@ -176,14 +197,14 @@ void CollisionEvents::collect_candidates(const VectorXd& y0, const VectorXd& y1)
       // A particle behind an infinite plane is always wrong: project puts it back
       // wherever it came from; otherwise it must have crossed from the front.
       const bool behind_ok = settings_.overshoot == Overshoot::kProject && !plane.finite;
-      if ((!behind_ok && g0 < -contact_slop(x0.norm(), r)) || !(plane.normal.dot(x1 - x0) < 0.0)) continue;
+      if ((!behind_ok && g0 < -plane_tolerance(plane, x0)) || !(plane.normal.dot(x1 - x0) < 0.0)) continue;
       if (is_resting(static_cast<int>(i), static_cast<int>(k))) continue;
       Candidate c;
       c.kind = CollisionRecord::Kind::kPlane;
       c.i = static_cast<int>(i);
       c.j = static_cast<int>(k);
       c.g0 = g0;
-      c.armed = g0 > contact_slop(x0.norm(), r) || plane.normal.dot(p0.v.col(i)) < 0.0;
+      c.armed = g0 > plane_tolerance(plane, x0) || plane.normal.dot(p0.v.col(i)) < 0.0;
       candidates_.push_back(c);
     }
   }
@@ -203,7 +224,7 @@ void CollisionEvents::collect_candidates(const VectorXd& y0, const VectorXd& y1)
       // Touching with a normal speed at round-off level (after a plastic impact,
       // e = 0) and not overlapping at the end: no new event.
       const Vec3 u0 = p0.v.col(i) - p0.v.col(j);
-      const double slop = contact_slop(p0.x.col(i).norm(), rs);
+      const double slop = pair_tolerance(p0.x.col(i), p0.x.col(j));
       if (d0.norm() - rs <= slop && d1.norm() - rs > -slop &&
           d0.dot(u0) >= -kRoundoffSpeed * d0.norm() * u0.norm()) {
         continue;
@@ -214,7 +235,7 @@ void CollisionEvents::collect_candidates(const VectorXd& y0, const VectorXd& y1)
       c.j = j;
       c.g0 = d0.norm() - rs;
       c.s_hi = d1.norm() - rs < 0.0 ? 1.0 : collision::closest_approach(d0, d1);
-      c.armed = c.g0 > contact_slop(p0.x.col(i).norm(), rs) || d0.dot(p0.v.col(i) - p0.v.col(j)) < 0.0;
+      c.armed = c.g0 > slop || d0.dot(p0.v.col(i) - p0.v.col(j)) < 0.0;
       candidates_.push_back(c);
     }
   }
@@ -287,9 +308,7 @@ bool CollisionEvents::estimate_time(Candidate& c, double t0, const VectorXd& y0,
   // contact touching and separating at the step start (armed false) must
   // first open a gap above the tolerance, else its root at s = 0 would stop
   // the run in place; the end of the straight sweep (s_hi) is sampled too.
-  const double slop = contact_slop(p0.x.col(i).norm(), c.kind == CollisionRecord::Kind::kPair
-                                                           ? ps.radius[static_cast<size_t>(i)] + ps.radius[static_cast<size_t>(c.j)]
-                                                           : ps.radius[static_cast<size_t>(i)]);
+  const double slop = candidate_tolerance(c, y0);
   double s_lo = 0.0, g_lo = c.g0;
   bool lo_valid = c.armed;
   double s_hi = -1.0, g_hi = 0.0;
@@ -358,8 +377,16 @@ Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, Vecto
   const Candidate c = candidates_[static_cast<size_t>(best)];
   if (c.rest_now) {
     // Too low a bounce to resolve: the particle rests from the step start.
+    // Its rebound is below what the tolerance resolves: it ends here (v_n = 0,
+    // held on the plane by maintain), else maintain would see it lift off again.
     t1 = t0;
     y1 = y0;
+    {
+      ParticleView p1(model_.layout, y1);
+      const Vec3& n = model_.planes[static_cast<size_t>(c.j)].normal;
+      const Vec3 v = p1.v.col(c.i);
+      p1.v.col(c.i) = v - n.dot(v) * n;
+    }
     resting_.push_back({c.i, c.j, true, Vec3::Zero()});
     maintain(y1);
     changed = true;
@@ -370,10 +397,8 @@ Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, Vecto
   // Its time on the true trajectory: Illinois from the Hermite estimate, the
   // gap known at the step start (>= 0) and negative at the end (or at s_hi).
   const ConstParticleView p0(model_.layout, y0);
-  const double scale = p0.x.col(c.i).norm();
-  const double g_tol = c.kind == CollisionRecord::Kind::kStop
-                           ? 1.0e-14 * (1.0 + p0.v.col(c.i).norm())
-                           : 1.0e-3 * contact_slop(scale, model_.particles.radius[static_cast<size_t>(c.i)]);
+  const double g_tol = c.kind == CollisionRecord::Kind::kStop ? 1.0e-14 * (1.0 + p0.v.col(c.i).norm())
+                                                              : 1.0e-3 * candidate_tolerance(c, y0);
   Status status;
   auto g_true = [&](double t) {
     if (Status s = probe.state_at(t, y_probe_); !s.is_ok()) {
@@ -506,7 +531,11 @@ Status CollisionEvents::apply_impulses(double t, VectorXd& y, double h, StepProb
       for (std::size_t k = 0; k < model_.planes.size(); ++k) {
         const Plane& plane = model_.planes[k];
         const Vec3 x = p.x.col(i);
-        if (plane_gap(plane, x, r) > contact_slop(x.norm(), r) || plane.normal.dot(x - plane.point) < -r ||
+        // Touching, and not behind the plane (a centre more than r + tolerance
+        // behind it: under a finite plane); for a point (r = 0) the tolerance is
+        // what keeps a point located on the plane to round-off in contact.
+        const double tol = plane_tolerance(plane, x);
+        if (plane_gap(plane, x, r) > tol || plane.normal.dot(x - plane.point) < -r - tol ||
             !within_extent(plane, x)) {
           continue;
         }
@@ -546,7 +575,7 @@ Status CollisionEvents::apply_impulses(double t, VectorXd& y, double h, StepProb
       const double rs = ps.radius[si] + ps.radius[sj];
       const Vec3 l = p.x.col(i) - p.x.col(j);
       const double dist = l.norm();
-      if (dist - rs > contact_slop(p.x.col(i).norm(), rs) || dist == 0.0) continue;
+      if (dist - rs > pair_tolerance(p.x.col(i), p.x.col(j)) || dist == 0.0) continue;
       const Vec3 n = l / dist;
       const Vec3 vi = p.v.col(i), vj = p.v.col(j);
       const double un = n.dot(vi - vj);
@@ -570,39 +599,84 @@ bool CollisionEvents::maintain(VectorXd& y) {
   if (resting_.empty()) return false;
   ParticleView p(model_.layout, y);
   bool changed = false;
+  // Sorted by particle, so that the contacts of one particle are adjacent (the
+  // contact forces solve them together) and the order is the same on every run.
+  std::sort(resting_.begin(), resting_.end(), [](const collision::RestingContact& a, const collision::RestingContact& b) {
+    return a.particle != b.particle ? a.particle < b.particle : a.plane < b.plane;
+  });
   // Lift-off: a normal speed above 1e-6 resting_speed means the applied force
   // pulls the particle away (inside the contact the normal speed stays 0 to round-off).
   const double lift_speed = 1.0e-6 * settings_.resting_speed;
   std::size_t kept = 0;
   for (std::size_t k = 0; k < resting_.size(); ++k) {
-    collision::RestingContact c = resting_[k];
+    const collision::RestingContact& c = resting_[k];
     const auto i = static_cast<Index>(c.particle);
     const Plane& plane = model_.planes[static_cast<size_t>(c.plane)];
     const double r = model_.particles.radius[static_cast<size_t>(i)];
-    Vec3 x = p.x.col(i), v = p.v.col(i);
-    const double gap = plane_gap(plane, x, r);
-    const double vn = plane.normal.dot(v);
-    if (gap > contact_slop(x.norm(), r) || vn > lift_speed || !within_extent(plane, x)) continue;
-
-    // Held exactly on the plane.
-    if (gap != 0.0) x -= gap * plane.normal;
-    if (vn != 0.0) v -= vn * plane.normal;
-    if (gap != 0.0 || vn != 0.0) {
-      p.x.col(i) = x;
-      p.v.col(i) = v;
-      changed = true;
-    }
-    const Vec3 vt = v - plane.normal.dot(v) * plane.normal;
-    const double slip = vt.norm();
-    if (slip > 0.0) {
-      c.sticking = false;
-      c.slide = vt / slip;
-    } else {
-      c.sticking = true;
+    const Vec3 x = p.x.col(i), v = p.v.col(i);
+    if (plane_gap(plane, x, r) > plane_tolerance(plane, x) || plane.normal.dot(v) > lift_speed ||
+        !within_extent(plane, x)) {
+      continue;
     }
     resting_[kept++] = c;
   }
   resting_.resize(kept);
+
+  // Held exactly on the planes (gap 0, v_n 0): one plane by moving along its
+  // normal; several at once by the least change that puts the particle on all
+  // of them, x += N mu with (N^T N) mu = -gaps (and the same for v_n), since
+  // moving onto one plane of a V would move it off the other.
+  for (std::size_t first = 0; first < resting_.size();) {
+    std::size_t last = first + 1;
+    while (last < resting_.size() && resting_[last].particle == resting_[first].particle) ++last;
+    const auto i = static_cast<Index>(resting_[first].particle);
+    const double r = model_.particles.radius[static_cast<size_t>(i)];
+    Vec3 x = p.x.col(i), v = p.v.col(i);
+    const auto m = static_cast<Index>(std::min<std::size_t>(last - first, 3));
+    Eigen::Matrix3d gram = Eigen::Matrix3d::Identity();
+    Eigen::Matrix3d normals = Eigen::Matrix3d::Zero();
+    Vec3 gaps = Vec3::Zero(), vns = Vec3::Zero();
+    for (Index a = 0; a < m; ++a) {
+      const Plane& pa = model_.planes[static_cast<size_t>(resting_[first + static_cast<size_t>(a)].plane)];
+      normals.col(a) = pa.normal;
+      gaps[a] = plane_gap(pa, x, r);
+      vns[a] = pa.normal.dot(v);
+    }
+    bool joint = m > 1;
+    if (joint) {
+      gram.topLeftCorner(m, m) = normals.leftCols(m).transpose() * normals.leftCols(m);
+      const Eigen::LDLT<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>> ldlt(gram.topLeftCorner(m, m));
+      joint = ldlt.info() == Eigen::Success && ldlt.vectorD().cwiseAbs().minCoeff() > 1.0e-9;
+      if (joint) {
+        if (!gaps.head(m).isZero(0.0)) x -= normals.leftCols(m) * ldlt.solve(gaps.head(m));
+        if (!vns.head(m).isZero(0.0)) v -= normals.leftCols(m) * ldlt.solve(vns.head(m));
+      }
+    }
+    if (!joint) {
+      // One plane, or planes sharing a normal: one after the other.
+      for (std::size_t k = first; k < last; ++k) {
+        const Plane& plane = model_.planes[static_cast<size_t>(resting_[k].plane)];
+        const double gap = plane_gap(plane, x, r);
+        const double vn = plane.normal.dot(v);
+        if (gap != 0.0) x -= gap * plane.normal;
+        if (vn != 0.0) v -= vn * plane.normal;
+      }
+    }
+    if (x != Vec3(p.x.col(i)) || v != Vec3(p.v.col(i))) {
+      p.x.col(i) = x;
+      p.v.col(i) = v;
+      changed = true;
+    }
+    for (std::size_t k = first; k < last; ++k) {
+      collision::RestingContact& c = resting_[k];
+      const Vec3& n = model_.planes[static_cast<size_t>(c.plane)].normal;
+      const Vec3 vt = v - n.dot(v) * n;
+      const double slip = vt.norm();
+      c.sticking = !(slip > 0.0);
+      c.slide = slip > 0.0 ? Vec3(vt / slip) : Vec3::Zero();
+    }
+    first = last;
+  }
   return changed;
 }
 
@@ -614,6 +688,11 @@ void CollisionEvents::add_contact_accelerations(const VectorXd& y, VectorXd& dyd
   } else if (!resting_.empty()) {
     collision::add_resting_accelerations(model_, resting_, p, a);
   }
+}
+
+void CollisionEvents::resting_forces(const VectorXd& y, VectorXd dydt, std::vector<Vec3>& forces) const {
+  Points a(dydt.data() + model_.layout.velocity_offset(), 3, model_.particle_count());
+  collision::add_resting_accelerations(model_, resting_, ConstParticleView(model_.layout, y), a, &forces);
 }
 
 double CollisionEvents::contact_energy(const VectorXd& y) {

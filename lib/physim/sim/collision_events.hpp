@@ -98,6 +98,9 @@ class CollisionEvents {
 
   /// Contact forces for f(t, y): resting contacts, or the penalty method.
   void add_contact_accelerations(const VectorXd& y, VectorXd& dydt);
+  /// The force [N] of each resting contact at state y, given the applied
+  /// derivative `dydt` (contacts not included); in the order of resting().
+  void resting_forces(const VectorXd& y, VectorXd dydt, std::vector<Vec3>& forces) const;
   /// Penalty springs' elastic energy [J] (0 for impulses).
   double contact_energy(const VectorXd& y);
   /// Contacts at state y (touching or penetrating pairs).
@@ -138,6 +141,11 @@ class CollisionEvents {
   Status resolve_project(double t1, VectorXd& y1, double h, StepProbe& probe, bool& changed,
                          ContactTotals& totals);
   bool is_resting(int particle, int plane) const;
+  /// The event tolerances (collision::contact_tolerance) of a plane gap at x, a
+  /// pair gap, and a candidate's gap at state y.
+  double plane_tolerance(const Plane& plane, const Vec3& x) const;
+  double pair_tolerance(const Vec3& xi, const Vec3& xj) const;
+  double candidate_tolerance(const Candidate& c, const VectorXd& y) const;
   double rest_threshold(double an, double h) const;
   void record(const CollisionRecord& r) { if (log_ != nullptr) log_->push_back(r); }
 

@@ -357,9 +357,11 @@ RunResult Simulator::run_fixed(Recorder* recorder, RunResult result) {
       pending_evaluations_ = 0;
       if (events_) {
         const std::int32_t before = row.rhs_evaluations;
-        const Status status = resolve_fixed_step(t_prev, state_.t, row);
+        double t_reached = state_.t;
+        const Status status = resolve_fixed_step(t_prev, state_.t, row, t_reached);
         result.stats.rhs_evaluations += row.rhs_evaluations - before;
         if (!status.is_ok()) {
+          state_.t = t_reached;  // the failure's time, not the end of the attempted step
           fail(result, failure::at_time(state_.t, status.message()));
           return result;
         }
@@ -393,6 +395,8 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
   if (!settings_.dt_given && !resume_) {
     int evaluations = 0;
     h = integrator_->initial_step(system_, state_.t, state_.y, std::min(settings_.dt_max, duration), evaluations);
+    // HINIT's value is a guess, not a controlled step: start no lower than dt_min.
+    h = std::max(h, settings_.dt_min);
     result.stats.rhs_evaluations += evaluations;
     evaluations_this_step = evaluations;
   }
@@ -406,6 +410,18 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
 
   std::int32_t rejected_in_row = 0;
   while (next_sample < sample_count) {
+    // solver.dt_min bounds every step the method chooses: the scene's first
+    // dt, each proposal after an accepted step and after a rejection (HINIT's
+    // guess starts at dt_min or above). A step cut short below it to land on a sample or the end, or
+    // ended early at a collision event, is not the method's choice.
+    if (h < settings_.dt_min) {
+      const Index worst = integrator_->worst_component();
+      const std::string fastest =
+          worst >= 0 ? "; the fastest-changing component is the " + describe_component(worst) : "";
+      fail(result, failure::step_underflow(state_.t, h, settings_.dt_min, fastest, stiffness_hint(), settings_.rtol,
+                                           settings_.atol));
+      return result;
+    }
     // Never step past the end; without an interpolant, land on the next sample.
     const double t_next = sample_time(grid_, settings_, next_sample);
     const double h_wanted = h;
@@ -552,6 +568,7 @@ Status Simulator::resolve_collisions(double t_prev, double h, bool& changed, out
   const Status status = events_->resolve(t_prev, y_prev_, t1, state_.y, h, *probe_, changed, totals);
   row.impulse += totals.impulse;
   row.impulses += totals.count;
+  if (!status.is_ok() && t1 < state_.t) state_.t = t1;  // failed at an event inside the step
   if (status.is_ok()) {
     if (t1 < state_.t) {
       state_.t = t1;
@@ -564,7 +581,7 @@ Status Simulator::resolve_collisions(double t_prev, double h, bool& changed, out
   return status;
 }
 
-Status Simulator::resolve_fixed_step(double t_prev, double t_end, output::SolverRow& row) {
+Status Simulator::resolve_fixed_step(double t_prev, double t_end, output::SolverRow& row, double& t_reached) {
   double ta = t_prev;
   Status status;
   for (std::int64_t events = 0; status.is_ok(); ++events) {
@@ -580,7 +597,10 @@ Status Simulator::resolve_fixed_step(double t_prev, double t_end, output::Solver
     status = events_->resolve(ta, y_prev_, tb, state_.y, t_end - ta, *probe_, changed, totals);
     row.impulse += totals.impulse;
     row.impulses += totals.count;
-    if (!status.is_ok()) break;
+    if (!status.is_ok()) {
+      if (tb < t_end) ta = tb;  // failed at an event located inside the step
+      break;
+    }
     changed = events_->maintain(state_.y) || changed;
     if (changed) integrator_->reset();
     if (!(tb < t_end)) break;
@@ -590,8 +610,20 @@ Status Simulator::resolve_fixed_step(double t_prev, double t_end, output::Solver
     y_prev_ = state_.y;
     status = probe_->step(ta, t_end - ta, state_.y);
   }
+  t_reached = status.is_ok() ? t_end : ta;
   row.rhs_evaluations += probe_->take_evaluations();
   return status;
+}
+
+std::vector<std::pair<collision::RestingContact, Vec3>> Simulator::resting_contact_forces() {
+  std::vector<std::pair<collision::RestingContact, Vec3>> out;
+  if (!events_) return out;
+  VectorXd dydt(state_.y.size());
+  if (!dynamics::eval_derivative(model_, state_.t, state_.y, dydt, workspace_).is_ok()) return out;
+  std::vector<Vec3> forces;
+  events_->resting_forces(state_.y, dydt, forces);
+  for (std::size_t k = 0; k < forces.size(); ++k) out.emplace_back(events_->resting()[k], forces[k]);
+  return out;
 }
 
 std::string Simulator::describe_non_finite(double t, std::int64_t step) const {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "physim/core/status.hpp"
@@ -126,6 +127,10 @@ class Simulator {
   void set_collision_log(std::vector<CollisionRecord>* log) {
     if (events_) events_->set_log(log);
   }
+  /// The particles' resting contacts at the current state and the force [N]
+  /// each exerts (normal part and friction), for tests and diagnostics; empty
+  /// without a collision pass.
+  std::vector<std::pair<collision::RestingContact, Vec3>> resting_contact_forces();
 
  private:
   /// The ODE system the integrator sees: the derivative for this model and
@@ -169,7 +174,9 @@ class Simulator {
   Status resolve_collisions(double t_prev, double h, bool& changed, output::SolverRow& row);
   /// Fixed steps: resolves every event of the step (t_prev, y_prev_) -> t_end
   /// and re-steps from each event to t_end.
-  Status resolve_fixed_step(double t_prev, double t_end, output::SolverRow& row);
+  /// On failure `t_reached` is the time of the last event resolved (the failure
+  /// time), else t_end.
+  Status resolve_fixed_step(double t_prev, double t_end, output::SolverRow& row, double& t_reached);
 
   // Checkpoints (sim/checkpoint.cpp).
   /// At a checkpoint boundary: writes a checkpoint when one is due or an
