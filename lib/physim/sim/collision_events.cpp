@@ -374,7 +374,19 @@ Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, Vecto
     if (best < 0 || candidates_[k].t_est < candidates_[static_cast<size_t>(best)].t_est) best = static_cast<int>(k);
   }
   if (best < 0) return Status::ok();
-  const Candidate c = candidates_[static_cast<size_t>(best)];
+  Candidate c = candidates_[static_cast<size_t>(best)];
+  if (c.kind == CollisionRecord::Kind::kPlane && !c.rest_now && c.s_hi == 0.0) {
+    // Touching at the step start and approaching: it never left the plane, and
+    // its approach speed is what the last step's applied force gave it (one
+    // step of a_n for Euler-type positions, which lag the velocity). Slower
+    // than resting_speed + |a_n| h while pressed on: a bounce of no flight,
+    // i.e. rest.
+    const ConstParticleView p0(model_.layout, y0);
+    const Vec3& n = model_.planes[static_cast<size_t>(c.j)].normal;
+    if (Status s = probe.derivative(t0, y0, dydt_); !s.is_ok()) return s;
+    const double an = n.dot(dydt_.segment<3>(model_.layout.velocity_offset() + 3 * c.i));
+    c.rest_now = an < 0.0 && -n.dot(p0.v.col(c.i)) < settings_.resting_speed + std::abs(an) * h;
+  }
   if (c.rest_now) {
     // Too low a bounce to resolve: the particle rests from the step start.
     // Its rebound is below what the tolerance resolves: it ends here (v_n = 0,
@@ -421,6 +433,22 @@ Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, Vecto
     } else if (g_star < 0.0 && t_star < b) {
       b = t_star;
       gb = g_star;
+    }
+    // The Hermite bracket is a guess: a method whose positions lag its
+    // velocities (explicit Euler) crosses later or earlier than the path of
+    // (x0, v0, x1, v1). Fall back to the whole step, known to bracket a root
+    // (gap >= 0 at the start, < 0 at the end for a plane), rather than keep an
+    // unrefined time at which the particle is already behind the plane.
+    if (!(ga >= 0.0)) {
+      a = t0;
+      ga = std::max(c.g0, 0.0);
+    }
+    if (!(gb < 0.0) && c.kind != CollisionRecord::Kind::kStop) {
+      const double g1 = gap_of(c, y1);
+      if (g1 < 0.0) {
+        b = t1;
+        gb = g1;
+      }
     }
     if (gb < 0.0 && ga >= 0.0) {
       const double x_tol = 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t1));
