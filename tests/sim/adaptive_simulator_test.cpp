@@ -124,6 +124,28 @@ TEST_CASE("a stiff scene with a large dt_min stops with a step-size underflow", 
   for (const auto& y : r.states) CHECK(y.allFinite());
 }
 
+TEST_CASE("dt_min bounds accepted steps too: a first dt below it stops the run at t = 0", "[sim][dt_min]") {
+  // A harmless oscillator whose every step is accepted: only the bound on the
+  // steps the method chooses can stop it (issue 15: steps of 3e-4 s ran with
+  // dt_min 1e-2). final_time is where it stopped.
+  auto s = oscillator(1.0);
+  sim::SimulationSettings settings = adaptive("dopri5", 1.0e-6);
+  settings.dt = 3.0e-4;
+  settings.dt_given = true;
+  settings.dt_min = 1.0e-2;
+  sim::RunResult result;
+  run(s, settings, result);
+  CHECK(result.exit_code == ExitCode::kNumerical);
+  CHECK_THAT(result.reason, Catch::Contains("step-size underflow") && Catch::Contains("solver.dt_min = 0.01 s"));
+  CHECK(result.stats.final_time == 0.0);
+  CHECK(result.stats.accepted_steps == 0);
+  // The same run with dt_min below its steps completes.
+  settings.dt_min = 1.0e-5;
+  sim::RunResult ok;
+  run(s, settings, ok);
+  CHECK(ok.exit_code == ExitCode::kSuccess);
+}
+
 TEST_CASE("too many consecutive rejections stop the run", "[sim]") {
   auto s = oscillator(1.0e12);
   sim::SimulationSettings settings = adaptive("dopri5", 1.0e-6);

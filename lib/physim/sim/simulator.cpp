@@ -412,9 +412,11 @@ RunResult Simulator::run_adaptive(Recorder* recorder, RunResult result) {
   while (next_sample < sample_count) {
     // solver.dt_min bounds every step the method chooses: the scene's first
     // dt, each proposal after an accepted step and after a rejection (HINIT's
-    // guess starts at dt_min or above). A step cut short below it to land on a sample or the end, or
-    // ended early at a collision event, is not the method's choice.
-    if (h < settings_.dt_min) {
+    // guess starts at dt_min or above). A step cut short below it to land on
+    // a sample or the end, or ended early at a collision event, is not the
+    // method's choice.
+    const bool below_dt_min = h < settings_.dt_min;
+    if (below_dt_min) {
       const Index worst = integrator_->worst_component();
       const std::string fastest =
           worst >= 0 ? "; the fastest-changing component is the " + describe_component(worst) : "";
