@@ -384,3 +384,29 @@ TEST_CASE("contact matrix: a particle sliding off a finite plane's edge falls fr
   }
   CHECK(fallen >= 20);
 }
+
+TEST_CASE("contact matrix: an 8 x 8 cloth of points dropped on a floor lands and lies on it", "[collision][contact-matrix]") {
+  // 64 points joined by springs, dropped flat from 0.5 m with e = 0: every
+  // point hits the floor at the same time and stays there. No sample has a
+  // point below the floor by more than the contact tolerance, and at the end
+  // all 64 touch it (contact_count) at gap 0 to that tolerance.
+  const std::string method = GENERATE(as<std::string>{}, "dopri5", "rk4", "verlet");
+  CAPTURE(method);
+  const std::string scene =
+      "duration: 1.0\nsolver: " + solver_of(method) +
+      "\noutput: {rate: 50}\ngravity: [0, 0, -9.81]\n"
+      "cloth:\n  - {name: sheet, corner: [0, 0, 0.5], size: [1, 1], resolution: [8, 8], axes: [[1, 0, 0], [0, 1, 0]],\n"
+      "     mass: 1.0, stiffness: {stretch: 1000, shear: 1000}, damping: 0.1}\n"
+      "planes:\n  - {point: [0, 0, 0], normal: [0, 0, 1], restitution: 0, friction: 0.3}\n";
+  const test::CollisionRun run = test::run_yaml(scene);
+  INFO(run.result.reason);
+  REQUIRE(run.result.exit_code == ExitCode::kSuccess);
+  const double tol = collision::contact_tolerance(run.model.collisions->length_scale, 1.0);
+  for (std::size_t s = 0; s < run.times.size(); ++s) {
+    const ConstParticleView p(run.model.layout, run.states[s]);
+    CHECK(p.x.row(2).minCoeff() >= -tol);
+  }
+  const ConstParticleView last(run.model.layout, run.states.back());
+  CHECK(run.observables.back().contact_count == 64);
+  CHECK(last.x.row(2).cwiseAbs().maxCoeff() <= tol);
+}
