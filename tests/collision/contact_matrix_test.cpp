@@ -80,6 +80,7 @@ struct DropCase {
   double mass = 0.5;
   Layout layout = Layout::kPlane;
   double duration = 0.0;
+  const char* overshoot = "backtrack";
 };
 
 Vec3 origin_of(const DropCase& c) { return Vec3(c.offset, -0.5 * c.offset, 0.75 * c.offset); }
@@ -111,9 +112,9 @@ std::string drop_scene(const DropCase& c) {
   std::snprintf(buf, sizeof buf,
                 "duration: %.17g\nsolver: %s\noutput: {rate: 100}\ngravity: %s\n"
                 "particles:\n  - {name: p, position: %s, mass: %.17g, radius: %.17g}\n"
-                "planes:\n%s",
+                "planes:\n%scollisions: {overshoot: %s}\n",
                 c.duration, solver_of(c.method).c_str(), vec(-kG * n).c_str(),
-                vec(world(x0, 0, kH + c.radius)).c_str(), c.mass, c.radius, planes.c_str());
+                vec(world(x0, 0, kH + c.radius)).c_str(), c.mass, c.radius, planes.c_str(), c.overshoot);
   return buf;
 }
 
@@ -409,4 +410,32 @@ TEST_CASE("contact matrix: an 8 x 8 cloth of points dropped on a floor lands and
   const ConstParticleView last(run.model.layout, run.states.back());
   CHECK(run.observables.back().contact_count == 64);
   CHECK(last.x.row(2).cwiseAbs().maxCoeff() <= tol);
+}
+
+TEST_CASE("contact matrix: under adaptive steps overshoot: project locates its events inside the step too",
+          "[collision][contact-matrix]") {
+  // An adaptive step over free flight lasts up to seconds; fixing the state at
+  // its end put the ball metres below the floor (issue 15). With the events
+  // located inside the step, project gives backtrack's closed form.
+  std::vector<std::string> adaptive;
+  for (const std::string& m : event_methods()) {
+    if (integrators::integrator_info(m).embedded) adaptive.push_back(m);
+  }
+  const std::string method = GENERATE_COPY(from_range(adaptive));
+  const double radius = GENERATE(0.0, 0.1);
+  for (const double e : {0.0, 0.5}) {
+    DropCase c;
+    c.method = method;
+    c.radius = radius;
+    c.frame = frames()[0];
+    c.e = e;
+    c.overshoot = "project";
+    c.duration = 0.5 + std::sqrt(2.0 * kH / kG) * (1.0 + e) / (1.0 - e);
+    CAPTURE(method, radius, e);
+    const test::CollisionRun run = test::run_yaml(drop_scene(c));
+    check_drop(c, run);
+    for (std::size_t s = 0; s < run.times.size(); ++s) {
+      CHECK(collision::plane_gap(run.model.planes[0], test::position_of(run, s, 0), radius) >= -1.0e-9);
+    }
+  }
 }

@@ -147,7 +147,7 @@ double CollisionEvents::rest_threshold(double an, double h) const {
   // Project detects at the step's end, by when a particle resting on the plane
   // has gained |a_n| h of normal speed: bounces shorter than about two steps
   // cannot be resolved, so they end in rest. Backtrack locates impacts exactly.
-  if (settings_.overshoot == Overshoot::kProject) return settings_.resting_speed + 2.0 * std::abs(an) * h;
+  if (end_of_step()) return settings_.resting_speed + 2.0 * std::abs(an) * h;
   return settings_.resting_speed;
 }
 
@@ -196,7 +196,7 @@ void CollisionEvents::collect_candidates(const VectorXd& y0, const VectorXd& y1)
       const double g0 = plane_gap(plane, x0, r);
       // A particle behind an infinite plane is always wrong: project puts it back
       // wherever it came from; otherwise it must have crossed from the front.
-      const bool behind_ok = settings_.overshoot == Overshoot::kProject && !plane.finite;
+      const bool behind_ok = end_of_step() && !plane.finite;
       if ((!behind_ok && g0 < -plane_tolerance(plane, x0)) || !(plane.normal.dot(x1 - x0) < 0.0)) continue;
       if (is_resting(static_cast<int>(i), static_cast<int>(k))) continue;
       Candidate c;
@@ -365,7 +365,7 @@ Status CollisionEvents::resolve(double t0, const VectorXd& y0, double& t1, Vecto
   if (settings_.response == ContactResponse::kPenalty) return Status::ok();
   collect_candidates(y0, y1);
   if (candidates_.empty()) return Status::ok();
-  if (settings_.overshoot == Overshoot::kProject) return resolve_project(t1, y1, h, probe, changed, totals);
+  if (end_of_step()) return resolve_project(t1, y1, h, probe, changed, totals);
 
   // The first event on the Hermite path of the positions.
   int best = -1;
@@ -573,7 +573,7 @@ Status CollisionEvents::apply_impulses(double t, VectorXd& y, double h, StepProb
 
         // Slow and pressed onto the plane: it comes to rest there.
         bool rests = false;
-        if (settings_.overshoot == Overshoot::kProject || -vn < settings_.resting_speed) {
+        if (end_of_step() || -vn < settings_.resting_speed) {
           if (!derivative_known) {
             if (Status s = probe.derivative(t, y, dydt_); !s.is_ok()) return s;
             derivative_known = true;

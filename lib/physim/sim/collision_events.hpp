@@ -114,6 +114,11 @@ class CollisionEvents {
   }
 
   const std::vector<collision::RestingContact>& resting() const { return resting_; }
+  /// Adaptive steps: events are located inside the step for every overshoot
+  /// mode (an adaptive step over free flight may last seconds, and project's
+  /// fix at its end would put the particle metres off); `project` then differs
+  /// from `backtrack` only under fixed steps.
+  void set_adaptive(bool adaptive) { adaptive_ = adaptive; }
   /// Every event is appended to `log` (may be null).
   void set_log(std::vector<CollisionRecord>* log) { log_ = log; }
 
@@ -141,6 +146,8 @@ class CollisionEvents {
   Status resolve_project(double t1, VectorXd& y1, double h, StepProbe& probe, bool& changed,
                          ContactTotals& totals);
   bool is_resting(int particle, int plane) const;
+  /// project under fixed steps: events are fixed at the step's end.
+  bool end_of_step() const { return settings_.overshoot == Overshoot::kProject && !adaptive_; }
   /// The event tolerances (collision::contact_tolerance) of a plane gap at x, a
   /// pair gap, and a candidate's gap at state y.
   double plane_tolerance(const Plane& plane, const Vec3& x) const;
@@ -158,6 +165,7 @@ class CollisionEvents {
   std::vector<int> stops_;                       ///< resting contacts whose slip stops now
   VectorXd y_probe_, y_best_, dydt_;
   std::vector<CollisionRecord>* log_ = nullptr;
+  bool adaptive_ = false;
 };
 
 }  // namespace physim::sim

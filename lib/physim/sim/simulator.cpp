@@ -152,6 +152,7 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   if (model.collisions && !method.position_based) {
     events_ = std::make_unique<CollisionEvents>(model);
     const bool adaptive = settings.control != StepControl::kFixed;
+    events_->set_adaptive(adaptive);
     probe_ = std::make_unique<IntegratorProbe>(*integrator_, system_, adaptive && integrator_->has_dense_output(),
                                                adaptive, control);
   }
