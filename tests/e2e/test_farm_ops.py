@@ -111,19 +111,27 @@ def interrupted(tmp_path_factory):
 
 # --- checksums ---------------------------------------------------------------
 
-def test_every_numeric_dataset_carries_a_checksum_and_a_clean_file_verifies(tmp_path):
+def test_every_fixed_numeric_dataset_carries_a_checksum_and_a_clean_file_verifies(tmp_path):
+    # Fixed-size datasets (masses, connectivity, the checkpoint's vectors) carry
+    # a Fletcher32 checksum; the appendable series do not: their last chunk is
+    # rewritten at each flush, and a SIGKILL tearing it would make the rows the
+    # file already showed unreadable (output/h5_series.cpp).
     out = tmp_path / "a.h5"
-    physim("run", CHAIN, "-o", out, "--set", "duration=1", "-q", cwd=tmp_path, code=0)
+    physim("run", CHAIN, "-o", out, "--set", "duration=1", "--checkpoint-every", "0.5", "-q", cwd=tmp_path, code=0)
     with h5py.File(out, "r") as f:
         numeric = []
         f.visititems(lambda name, obj: numeric.append(obj) if isinstance(obj, h5py.Dataset)
                      and obj.dtype.kind in "fiu" and obj.size > 0 else None)
-        assert len(numeric) > 10
-        assert all(d.fletcher32 for d in numeric), [d.name for d in numeric if not d.fletcher32]
+        fixed = [d for d in numeric if d.maxshape[0] is not None]
+        series = [d for d in numeric if d.maxshape[0] is None]
+        assert len(fixed) >= 2 and len(series) > 10
+        assert all(d.fletcher32 for d in fixed), [d.name for d in fixed if not d.fletcher32]
+        assert not any(d.fletcher32 for d in series), [d.name for d in series if d.fletcher32]
+        checksummed = len(fixed)
     proc = physim("info", "--verify", out, cwd=tmp_path, code=0)
     assert re.search(r"verify: +ok, \d+ datasets read \(\d+ with checksums\)", proc.stdout), proc.stdout
     report = json.loads(physim("info", "--verify", "--json", out, cwd=tmp_path, code=0).stdout)["verify"]
-    assert report["ok"] and report["corrupt"] == [] and report["checksummed"] == len(numeric)
+    assert report["ok"] and report["corrupt"] == [] and report["checksummed"] == checksummed
 
 
 def test_checksummed_files_stay_byte_identical_whatever_the_heap_holds(tmp_path):
@@ -140,15 +148,15 @@ def test_checksummed_files_stay_byte_identical_whatever_the_heap_holds(tmp_path)
     assert len(digests) == 1
 
 
-def test_a_changed_byte_in_a_trajectory_dataset_is_reported_by_verify(tmp_path):
+def test_a_changed_byte_in_a_fixed_trajectory_dataset_is_reported_by_verify(tmp_path):
     out = tmp_path / "a.h5"
     physim("run", CHAIN, "-o", out, "--set", "duration=1", "-q", cwd=tmp_path, code=0)
-    flip_byte(out, "particles/points/position/value", byte=8 * 7)
+    flip_byte(out, "particles/points/mass", byte=8 * 7)
     proc = physim("info", "--verify", out, cwd=tmp_path, code=EXIT_IO)
-    assert "CORRUPT" in proc.stdout and "/particles/points/position/value" in proc.stdout
+    assert "CORRUPT" in proc.stdout and "/particles/points/mass" in proc.stdout
     assert "checksum mismatch" in proc.stderr
     report = json.loads(physim("info", "--verify", "--json", out, cwd=tmp_path, code=EXIT_IO).stdout)["verify"]
-    assert not report["ok"] and [c["path"] for c in report["corrupt"]] == ["/particles/points/position/value"]
+    assert not report["ok"] and [c["path"] for c in report["corrupt"]] == ["/particles/points/mass"]
 
 
 def test_a_corrupt_checkpoint_is_refused_on_resume_and_left_as_it_is(interrupted, tmp_path):

@@ -48,19 +48,22 @@ SeriesDataset::SeriesDataset(hid_t parent, const char* name, hid_t file_type, hi
   for (const hsize_t d : row_shape) row_bytes_ *= static_cast<std::size_t>(d);
   pending_.reserve(static_cast<std::size_t>(chunk_rows_) * row_bytes_);
 
-  // Creation properties: chunked, no timestamps, no fill value, a Fletcher32
-  // checksum per chunk (verified by every read: a corrupt chunk fails
-  // H5Dread, output/checksums.hpp). With the filter every chunk goes through
-  // the chunk cache; given a cache too small for one chunk (below), HDF5 reads,
-  // modifies, re-checksums and writes it back in each H5Dwrite, so it still
-  // reaches the file at once. A filtered chunk keeps its size (data + 4 bytes)
-  // and therefore its address: the layout does not depend on when flushes happen.
+  // Creation properties: chunked, no timestamps, no fill value. Without a fill
+  // value HDF5 writes straight to the file instead of staging chunks in the
+  // chunk cache (H5D__chunk_cacheable), given a cache too small for one chunk.
+  //
+  // No Fletcher32 here, unlike the fixed datasets and the checkpoint
+  // (h5_handles.cpp): a series' last chunk is rewritten at every flush, and a
+  // SIGKILL during that write can leave it torn (the first pages new, the rest
+  // old). Without a checksum the rows the file already showed read back the
+  // same in either version; with one, the whole chunk, and with it those rows,
+  // fails to read, breaking the promise that a killed run leaves a readable
+  // prefix (tests/e2e/test_checkpoint.py kills runs at random moments).
   const int rank = static_cast<int>(shape_.size());
   PropertyList dcpl(check_id(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate", name_));
   check(H5Pset_obj_track_times(dcpl, 0), "H5Pset_obj_track_times", name_);
   check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "H5Pset_fill_time", name_);
   check(H5Pset_chunk(dcpl, rank, chunk_shape.data()), "H5Pset_chunk", name_);
-  check(H5Pset_fletcher32(dcpl), "H5Pset_fletcher32", name_);
 
   // Access properties: a zero-byte chunk cache, so no chunk is ever cached.
   PropertyList dapl(check_id(H5Pcreate(H5P_DATASET_ACCESS), "H5Pcreate", name_));
