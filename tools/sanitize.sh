@@ -40,7 +40,9 @@ sanitizers="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-om
 # -ffast-math); only the speed differs.
 flags="-O1 -g1 $sanitizers"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
-export LSAN_OPTIONS="suppressions=$repo/tools/lsan.supp"
+# print_suppressions=0: the "Suppressions used" table would land in stderr,
+# which tests of quiet commands expect empty.
+export LSAN_OPTIONS="suppressions=$repo/tools/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
 source "$repo/tools/cpu_times.sh"  # cpu_since: CPU seconds of each step

@@ -269,7 +269,8 @@ def test_render_into_the_frames_of_a_running_run_exits_7(slow):
     rendered = physim("render", "done.h5", "--frames", "shots", "-q", cwd=slow)
     assert proc.poll() is None, "the run ended too soon"
     assert rendered.returncode == EXIT_BUSY and f"PID {proc.pid}" in rendered.stderr, rendered.stderr
-    assert proc.wait(timeout=120) == EXIT_OK
+    _, run_stderr = proc.communicate(timeout=120)
+    assert proc.returncode == EXIT_OK, run_stderr
     assert png_text(slow / "shots" / "frame_000000.png")["physim:run"] == "out.h5"  # the run's, untouched
     assert len(frame_names(slow / "shots")) == 4  # k/5 <= 0.6 s
 
