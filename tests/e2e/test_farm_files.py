@@ -63,6 +63,9 @@ springs:
 FRAMED_FRAMES = 6  # k/10 <= 0.5 for k = 0..5
 
 
+SANITIZED = bool(os.environ.get("PHYSIM_SANITIZED"))
+
+
 def env():
     return {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
 
@@ -263,8 +266,17 @@ def test_collect_calls_a_killed_sweep_point_dead(slow):
 def test_render_into_the_frames_of_a_running_run_exits_7(slow):
     (slow / "fast.yaml").write_text(FAST)
     physim("run", "fast.yaml", "-o", "done.h5", "-q", cwd=slow, code=0)
-    proc = start("run", "slow.yaml", "-o", "out.h5", "--frames", "shots", "--flush-interval", "0.02", "-q",
-                 "--set", "output.frames={fps: 5, size: [16, 16], samples: 1}", cwd=slow)
+    # Under the sanitizers, LeakSanitizer's exit-time scan of this run (frames,
+    # so llvmpipe's threads, and a flush child forked every 0.02 s) sometimes
+    # dies itself ("Tracer caught signal 11 ... LeakSanitizer has encountered a
+    # fatal error", SIGABRT after the run had written and renamed its files):
+    # a fault of the tool, seen in 2 of 3 runs of this file under ctest (never
+    # in 10 runs of the same commands by hand, nor in the other framed runs).
+    # Leak checking stays on for every other run.
+    extra_env = {"ASAN_OPTIONS": os.environ.get("ASAN_OPTIONS", "") + ":detect_leaks=0"} if SANITIZED else {}
+    proc = subprocess.Popen([BIN, "run", "slow.yaml", "-o", "out.h5", "--frames", "shots", "--flush-interval", "0.02",
+                             "-q", "--set", "output.frames={fps: 5, size: [16, 16], samples: 1}"], cwd=slow,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env={**env(), **extra_env})
     wait_for(lambda: (slow / "shots" / "frame_000000.png").exists(), what="the first frame")
     rendered = physim("render", "done.h5", "--frames", "shots", "-q", cwd=slow)
     assert proc.poll() is None, "the run ended too soon"
