@@ -133,8 +133,11 @@ double count_yaml_nodes(const std::string& text) {
     std::istringstream input(text);
     YAML::Parser parser(input);
     NodeCounter counter;
-    while (parser.HandleNextDocument(counter)) {
-    }
+    // The first document only, as YAML::Load builds it (a second one is refused
+    // by the loader). Not a loop over documents: on some malformed text
+    // yaml-cpp 0.7 reports a new empty document forever without consuming
+    // input (found by the fuzzer: tests/data/bad_scenes/fuzz_endless_documents.yaml).
+    parser.HandleNextDocument(counter);
     return counter.nodes;
   } catch (const YAML::Exception&) {
     return 0.0;
