@@ -8,9 +8,12 @@ include(Catch)
 file(GLOB_RECURSE PHYSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 file(GLOB PHYSIM_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_gl_test.cpp)
 list(FILTER PHYSIM_TEST_SOURCES EXCLUDE REGEX "_gl_test\\.cpp$")
-# Catch2's main (the costliest file of the tests), compiled once for both binaries.
+# Catch2's main (the costliest file of the tests), compiled once for both binaries,
+# unoptimised and uninstrumented: it is the test framework's runner and reporters,
+# not code under test, and -O0 without the sanitizers halves its compile (22 s to
+# 12 s at -O2, 99 s to 27 s under the sanitized build's flags, measured here).
 add_library(physim_catch_main OBJECT catch_main.cpp)
-target_compile_options(physim_catch_main PRIVATE ${PHYSIM_CXX_FLAGS})
+target_compile_options(physim_catch_main PRIVATE ${PHYSIM_CXX_FLAGS} -O0 -fno-sanitize=all)
 target_link_libraries(physim_catch_main PRIVATE Catch2::Catch2)
 add_executable(physim_tests ${PHYSIM_TEST_SOURCES})
 target_include_directories(physim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib)

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "constraints/constraint_test_support.hpp"
+#include "support/sanitizers.hpp"
 #include "physim/collision/body_contact_solver.hpp"
 #include "physim/collision/body_narrow_phase.hpp"
 #include "physim/rigid/body_dynamics.hpp"
@@ -284,11 +285,21 @@ TEST_CASE("a pile of 100 mixed shapes comes to rest without interpenetrating", "
   // overlaps by more than the slop plus the fall of one step g h^2/2 = 2e-5 m
   // per body above it in the pile (at most 5 layers deep: 1e-4 m; measured
   // 6.4e-5 and 8.0e-5 m).
-  const auto s = load(read_scene_file("mixed_pile.yaml"));
+  // Under the sanitizers (46 s there) the first 2 s only: the bodies have
+  // landed and lie in contact, so the overlap bar is checked at 2 s; the rest
+  // bars need the full 8 s and are the Release suite's.
+  const bool shortened = test::under_sanitizers();
+  const auto s = shortened ? load(read_scene_file("mixed_pile.yaml"), {"duration=2"}) : load(read_scene_file("mixed_pile.yaml"));
   const auto out = run(s);
   REQUIRE(out.result.exit_code == ExitCode::kSuccess);
   REQUIRE(s.model->body_count() == 100);
   const VectorXd& y = out.samples.back().y;
+  if (shortened) {
+    const double deepest = deepest_penetration(*s.model, y);
+    INFO("deepest overlap at 2 s " << deepest << " m");
+    CHECK(deepest < kLinearSlop + 5 * 0.5 * kG * 4e-6);
+    return;
+  }
   double fastest = 0.0;
   const ConstBodyView b(s.model->layout, y);
   for (Index k = 0; k < 100; ++k) fastest = std::max(fastest, b.P.col(k).norm() * s.model->bodies.inv_mass[static_cast<std::size_t>(k)]);

@@ -3,6 +3,7 @@ Orientation read back from HDF5 rotates body vectors as the analytic motion
 does; the time-independent datasets hold the closed-form mass properties; the
 energies include rotation; two runs give identical bytes."""
 import math
+import os
 import subprocess
 
 import h5py
@@ -226,15 +227,18 @@ def test_a_pile_run_twice_gives_identical_bytes(physim_bin, source_dir, tmp_path
 def test_resume_with_a_warm_started_contact_cache_equals_the_uninterrupted_run(physim_bin, source_dir, tmp_path):
     # The ten-box stack rests on warm-started impulses: a resumed run must get the
     # cache from the checkpoint (/physim/checkpoint/contact_cache) to continue
-    # bit for bit. SIGTERM once the partial file holds a fifth of the samples.
+    # bit for bit. SIGTERM once the partial file holds a fifth of the samples (4 s).
+    # Under the sanitizers the run is 8 s cut at its half: the cut still comes at
+    # 4 s, on the settled stack, and the two runs cost 16 s of simulated time, not 40.
     scene = source_dir / "scenes" / "ten_box_stack.yaml"
-    extra = ["--set", "duration=20"]
+    duration, fraction = (8, 0.5) if os.environ.get("PHYSIM_SANITIZED") else (20, 0.2)
+    extra = ["--set", f"duration={duration}"]
     whole = tmp_path / "whole.h5"
     proc = subprocess.run([physim_bin, "run", scene, "-o", whole, "-q", *extra], capture_output=True, text=True,
                           timeout=300)
     assert proc.returncode == 0, proc.stderr
     partial = run_until_sigterm(physim_bin, scene, tmp_path, "particles/rigid_bodies/position/time",
-                                0.2 * (20 * 50 + 1), extra)
+                                fraction * (duration * 50 + 1), extra)
     with h5py.File(partial, "r") as f:
         cache = f["physim/checkpoint/contact_cache"][:]
         assert cache[0] == 40  # 4 points on the floor and under each of the 9 boxes above

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "physim/integrators/position_based_integrator.hpp"
 #include "physim/pbd/constraint_colouring.hpp"
@@ -17,6 +18,7 @@
 #include "physim/scene/scene_loader.hpp"
 #include "physim/sim/simulator.hpp"
 #include "pbd/xpbd_stepping.hpp"
+#include "support/sanitizers.hpp"
 
 namespace physim {
 namespace {
@@ -296,7 +298,10 @@ cloth: [{name: c, corner: [0, 0, 0], size: [1, 1], resolution: [24, 24], axes: [
   const auto run = [&](int threads) { return pbd_test::step_xpbd(s, model, 4, threads, 200); };
   const VectorXd serial = run(1);
   REQUIRE(serial.allFinite());
-  for (const int threads : {2, 3, 4}) {
+  // Under the sanitizers (45 s there) 2 threads only: a data race or an
+  // order-dependent sum shows with two as with four.
+  const std::vector<int> counts = test::under_sanitizers() ? std::vector<int>{2} : std::vector<int>{2, 3, 4};
+  for (const int threads : counts) {
     CAPTURE(threads);
     const VectorXd parallel = run(threads);
     CHECK(std::memcmp(serial.data(), parallel.data(), sizeof(double) * static_cast<std::size_t>(serial.size())) == 0);

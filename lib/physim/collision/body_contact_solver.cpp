@@ -502,28 +502,14 @@ void BodyContactSolver::find_patches(const VectorXd& y) {
       const auto ib = static_cast<std::size_t>(first.b);
       Matrix3d k = mass_matrix(inv_mass_[ib], inv_inertia_[ib], rb);
       Vec3 twist = inv_inertia_[ib] * n;
-      patch.mb = inv_mass_[ib];
-      patch.rt1b = rb.cross(patch.t1);
-      patch.rt2b = rb.cross(patch.t2);
-      patch.it1b = inv_inertia_[ib] * patch.rt1b;
-      patch.it2b = inv_inertia_[ib] * patch.rt2b;
-      patch.inb = inv_inertia_[ib] * n;
-      patch.ir1b = inv_inertia_[ib] * patch.t1;
-      patch.ir2b = inv_inertia_[ib] * patch.t2;
+      patch.sb = patch_side(patch, ib, rb);
       Matrix3d angular = inv_inertia_[ib];
       if (first.a >= 0) {
         const auto ia = static_cast<std::size_t>(first.a);
         const Vec3 ra = centre - position(y, first.a);
         k += mass_matrix(inv_mass_[ia], inv_inertia_[ia], ra);
         twist += inv_inertia_[ia] * n;
-        patch.ma = inv_mass_[ia];
-        patch.rt1a = ra.cross(patch.t1);
-        patch.rt2a = ra.cross(patch.t2);
-        patch.it1a = inv_inertia_[ia] * patch.rt1a;
-        patch.it2a = inv_inertia_[ia] * patch.rt2a;
-        patch.ina = inv_inertia_[ia] * n;
-        patch.ir1a = inv_inertia_[ia] * patch.t1;
-        patch.ir2a = inv_inertia_[ia] * patch.t2;
+        patch.sa = patch_side(patch, ia, ra);
         angular += inv_inertia_[ia];
       }
       Eigen::Matrix<double, 3, 2> t;
@@ -542,6 +528,21 @@ void BodyContactSolver::find_patches(const VectorXd& y) {
   }
 }
 
+BodyContactSolver::PatchSide BodyContactSolver::patch_side(const Patch& patch, std::size_t body,
+                                                            const Vec3& lever) const {
+  const Matrix3d& inv_inertia = inv_inertia_[body];
+  PatchSide side;
+  side.m = inv_mass_[body];
+  side.rt1 = lever.cross(patch.t1);
+  side.rt2 = lever.cross(patch.t2);
+  side.it1 = inv_inertia * side.rt1;
+  side.it2 = inv_inertia * side.rt2;
+  side.in = inv_inertia * patch.normal;
+  side.ir1 = inv_inertia * patch.t1;
+  side.ir2 = inv_inertia * patch.t2;
+  return side;
+}
+
 void BodyContactSolver::solve_patch(Patch& patch) {
   double normal = 0.0;
   for (std::size_t m = patch.begin; m < patch.end; ++m) normal += contacts_[m].normal_impulse;
@@ -552,12 +553,12 @@ void BodyContactSolver::solve_patch(Patch& patch) {
   // clipped impulse onto -v_t instead (most dissipation for the slip before
   // the impulse) let an 8 x 8 sheet slide off a ball: a resting contact's
   // residual slip points anywhere, and the impulse holding the load followed it.
-  Eigen::Vector2d vt(patch.t1.dot(vb) + patch.rt1b.dot(wb), patch.t2.dot(vb) + patch.rt2b.dot(wb));
+  Eigen::Vector2d vt(patch.t1.dot(vb) + patch.sb.rt1.dot(wb), patch.t2.dot(vb) + patch.sb.rt2.dot(wb));
   double spin = patch.normal.dot(wb);
   if (patch.a >= 0) {
     const auto va = velocity_.col(patch.a);
     const auto wa = omega_.col(patch.a);
-    vt -= Eigen::Vector2d(patch.t1.dot(va) + patch.rt1a.dot(wa), patch.t2.dot(va) + patch.rt2a.dot(wa));
+    vt -= Eigen::Vector2d(patch.t1.dot(va) + patch.sa.rt1.dot(wa), patch.t2.dot(va) + patch.sa.rt2.dot(wa));
     spin -= patch.normal.dot(wa);
   }
   const double limit = patch.friction * normal;
@@ -573,11 +574,11 @@ void BodyContactSolver::solve_patch(Patch& patch) {
   const double twist = std::clamp(patch.twist - patch.twist_mass * spin, -twist_limit, twist_limit);
   const double dtw = twist - patch.twist;
   patch.twist = twist;
-  vb += patch.mb * dt;
-  wb += dj[0] * patch.it1b + dj[1] * patch.it2b + dtw * patch.inb;
+  vb += patch.sb.m * dt;
+  wb += dj[0] * patch.sb.it1 + dj[1] * patch.sb.it2 + dtw * patch.sb.in;
   if (patch.a >= 0) {
-    velocity_.col(patch.a) -= patch.ma * dt;
-    omega_.col(patch.a) -= dj[0] * patch.it1a + dj[1] * patch.it2a + dtw * patch.ina;
+    velocity_.col(patch.a) -= patch.sa.m * dt;
+    omega_.col(patch.a) -= dj[0] * patch.sa.it1 + dj[1] * patch.sa.it2 + dtw * patch.sa.in;
   }
   // Rolling: the angular impulse about the tangents that stops the relative
   // rolling, clipped to the disc rolling_friction N.
@@ -590,8 +591,8 @@ void BodyContactSolver::solve_patch(Patch& patch) {
     if (r.squaredNorm() > roll_limit * roll_limit) r *= roll_limit / r.norm();
     const Eigen::Vector2d dr = r - r0;
     patch.roll = r;
-    wb += dr[0] * patch.ir1b + dr[1] * patch.ir2b;
-    if (patch.a >= 0) omega_.col(patch.a) -= dr[0] * patch.ir1a + dr[1] * patch.ir2a;
+    wb += dr[0] * patch.sb.ir1 + dr[1] * patch.sb.ir2;
+    if (patch.a >= 0) omega_.col(patch.a) -= dr[0] * patch.sa.ir1 + dr[1] * patch.sa.ir2;
   }
 }
 

@@ -193,25 +193,32 @@ class BodyContactSolver {
   /// The friction of the points [begin, end) of one pair with one normal (a
   /// face's manifold, or a single point): two tangent rows at their centroid,
   /// one twisting row about the normal, two rolling rows (find_patches()).
+  /// One body's terms in a patch's rows, r the lever from its centre of mass
+  /// to the patch centre.
+  struct PatchSide {
+    double m = 0.0;  ///< inverse mass
+    Vec3 rt1 = Vec3::Zero(), rt2 = Vec3::Zero();  ///< r x t1, r x t2
+    Vec3 it1 = Vec3::Zero(), it2 = Vec3::Zero();  ///< I^-1 (r x t1), I^-1 (r x t2)
+    Vec3 in = Vec3::Zero();                       ///< I^-1 n
+    Vec3 ir1 = Vec3::Zero(), ir2 = Vec3::Zero();  ///< I^-1 t1, I^-1 t2
+  };
   struct Patch {
     std::size_t begin = 0, end = 0;
     int a = -1, b = -1;
     double friction = 0.0;
     double radius = 0.0;  ///< [m] twisting friction lever: |J_tw| <= mu radius sum J_n
     Vec3 normal = Vec3::UnitZ(), t1 = Vec3::UnitX(), t2 = Vec3::UnitY();
-    double ma = 0.0, mb = 0.0;
-    Vec3 rt1a = Vec3::Zero(), rt2a = Vec3::Zero(), it1a = Vec3::Zero(), it2a = Vec3::Zero(), ina = Vec3::Zero();
-    Vec3 rt1b = Vec3::Zero(), rt2b = Vec3::Zero(), it1b = Vec3::Zero(), it2b = Vec3::Zero(), inb = Vec3::Zero();
+    PatchSide sa, sb;  ///< the terms of body a (zero for a plane) and of body b
     Eigen::Matrix2d tangent_mass = Eigen::Matrix2d::Zero();  ///< inverse of the tangent block of K at the centre
     double twist_mass = 0.0;       ///< 1 / (n (I_a^-1 + I_b^-1) n)
     Vec3 impulse = Vec3::Zero();   ///< [N s] accumulated tangent impulse on b
     double twist = 0.0;            ///< [N m s] accumulated twisting impulse on b about n
     double rolling = 0.0, torsional = 0.0;  ///< [m] rolling_friction, torsional_friction of the pair
-    Vec3 ir1a = Vec3::Zero(), ir2a = Vec3::Zero(), ir1b = Vec3::Zero(), ir2b = Vec3::Zero();  ///< I^-1 t1, I^-1 t2
     Eigen::Matrix2d roll_mass = Eigen::Matrix2d::Zero();  ///< inverse of t^T (I_a^-1 + I_b^-1) t
     Eigen::Vector2d roll = Eigen::Vector2d::Zero();       ///< [N m s] accumulated rolling impulse on b (t1, t2)
   };
   double angular_friction(int a, int b, const std::vector<double>& values) const;
+  PatchSide patch_side(const Patch& patch, std::size_t body, const Vec3& lever) const;
   void solve_patch(Patch& patch);
   std::vector<Patch> patches_;
   std::vector<int> patch_of_;  ///< per contact: its patch, or -1 (a single point)
