@@ -14,6 +14,20 @@
 namespace physim::app {
 namespace {
 
+/// What the file holds, one row per kind: its `--json` key and its word on the
+/// text `contents:` line (left out there when zero).
+struct ContentCount {
+  const char* key;
+  const char* label;
+  std::int64_t output::TrajectoryInfo::*count;
+};
+constexpr ContentCount kContents[] = {
+    {"particle_count", "particles", &output::TrajectoryInfo::particle_count},
+    {"spring_count", "springs", &output::TrajectoryInfo::spring_count},
+    {"body_count", "rigid bodies", &output::TrajectoryInfo::body_count},
+    {"triangle_count", "triangles", &output::TrajectoryInfo::triangle_count},
+};
+
 void write_json(const output::TrajectoryInfo& info, const std::string& status, const std::string& writer,
                 const output::VerifyReport* report) {
   JsonWriter w;
@@ -32,11 +46,8 @@ void write_json(const output::TrajectoryInfo& info, const std::string& status, c
   for (const auto& o : info.overrides) w.value(o);
   w.end_array().key("writer");
   if (writer.empty()) w.null(); else w.value(writer);
-  w.key("particle_count").value(info.particle_count)
-      .key("body_count").value(info.body_count)
-      .key("spring_count").value(info.spring_count)
-      .key("triangle_count").value(info.triangle_count)
-      .key("sample_count").value(info.sample_count)
+  for (const ContentCount& c : kContents) w.key(c.key).value(info.*c.count);
+  w.key("sample_count").value(info.sample_count)
       .key("first_time").value(info.first_time)
       .key("last_time").value(info.last_time)
       .key("final_time").value(info.final_time)
@@ -80,16 +91,11 @@ void write_text(const output::TrajectoryInfo& info, const std::string& status, c
   std::cout << "scene:       " << info.scene_name << " (sha256 " << info.scene_sha256 << ")\n"
             << "integrator:  " << info.integrator
             << (info.adaptive.empty() ? std::string() : ", step control " + info.adaptive) << '\n';
-  // What the scene has: particles and springs, rigid bodies, cloth triangles.
   std::string contents;
-  const auto add = [&](std::int64_t count, const char* name) {
-    if (count == 0) return;
-    contents += (contents.empty() ? "" : ", ") + std::to_string(count) + " " + name;
-  };
-  add(info.particle_count, "particles");
-  add(info.spring_count, "springs");
-  add(info.body_count, "rigid bodies");
-  add(info.triangle_count, "triangles");
+  for (const ContentCount& c : kContents) {
+    if (info.*c.count == 0) continue;
+    contents += (contents.empty() ? "" : ", ") + std::to_string(info.*c.count) + " " + c.label;
+  }
   std::cout << "contents:    " << (contents.empty() ? std::string("nothing") : contents) << '\n'
             << "samples:     " << info.sample_count << ", t = " << info.first_time << " .. " << info.last_time << " s\n"
             << "steps:       " << info.accepted_steps << " accepted, " << info.rejected_steps << " rejected, "
