@@ -54,6 +54,7 @@ struct SweepOptions {
   std::string output_dir;                 ///< --output-dir for the points (default <stem>_sweep)
   std::string collect;                    ///< --collect MANIFEST
   std::string csv = "-";                  ///< --csv PATH or "-": the collected table
+  std::string max_memory;                 ///< --max-memory SIZE: the nodes' memory the points must fit
   bool quiet = false;
 };
 
@@ -72,6 +73,7 @@ struct StudyOptions {
   int threads = 1;                        ///< 1: timings free of scheduling noise; 0: one per usable CPU
   bool quiet = false;
   double progress_interval = 10.0;        ///< [s] between progress lines when stderr is not a terminal
+  std::string max_memory;                 ///< --max-memory SIZE; empty: the machine's (or container's) memory
 };
 
 int run_command(const RunOptions& options);
@@ -91,6 +93,7 @@ struct ResourcePlan {
   double checkpoint_every = 0.0;
   scene::ParseSize parse;       ///< the scene text's YAML nodes (scene_size.hpp)
   scene::SceneCounts counts;    ///< what is still to be generated (before the generators run)
+  double held_trajectories = 0.0;  ///< whole trajectories the command keeps in memory (study: 2)
 };
 /// The estimate's inputs for `scene` (complete, or partial with `plan.counts`).
 sim::ResourceInputs resource_inputs(const scene::SceneDesc& scene, const sim::SimulationSettings& settings,

@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
   study_cmd->add_option("--reference", study.reference, "reference trajectory written by physim run (default: a dop853 run)");
   study_cmd->add_option("--repeats", study.repeats, "timed runs per configuration; the median is reported (3)")
       ->check(lower_bound(true));
+  study_cmd->add_option("--max-memory", study.max_memory, "refuse (exit 6) a study estimated to need more memory, e.g. 2G");
   study_cmd->add_option("--set", study.overrides, "override a scene value: PATH=VALUE (repeatable)");
   study_cmd->add_option("--csv", study.csv, "write the table as CSV to PATH, or - for stdout (the default)");
   study_cmd->add_option("--json", study.json, "write the table as JSON to PATH, or - for stdout");
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--output-dir", sweep.output_dir, "directory of the points' outputs (default <scene stem>_sweep)");
   sweep_cmd->add_option("--collect", sweep.collect, "gather the runs of MANIFEST into one table instead");
   sweep_cmd->add_option("--csv", sweep.csv, "--collect: write the table to PATH, or - for stdout (the default)");
+  sweep_cmd->add_option("--max-memory", sweep.max_memory, "refuse (exit 6) a sweep with a point estimated to need more memory");
   sweep_cmd->add_flag("-q,--quiet", sweep.quiet, "no notes on stderr");
 
   auto* schema_cmd = app.add_subcommand("schema", "print the JSON Schema of the scene format");

@@ -85,7 +85,11 @@ double memory_limit(const std::string& max_memory, std::string& source) {
 std::string memory_refusal(const sim::ResourceEstimate& e, const sim::ResourceInputs& in, double limit,
                            const std::string& source) {
   const std::string counts = count_text(in.particles) + " particles, " + count_text(in.springs) + " springs, " +
-                             count_text(in.bodies) + " rigid bodies, " + in.integrator;
+                             count_text(in.bodies) + " rigid bodies, " + in.integrator +
+                             (in.held_trajectories > 0.0 ? "; " + count_text(in.held_trajectories) +
+                                                               " trajectories of " + count_text(in.samples) +
+                                                               " samples kept to compare"
+                                                         : std::string());
   const std::string parse = e.parse_bytes > 0.0 ? "; most of it the scene's YAML tree, " +
                                                       sim::format_bytes(e.parse_bytes)
                                                 : std::string();
@@ -139,6 +143,7 @@ sim::ResourceInputs resource_inputs(const scene::SceneDesc& scene, const sim::Si
   }
   if (plan.checkpoint_every > 0.0) in.checkpoint_values = 2.0 * (6.0 * in.particles + 13.0 * in.bodies) + 16.0;
   in.output_name = std::filesystem::path(plan.output_path).filename().string();
+  in.held_trajectories = plan.held_trajectories;
   if (plan.frames || scene.output.frames) {
     const scene::FramesDesc f = scene.output.frames.value_or(scene::FramesDesc{});
     in.frame_pixels = static_cast<double>(f.samples * f.width) * static_cast<double>(f.samples * f.height);

@@ -284,8 +284,13 @@ int study_command(const StudyOptions& options) {
   }
 
   // The scene, then the runs it implies.
+  // Held to the memory limit as `run` is: before the parse, before the
+  // generators, then with the two trajectories a study keeps (below).
+  ResourcePlan plan;
+  plan.held_trajectories = 2.0;
+  const scene::LoadChecks checks = resource_load_checks(options.max_memory, options.threads, plan);
   scene::SceneDesc scene;
-  if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene); code != 0) {
+  if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene, &checks); code != 0) {
     return code;
   }
   request.scene_dt = scene.solver.dt;
@@ -326,9 +331,16 @@ int study_command(const StudyOptions& options) {
     return to_int(ExitCode::kIo);
   }
 
+  const sim::SimulationSettings base = simulation_settings(scene, capped_thread_count(options.threads, options.quiet));
+  // Memory: the reference and the measured run's trajectories, every sample,
+  // beside one run of the hungriest method studied (they run one at a time).
+  for (const study::RunConfig& config : runs) {
+    sim::ResourceEstimate estimate;
+    const sim::SimulationSettings settings = study::configure(base, config);
+    if (const int code = check_resources(scene, settings, options.max_memory, plan, estimate); code != 0) return code;
+  }
   const Model model = scene::build_model(scene);
   const State initial = scene::initial_state(scene, model);
-  const sim::SimulationSettings base = simulation_settings(scene, capped_thread_count(options.threads, options.quiet));
   if (!options.quiet) warn_rounded_steps(runs, base);
 
   Reference reference;

@@ -81,6 +81,7 @@ int write_manifest(const SweepOptions& options) {
   std::vector<sweep::GridAxis> axes;
   try {
     for (const std::string& text : options.grid) axes.push_back(sweep::parse_grid_axis(text));
+    if (!options.max_memory.empty()) parse_byte_size(options.max_memory);
   } catch (const UsageError& e) {
     return usage(e.what());
   }
@@ -105,9 +106,26 @@ int write_manifest(const SweepOptions& options) {
   } catch (const UsageError& e) {
     return usage(e.what());
   }
+  // Every point is held to --max-memory (the memory of the nodes that will
+  // run it) before its generators expand: one over it refuses the sweep. Without
+  // the option, a point too large for this machine (sweeps are often made on a
+  // login node, their points run on bigger ones) is checked up to its
+  // generators and not expanded; its run is held to the memory where it runs.
+  ResourcePlan plan;
+  const scene::LoadChecks checks = resource_load_checks(options.max_memory, 0, plan);
   for (const sweep::SweepPoint& point : manifest.points) {
     try {
-      scene::load_scene_text(base.source_text, options.scene_path, point.overrides);
+      scene::load_scene_text(base.source_text, options.scene_path, point.overrides, &checks);
+    } catch (const ResourceError& e) {
+      if (!options.max_memory.empty()) {
+        print_error("resource limit: sweep point " + std::to_string(point.index) + ": " + e.what() +
+                    "; no manifest was written");
+        return to_int(ExitCode::kResource);
+      }
+      if (!options.quiet) {
+        std::cerr << "physim: note: sweep point " << point.index
+                  << " is checked up to its generators only, which are not expanded here: " << e.what() << '\n';
+      }
     } catch (const SceneError& e) {
       print_error("sweep point " + std::to_string(point.index) + " is not a valid scene:");
       for (const Diagnostic& d : e.diagnostics()) std::cerr << d.format() << '\n';

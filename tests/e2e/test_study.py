@@ -217,3 +217,46 @@ def test_plot_study_draws_a_png_from_csv_and_json_tables(tmp_path):
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR"
     width, height = int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
     assert width > 400 and height > 200
+
+
+STUDY_CLOTH = """duration: 10
+gravity: [0, 0, -9.81]
+output: {rate: 100}
+cloth: [{name: c, corner: [0, 0, 0], size: [1, 1], resolution: [100, 100], axes: [[1, 0, 0], [0, 1, 0]],
+         stiffness: {stretch: 100, shear: 10}}]
+"""
+
+
+def test_a_study_that_would_not_fit_in_memory_is_refused_before_it_runs(tmp_path):
+    # A study keeps its reference and the measured run, every sample: 10^4
+    # particles x 6 values x 1001 samples x 8 bytes x 2 = 0.98 GB on top of the
+    # run's own memory. Refused (exit 6) at once, naming the kept trajectories,
+    # with nothing on stdout (no table of a study that did not run).
+    scene = tmp_path / "cloth.yaml"
+    scene.write_text(STUDY_CLOTH)
+    proc = physim("study", scene, "--integrators", "rk4", "--dts", "0.001", "--max-memory", "512M", check_code=6)
+    assert proc.stdout == ""
+    assert "2 trajectories of 1001 samples kept to compare" in proc.stderr and "--max-memory 512M" in proc.stderr
+    assert "reference:" not in proc.stderr  # refused before the reference run
+    physim("study", scene, "--max-memory", "lots", check_code=EXIT_USAGE)
+
+
+@pytest.mark.skipif(bool(os.environ.get("PHYSIM_SANITIZED")), reason="ASan's shadow memory is not physim's")
+def test_the_study_memory_estimate_is_near_the_measured_peak(tmp_path):
+    # The estimate the refusal prints against the peak RSS of the same study
+    # (1 s: 101 samples; the kept trajectories are 98 MB of about 115 MB). The
+    # run's part is calibrated to 0.94-1.07x of measured peaks (estimates
+    # benchmark) and the trajectories are counted exactly, so the ratio lies
+    # within [0.8, 1.25] (measured here: 1.14x at 1 s, 1.03x at 3 s).
+    import resource
+    scene = tmp_path / "cloth.yaml"
+    scene.write_text(STUDY_CLOTH)
+    args = ["study", scene, "--integrators", "rk4", "--dts", "0.001", "--repeats", "1", "--set", "duration=1"]
+    refused = physim(*args, "--max-memory", "20M", check_code=6)
+    value, unit = re.search(r"needs about ([0-9.]+) (MB|GB)", refused.stderr).groups()
+    estimate = float(value) * (1e6 if unit == "MB" else 1e9)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    physim(*args, "-q", check_code=0)
+    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024.0
+    assert peak > before * 1024.0, "the study's peak must exceed the earlier children's to be measured"
+    assert 0.8 <= estimate / peak <= 1.25, (estimate, peak)

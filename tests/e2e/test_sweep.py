@@ -129,3 +129,44 @@ def test_collect_takes_the_first_and_last_sample_of_a_run_whose_energy_changes(t
     assert float(row["initial_energy"]) == energy[0]
     assert float(row["final_energy"]) == energy[-1]
     assert float(row["relative_energy_drift"]) == pytest.approx((energy[-1] - energy[0]) / abs(energy[0]), rel=1e-15)
+
+
+CLOTH = """duration: 0.01
+gravity: [0, 0, -9.81]
+cloth: [{name: c, corner: [0, 0, 0], size: [1, 1], resolution: [10, 10], axes: [[1, 0, 0], [0, 1, 0]],
+         stiffness: {stretch: 100, shear: 10}}]
+"""
+#: A 2048 x 2048 implicit cloth: 4.2 M particles, 16.8 M springs, estimated
+#: about 39 GB (implicit_euler's Newton matrices), far above the 1 GB named
+#: below and, on most machines, above the machine.
+HUGE_POINT = ["--grid", "cloth[0].resolution=[10,10],[2048,2048]", "--set", "solver.integrator=implicit_euler"]
+
+
+def machine_memory_bytes():
+    with open("/proc/meminfo") as f:
+        return int(next(line for line in f if line.startswith("MemTotal:")).split()[1]) * 1024
+
+
+def test_a_point_above_max_memory_refuses_the_sweep_before_its_generators_expand(tmp_path):
+    (tmp_path / "c.yaml").write_text(CLOTH)
+    proc = physim("sweep", "c.yaml", *HUGE_POINT, "--max-memory", "1G", cwd=tmp_path, code=6)
+    assert "sweep point 1:" in proc.stderr and "counted before the generators ran" in proc.stderr
+    assert not (tmp_path / "c.sweep.tsv").exists()
+    physim("sweep", "c.yaml", *HUGE_POINT, "--max-memory", "lots", cwd=tmp_path, code=EXIT_USAGE)
+    # Points that fit are expanded and validated as before.
+    physim("sweep", "c.yaml", "--grid", "cloth[0].resolution=[10,10],[20,20]", "--max-memory", "1G", "-q",
+           cwd=tmp_path, code=0)
+    assert (tmp_path / "c.sweep.tsv").exists()
+
+
+@pytest.mark.skipif(machine_memory_bytes() > 35e9, reason="the machine could hold the 39 GB point")
+def test_a_point_too_large_for_this_machine_is_noted_not_expanded_and_its_run_refused(tmp_path):
+    import resource
+    (tmp_path / "c.yaml").write_text(CLOTH)
+    proc = physim("sweep", "c.yaml", *HUGE_POINT, cwd=tmp_path, code=0)
+    assert "note: sweep point 1 is checked up to its generators only" in proc.stderr
+    # Not expanded: expanding the point takes about 4.8 GB (measured).
+    assert resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss < 500_000  # [KiB]
+    run = physim("run", "c.yaml", "--sweep", "c.sweep.tsv", "--index", "1", "-q", cwd=tmp_path, code=6)
+    assert "counted before the generators ran" in run.stderr
+    assert not list((tmp_path / "c_sweep").glob("*.h5"))

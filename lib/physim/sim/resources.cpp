@@ -76,6 +76,8 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
   double run = in.particles * kBytesPerParticle + kBytesPerStateValue * state_values * vectors + pairwise +
                in.springs * per_spring + in.bodies * kBytesPerBody + 3.0 * in.scene_bytes;
   if (in.frame_pixels > 0.0) run += kFramesFixedBytes + kBytesPerFramePixel * in.frame_pixels;
+  // A kept trajectory is one state of doubles per sample (study::Trajectory).
+  run += in.held_trajectories * in.samples * 8.0 * state_values;
   const double parse = parse_memory_bytes(in.scene_bytes, in.yaml_nodes);
   e.parse_bytes = parse > run ? parse : 0.0;
   e.memory_bytes = kBaselineBytes + std::max(parse, run);

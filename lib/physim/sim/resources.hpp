@@ -71,6 +71,7 @@ struct ResourceInputs {
   double frame_pixels = 0.0;    ///< frames: pixels drawn per frame (supersampled); 0 without frames
   double frame_image_pixels = 0.0;  ///< frames: pixels of each PNG
   double frames = 0.0;          ///< frames written
+  double held_trajectories = 0.0;  ///< whole trajectories kept in memory (study: its reference and the measured run)
 };
 
 struct ResourceEstimate {
