@@ -18,6 +18,7 @@
 #include "physim/dynamics/workspace.hpp"
 #include "physim/integrators/symplectic_euler_integrator.hpp"
 #include "physim/scene/build_model.hpp"
+#include "physim/scene/solid_generator.hpp"
 #include "physim/state/state.hpp"
 #include "support/random_systems.hpp"
 
@@ -44,6 +45,38 @@ void add_chain(scene::SceneDesc& desc) {
   for (scene::SpringDesc& s : desc.springs) s.rest_length = 0.01;
 }
 
+/// A 2 x 1 x 1-cell solid beside the random particles (one cell corotated, one
+/// Neo-Hookean), stretched by 5% and its particles moved by up to 1% of a cell
+/// in a fixed pattern, so that F != I; damping beta = `damping`. Stretched
+/// (every singular value of F above 1) both materials' dP/dF are positive
+/// definite (the corotated twist modes have 2 mu (1 - 2 / (s_i + s_j)) > 0), so the
+/// projected Jacobian is the exact derivative.
+void add_solid(scene::SceneDesc& desc, double damping) {
+  scene::SolidSpec spec;
+  spec.name = "solid";
+  spec.corner = Vec3(2.0, 0.0, 0.0);
+  spec.size = Vec3(1.0, 0.5, 0.5);
+  spec.cells = {2, 1, 1};
+  spec.tets_per_cell = 5;
+  const int first = static_cast<int>(desc.particles.size());
+  scene::SolidDesc solid = scene::generate_solid(spec, first, desc.particles);
+  solid.model = TetMaterialModel::kCorotated;
+  solid.young = 300.0;
+  solid.poisson = 0.3;
+  solid.damping = damping;
+  scene::SolidDesc second = solid;  // the same lattice, Neo-Hookean: both materials in one model
+  second.model = TetMaterialModel::kNeoHookean;
+  second.tets.resize(5);
+  solid.tets.erase(solid.tets.begin(), solid.tets.begin() + 5);
+  desc.solids.push_back(solid);
+  desc.solids.push_back(second);
+  for (std::size_t i = static_cast<std::size_t>(first); i < desc.particles.size(); ++i) {
+    const double k = static_cast<double>(i);
+    Vec3& x = desc.particles[i].position;
+    x = spec.corner + 1.05 * (x - spec.corner) + 0.005 * Vec3(std::sin(1.3 * k), std::cos(2.1 * k), std::sin(0.7 * k + 1.0));
+  }
+}
+
 /// One scene per force kind, in which that kind is present. A new kind needs a row here.
 const std::map<std::string, std::function<scene::SceneDesc()>>& test_models() {
   static const std::map<std::string, std::function<scene::SceneDesc()>> models{
@@ -56,6 +89,8 @@ const std::map<std::string, std::function<scene::SceneDesc()>>& test_models() {
       {"coulomb", [] {
          return particles_with([](scene::SceneDesc& d) { d.coulomb = scene::CoulombDesc{0.3, 0.1}; });
        }},
+      {"solids", [] { return particles_with([](scene::SceneDesc& d) { add_solid(d, 0.0); }); }},
+      {"solid_damping", [] { return particles_with([](scene::SceneDesc& d) { add_solid(d, 0.05); }); }},
       {"rigid_bodies", [] {
          return particles_with([](scene::SceneDesc& d) {
            scene::RigidBodyDesc body;

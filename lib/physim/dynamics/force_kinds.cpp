@@ -4,6 +4,7 @@
 
 #include "physim/forces/pairwise_force.hpp"
 #include "physim/forces/spring_force.hpp"
+#include "physim/forces/tet_force.hpp"
 #include "physim/forces/uniform_forces.hpp"
 #include "physim/rigid/body_dynamics.hpp"
 #include "physim/state/state.hpp"
@@ -94,6 +95,25 @@ void body_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& 
   if (m.body_springs.size() > 0) tally.add(rigid::body_spring_potential(m, y));
 }
 
+// Tetrahedral solids: hyperelastic elements and their Kelvin-Voigt viscosity (forces/tet_force.hpp).
+bool has_solids(const Model& m) { return m.tets.size() > 0; }
+void solid_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_tet_elasticity(m.tets, ConstParticleView(m.layout, y).x, ws.force);
+}
+void solid_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& tally) {
+  tally.add(forces::tet_elastic_energy(m.tets, ConstParticleView(m.layout, y).x));
+}
+void solid_jacobian(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::add_tet_elasticity_jacobian(m.tets, ConstParticleView(m.layout, y).x, ws.linearisation.dfdx.triplets);
+}
+bool has_solid_damping(const Model& m) { return m.tets.any_damping; }
+void solid_damping_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_tet_damping(m.tets, ConstParticleView(m.layout, y).v, ws.force);
+}
+void solid_damping_jacobian(const Model& m, const VectorXd&, Workspace& ws) {
+  forces::add_tet_damping_jacobian(m.tets, ws.linearisation.dfdv.triplets);
+}
+
 constexpr std::array kForceKinds{
     ForceKind{.name = "gravity", .present = &has_gravity, .accumulate = &gravity_force,
               .potential = &gravity_potential, .fused = true},
@@ -108,6 +128,10 @@ constexpr std::array kForceKinds{
     // Body dampers do work without a potential; the springs and gravity have one.
     ForceKind{.name = "rigid_bodies", .present = &has_bodies, .accumulate = &body_forces,
               .potential = &body_potential, .dissipative = true},
+    ForceKind{.name = "solids", .present = &has_solids, .accumulate = &solid_force, .potential = &solid_potential,
+              .jacobian = &solid_jacobian},
+    ForceKind{.name = "solid_damping", .present = &has_solid_damping, .accumulate = &solid_damping_force,
+              .dissipative = true, .jacobian = &solid_damping_jacobian},
 };
 
 }  // namespace

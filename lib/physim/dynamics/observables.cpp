@@ -4,6 +4,7 @@
 
 #include "physim/dynamics/eval_derivative.hpp"
 #include "physim/dynamics/force_kinds.hpp"
+#include "physim/forces/tet_force.hpp"
 #include "physim/rigid/body_dynamics.hpp"
 #include "physim/state/state.hpp"
 
@@ -57,6 +58,7 @@ output::Observables compute_observables(const Model& model, const VectorXd& y, W
   double potential_content = 0.0;
   o.potential_energy = potentials(model, y, ws, potential_content);
   o.total_energy = o.kinetic_energy + o.potential_energy;
+  if (model.tets.size() > 0) o.elastic_energy = forces::tet_elastic_energy(model.tets, p.x);
   if (ws.constraints) {
     constraints::Violation violation;
     if (model.constraints.has_body_ends()) {

@@ -9,6 +9,7 @@
 #include "physim/model/constraint_set.hpp"
 #include "physim/core/types.hpp"
 #include "physim/model/body_shape.hpp"
+#include "physim/model/tet_set.hpp"
 #include "physim/state/state.hpp"
 
 namespace physim {
@@ -132,10 +133,12 @@ struct Model {
   std::optional<CollisionModel> collisions;  ///< null: no collision pass at all
   RigidBodySet bodies;          ///< empty: no rigid-body slices in y
   BodySpringSet body_springs;
+  TetSet tets;                  ///< empty: no solids
 
   // Cold data.
   std::vector<std::string> particle_names;
   std::vector<std::array<int, 3>> triangles;  ///< surface of generated cloth, for output
+  std::vector<std::array<int, 3>> solid_surface;  ///< boundary triangles of the solids (outward), for frames
   std::vector<std::string> body_names;
   /// springs[k] of the scene for each entry of `springs`, when body springs took
   /// some indices (empty: the same index).

@@ -86,6 +86,7 @@ inline constexpr const char* kPointsRadius = "/particles/points/radius";  ///< o
 inline constexpr const char* kPointsCharge = "/particles/points/charge";  ///< only when some charge != 0
 inline constexpr const char* kSprings = "/connectivity/springs";
 inline constexpr const char* kTriangles = "/connectivity/triangles";
+inline constexpr const char* kTetrahedra = "/connectivity/tetrahedra";  ///< only with solids
 inline constexpr const char* kBodiesMass = "/particles/rigid_bodies/mass";
 inline constexpr const char* kBodiesInertia = "/particles/rigid_bodies/inertia";
 inline constexpr const char* kBodiesName = "/particles/rigid_bodies/name";
@@ -111,6 +112,7 @@ inline constexpr Element kLinearMomentum = element("/observables/linear_momentum
 inline constexpr Element kAngularMomentum = element("/observables/angular_momentum");
 inline constexpr Element kConstraintViolation = element("/observables/constraint_violation");
 inline constexpr Element kContactCount = element("/observables/contact_count");
+inline constexpr Element kElasticEnergy = element("/observables/elastic_energy");
 
 // Time series on the solver clock: 1-D columns of /physim/solver.
 inline constexpr const char* kSolverTime = "/physim/solver/time";

@@ -51,6 +51,8 @@ constexpr SeriesRow kSeriesTable[] = {
     {.path = h5md::kContactCount.path, .type = ElementType::kInt32, .presence = Presence::kCollisions,
      .source = Source::kSample,
      .row = [](const In& in) -> const void* { return &in.observables->contact_count; }},
+    {.path = h5md::kElasticEnergy.path, .unit = "J", .presence = Presence::kSolids, .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return &in.observables->elastic_energy; }},
 
     // /physim/solver: one row per accepted step.
     {.path = h5md::kSolverTime, .unit = "s", .source = Source::kSolverRow,
@@ -85,6 +87,7 @@ bool present(Presence presence, const SeriesContents& contents) {
     case Presence::kBodies: return contents.bodies;
     case Presence::kConstraints: return contents.constraints;
     case Presence::kCollisions: return contents.collisions;
+    case Presence::kSolids: return contents.solids;
   }
   return false;
 }

@@ -59,7 +59,8 @@ void series_bytes(const std::vector<double>& row_shape, double element, double r
 
 double estimate_trajectory_bytes(const FileShape& s) {
   const SeriesContents contents{.particles = s.particles > 0.0, .bodies = s.bodies > 0.0,
-                                .constraints = s.constraints, .collisions = s.collisions};
+                                .constraints = s.constraints, .collisions = s.collisions,
+                                .solids = s.tetrahedra > 0.0};
   double bytes = kFileBaseBytes;
   double chunked = 0.0;
   double chunks = 0.0;
@@ -105,6 +106,10 @@ double estimate_trajectory_bytes(const FileShape& s) {
   if (s.triangles > 0.0) {
     fixed += 1.0;
     bytes += 12.0 * s.triangles;
+  }
+  if (s.tetrahedra > 0.0) {
+    fixed += 1.0;
+    bytes += 16.0 * s.tetrahedra;
   }
   if (s.bodies > 0.0) {
     fixed += 5.0;

@@ -35,6 +35,7 @@ struct FileShape {
   double triangles = 0.0;
   bool constraints = false;    ///< /observables/constraint_violation
   bool collisions = false;     ///< contact counts, solver impulses
+  double tetrahedra = 0.0;     ///< /connectivity/tetrahedra rows; > 0: /observables/elastic_energy
   bool radius = false;         ///< /particles/points/radius
   bool charge = false;         ///< /particles/points/charge
   double samples = 0.0;        ///< rows on the sample clock the run writes

@@ -326,7 +326,8 @@ void TrajectoryWriter::Impl::add_solver_column(hid_t parent, const SeriesRow& ro
 
 void TrajectoryWriter::Impl::write_layout(const RunInfo& info, const ParticleTopology& topology) {
   contents = {.particles = particle_count > 0, .bodies = body_count > 0,
-              .constraints = topology.has_constraints, .collisions = info.collisions};
+              .constraints = topology.has_constraints, .collisions = info.collisions,
+              .solids = !topology.tetrahedra.empty()};
 
   // /h5md: specification version and provenance, fixed-length strings as H5MD asks.
   {
@@ -402,7 +403,7 @@ void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
   }
 
   // Springs and triangles as H5MD tuples, referring to the particle group.
-  if (!topology.springs.empty() || !topology.triangles.empty()) {
+  if (!topology.springs.empty() || !topology.triangles.empty() || !topology.tetrahedra.empty()) {
     h5::Group connectivity = h5::create_group(file, h5md::leaf(h5md::kConnectivity));
     if (!topology.springs.empty()) {
       h5::Dataset springs = h5::write_fixed_dataset(
@@ -415,6 +416,12 @@ void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
           connectivity, h5md::leaf(h5md::kTriangles), H5T_STD_I32LE, H5T_NATIVE_INT32,
           {static_cast<hsize_t>(topology.triangles.size()), 3}, topology.triangles.data());
       h5::set_reference_attribute(triangles, "particles_group", h5md::kPoints);
+    }
+    if (!topology.tetrahedra.empty()) {
+      h5::Dataset tetrahedra = h5::write_fixed_dataset(
+          connectivity, h5md::leaf(h5md::kTetrahedra), H5T_STD_I32LE, H5T_NATIVE_INT32,
+          {static_cast<hsize_t>(topology.tetrahedra.size()), 4}, topology.tetrahedra.data());
+      h5::set_reference_attribute(tetrahedra, "particles_group", h5md::kPoints);
     }
   }
 }

@@ -58,6 +58,7 @@ struct ParticleTopology {
   std::vector<double> charge;  ///< [C]
   std::vector<std::array<std::int32_t, 2>> springs;  ///< particle index pairs
   std::vector<std::array<std::int32_t, 3>> triangles;  ///< surface triangles (counter-clockwise)
+  std::vector<std::array<std::int32_t, 4>> tetrahedra;  ///< solid elements, positively oriented at rest
   bool has_charge = false;     ///< write /particles/points/charge only when some charge != 0
   bool has_constraints = false;  ///< write /observables/constraint_violation
   RigidBodyTopology bodies;      ///< empty: no /particles/rigid_bodies
@@ -81,6 +82,7 @@ struct Observables {
   /// max |C| [m] and max |C'| [m/s] over the constraint rows (scenes with constraints).
   std::array<double, 2> constraint_violation{0.0, 0.0};
   std::int32_t contact_count = 0;  ///< touching or penetrating contacts (collisions only)
+  double elastic_energy = 0.0;     ///< [J] of the tetrahedral solids (solids only; also in potential_energy)
 };
 
 /// One accepted step (/physim/solver).

@@ -7,6 +7,7 @@
 #include "physim/collision/geometry.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/rigid/mass_properties.hpp"
+#include "physim/scene/solid_generator.hpp"
 
 namespace physim::scene {
 
@@ -98,6 +99,29 @@ void build_bodies(const SceneDesc& scene, Model& model) {
   model.layout.body_count = set.size();
 }
 
+/// The elements of the scene's solids, their rest shapes from SolidDesc::rest.
+void build_solids(const SceneDesc& scene, Model& model) {
+  TetSet& set = model.tets;
+  for (const SolidDesc& solid : scene.solids) {
+    const double mu = lame_mu(solid.young, solid.poisson), lambda = lame_lambda(solid.young, solid.poisson);
+    for (const std::array<int, 4>& t : solid.tets) {
+      const auto rest = [&](int a) { return solid.rest[static_cast<std::size_t>(t[static_cast<std::size_t>(a)] - solid.first_particle)]; };
+      Eigen::Matrix3d dm;
+      for (int a = 0; a < 3; ++a) dm.col(a) = rest(a + 1) - rest(0);
+      set.vertex.push_back(t);
+      set.rest_inverse.push_back(dm.inverse());
+      set.rest_volume.push_back(dm.determinant() / 6.0);
+      set.model.push_back(solid.model);
+      set.mu.push_back(mu);
+      set.lambda.push_back(lambda);
+      set.damping.push_back(solid.damping);
+      set.any_damping = set.any_damping || solid.damping > 0.0;
+    }
+    const std::vector<std::array<int, 3>> surface = boundary_faces(solid.tets);
+    model.solid_surface.insert(model.solid_surface.end(), surface.begin(), surface.end());
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -166,6 +190,7 @@ Model build_model(const SceneDesc& scene) {
   }
 
   model.triangles = scene.triangles;
+  build_solids(scene, model);
 
   // Unary forces only when they do something.
   model.gravity = scene.gravity;

@@ -210,6 +210,7 @@ void GeneratorReader::read(const MapReader& top) {
       {"cloth", &GeneratorReader::read_cloth},
       {"rope", &GeneratorReader::read_rope},
       {"soft_body", &GeneratorReader::read_soft_body},
+      {"solid", &GeneratorReader::read_solid},
   };
   for (const auto& [key, reader] : kinds) {
     const Field* field = top.find(key);

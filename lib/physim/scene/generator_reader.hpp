@@ -18,7 +18,7 @@ class GeneratorReader {
   /// `index_of_name` (reported when they clash with existing names).
   GeneratorReader(DiagnosticSink& sink, SceneDesc& desc, std::map<std::string, std::size_t>& index_of_name);
 
-  /// Reads the cloth, rope and soft_body lists of the top-level mapping.
+  /// Reads the cloth, rope, soft_body and solid lists of the top-level mapping.
   void read(const MapReader& top);
 
   /// The generated springs, for the caller to append after the scene's own.
@@ -39,6 +39,7 @@ class GeneratorReader {
   void read_cloth(const YAML::Node& item, const std::string& path);
   void read_rope(const YAML::Node& item, const std::string& path);
   void read_soft_body(const YAML::Node& item, const std::string& path);
+  void read_solid(const YAML::Node& item, const std::string& path);  ///< solid_reader.cpp
   /// Appends `generated` to the scene; reports the first name clash at `name_mark`.
   void append(Generated& generated, const YAML::Mark& name_mark, const std::string& name_path);
 

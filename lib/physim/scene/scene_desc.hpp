@@ -11,6 +11,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/core/types.hpp"
 #include "physim/model/body_shape.hpp"
+#include "physim/model/tet_set.hpp"
 #include "physim/integrators/solver_options.hpp"
 
 namespace physim::scene {
@@ -155,6 +156,21 @@ struct RigidBodyDesc {
   double torsional_friction = 0.0;  ///< [m] spin about the normal: |tau_twist| <= this x the normal force
 };
 
+/// A tetrahedral solid (`solid[k]`, scene/solid_generator.hpp): its elements
+/// over particles first_particle .. first_particle + rest.size() - 1, whose
+/// positions at generation are the rest shape (the scene's initial positions
+/// start there too).
+struct SolidDesc {
+  std::string name;
+  TetMaterialModel model = TetMaterialModel::kNeoHookean;
+  double young = 0.0;    ///< E [Pa] > 0
+  double poisson = 0.3;  ///< nu in (-1, 0.5)
+  double damping = 0.0;  ///< beta [s] >= 0 (forces/tet_force.hpp)
+  int first_particle = 0;
+  std::vector<Vec3> rest;                  ///< [m] rest positions of the solid's particles
+  std::vector<std::array<int, 4>> tets;    ///< global particle indices, positively oriented at rest
+};
+
 /// A loaded, validated scene.
 struct SceneDesc {
   std::string name;          ///< default: the scene file stem
@@ -170,6 +186,7 @@ struct SceneDesc {
   std::vector<ConstraintDesc> constraints;
   /// Surface triangles of generated cloth (particle indices, counter-clockwise).
   std::vector<std::array<int, 3>> triangles;
+  std::vector<SolidDesc> solids;
   std::vector<PlaneDesc> planes;
   CollisionsDesc collisions;
   std::vector<RigidBodyDesc> rigid_bodies;

@@ -373,6 +373,9 @@ const KeySpec kSceneSpecs[] = {
     {"soft_body", KeyShape::kList, &kSoftBodyKeys, false, true, "a list of soft_body generators",
      "soft_body: [{name: jelly, corner: [0, 0, 1], size: [0.5, 0.5, 0.5], resolution: [4, 4, 4], "
      "stiffness: {structural: 1.0e3}}]"},
+    {"solid", KeyShape::kList, &kSolidKeys, false, true, "a list of tetrahedral solids (finite elements)",
+     "solid: [{name: jelly, lattice: {corner: [0, 0, 0], size: [0.3, 0.3, 0.3], resolution: [6, 6, 6]}, "
+     "material: {model: neo_hookean, young: 1.0e5, poisson: 0.45}}]"},
 };
 
 }  // namespace

@@ -53,6 +53,12 @@ extern const KeyTable kClothStiffnessKeys;
 extern const KeyTable kRopeKeys;
 extern const KeyTable kSoftBodyKeys;
 extern const KeyTable kSoftBodyStiffnessKeys;
+// The solid generator (solid_keys.cpp).
+extern const KeyTable kSolidKeys;
+extern const KeyTable kSolidLatticeKeys;
+extern const KeyTable kSolidMaterialKeys;
+extern const KeyTable kSolidPinKeys;
+extern const KeyTable kSolidRegionKeys;
 /// Every key any interaction type accepts: used when the type is unknown.
 extern const KeyTable kInteractionKeys;
 

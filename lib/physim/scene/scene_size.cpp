@@ -1,6 +1,7 @@
 #include "physim/scene/scene_size.hpp"
 
 #include "physim/scene/generators.hpp"
+#include "physim/scene/solid_generator.hpp"
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
@@ -126,6 +127,24 @@ void count_soft_body(const YAML::Node& item, SceneCounts& c) {
   c.generated_radius = c.generated_radius || positive_at(item, "particle_radius", false);
 }
 
+void count_solid(const YAML::Node& item, SceneCounts& c) {
+  const YAML::Node lattice = item["lattice"];
+  if (!lattice || !lattice.IsMap()) return;
+  const double cx = integer_at(lattice, "resolution", 0), cy = integer_at(lattice, "resolution", 1),
+               cz = integer_at(lattice, "resolution", 2);
+  if (!within(cx, 1.0, kMaxSolidCells) || !within(cy, 1.0, kMaxSolidCells) || !within(cz, 1.0, kMaxSolidCells) ||
+      (cx + 1.0) * (cy + 1.0) * (cz + 1.0) > kMaxGeneratedParticles) {
+    return;
+  }
+  const double per_cell = integer_at(lattice, "tets_per_cell") == 5.0 ? 5.0 : 6.0;
+  const double nx = cx + 1.0, ny = cy + 1.0, nz = cz + 1.0;
+  c.generated_particles += nx * ny * nz;
+  c.generated_tetrahedra += per_cell * cx * cy * cz;
+  c.generated_name_bytes += nx * ny * nz * static_cast<double>(name_length(item) + 4) + ny * nz * digit_sum(nx) +
+                            nx * nz * digit_sum(ny) + nx * ny * digit_sum(nz);
+  c.generated_radius = c.generated_radius || positive_at(item, "particle_radius", false);
+}
+
 }  // namespace
 
 double count_yaml_nodes(const std::string& text) {
@@ -148,7 +167,8 @@ SceneCounts count_scene(const YAML::Node& root) {
   SceneCounts c;
   if (!root.IsMap()) return c;
   const std::pair<const char*, void (*)(const YAML::Node&, SceneCounts&)> kinds[] = {
-      {"cloth", &count_cloth}, {"rope", &count_rope}, {"soft_body", &count_soft_body}};
+      {"cloth", &count_cloth}, {"rope", &count_rope}, {"soft_body", &count_soft_body},
+      {"solid", &count_solid}};
   for (const auto& [key, count] : kinds) {
     const YAML::Node list = root[key];
     if (!list || !list.IsSequence()) continue;

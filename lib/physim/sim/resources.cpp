@@ -86,6 +86,7 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
   file.bodies = in.bodies;
   file.springs = in.springs;
   file.triangles = in.triangles;
+  file.tetrahedra = in.tetrahedra;
   file.constraints = in.constraints;
   file.collisions = in.collisions;
   file.radius = in.radius;

@@ -50,6 +50,7 @@ struct ResourceInputs {
   double particles = 0.0;
   double springs = 0.0;
   double triangles = 0.0;
+  double tetrahedra = 0.0;
   double bodies = 0.0;
   double name_bytes = 0.0;      ///< characters of all particle and body names
   bool radius = false;          ///< some particle has a collision radius

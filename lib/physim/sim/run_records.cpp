@@ -42,6 +42,7 @@ output::ParticleTopology particle_topology(const Model& model) {
     topology.springs.push_back({model.springs.i[static_cast<size_t>(k)], model.springs.j[static_cast<size_t>(k)]});
   }
   for (const auto& tri : model.triangles) topology.triangles.push_back({tri[0], tri[1], tri[2]});
+  for (const auto& tet : model.tets.vertex) topology.tetrahedra.push_back({tet[0], tet[1], tet[2], tet[3]});
   add_body_topology(model, topology);
   return topology;
 }
