@@ -208,6 +208,17 @@ constraints:
 """
 
 
+# Solids, under implicit_euler (position-based methods refuse them).
+EVERY_SOLID_KEY = """\
+duration: 0.1
+solver: {integrator: implicit_euler, dt: 1.0e-2}
+solid:
+  - {name: block, lattice: {corner: [0, 0, 0], size: [0.3, 0.1, 0.1], resolution: [3, 1, 1], tets_per_cell: 5},
+     density: 1000.0, material: {model: neo_hookean, young: 1.0e5, poisson: 0.45, damping: 0.01},
+     pin: {region: {min: [0, 0, 0], max: [0, 0.1, 0.1]}}, particle_radius: 0.0}
+"""
+
+
 def schema_keys(schema):
     """Dotted paths of every property the schema defines."""
     defs = schema["definitions"]
@@ -244,7 +255,7 @@ def document_keys(value, prefix=""):
 
 def test_a_scene_with_every_schema_key_passes_schema_and_loader(physim_bin, schema, validator, tmp_path):
     keys = set()
-    for text in (EVERY_KEY, EVERY_PBD_KEY, EVERY_RIGID_KEY):
+    for text in (EVERY_KEY, EVERY_PBD_KEY, EVERY_RIGID_KEY, EVERY_SOLID_KEY):
         scene = tmp_path / "every_key.yaml"
         scene.write_text(text)
         document = yaml.load(text, Loader=Yaml12Loader)

@@ -18,9 +18,14 @@ SceneGeometry scene_geometry(const Model& model) {
   geometry.radius = model.particles.radius;
   // Cloth is drawn as its surface: springs between two of its mesh vertices
   // (stretch, shear, bend) are not drawn as lines on top of it.
+  // Solids likewise, as their boundary triangles (their inner particles are hidden by it).
   geometry.triangles = model.triangles;
+  geometry.triangles.insert(geometry.triangles.end(), model.solid_surface.begin(), model.solid_surface.end());
   std::vector<bool> on_mesh(static_cast<std::size_t>(model.particle_count()), false);
   for (const std::array<int, 3>& t : model.triangles) {
+    for (const int v : t) on_mesh[static_cast<std::size_t>(v)] = true;
+  }
+  for (const std::array<int, 4>& t : model.tets.vertex) {
     for (const int v : t) on_mesh[static_cast<std::size_t>(v)] = true;
   }
   geometry.markers_listed = true;

@@ -4,6 +4,7 @@
 #include <iterator>
 
 #include "physim/core/format.hpp"
+#include "physim/integrators/registry.hpp"
 #include "physim/scene/did_you_mean.hpp"
 #include "physim/scene/generator_reader.hpp"
 #include "physim/scene/scene_keys.hpp"
@@ -147,6 +148,15 @@ void GeneratorReader::read_solid(const YAML::Node& item, const std::string& path
     }
   }
   ok = lattice_ok && read_pin_region(sink_, r, spec, spec.pins) && ok;
+  // Position-based methods would take the elastic forces into their prediction,
+  // explicitly: stable only at steps an explicit method needs anyway.
+  const integrators::IntegratorInfo* method = integrators::find_integrator(desc_.solver.integrator);
+  if (method != nullptr && method->position_based && r.find("name") != nullptr) {
+    sink_.error(r.find("name")->mark(), r.path_of("name"),
+                "solids are not supported under " + desc_.solver.integrator + " yet",
+                "use implicit_euler (stiff solids, large steps) or an explicit method such as rk4");
+    ok = false;
+  }
   if (!ok) {
     if (!spec.name.empty()) failed_.push_back(spec.name);
     return;
