@@ -21,6 +21,7 @@ constexpr const char* kVelocity = h5md::kPointsVelocity.value;
 constexpr const char* kTime = h5md::kPointsPosition.time;
 constexpr const char* kSprings = h5md::kSprings;
 constexpr const char* kTriangles = h5md::kTriangles;
+constexpr const char* kTetrahedra = h5md::kTetrahedra;
 constexpr const char* kBodyPosition = h5md::kBodiesPosition.value;
 constexpr const char* kBodyVelocity = h5md::kBodiesVelocity.value;
 constexpr const char* kBodyOrientation = h5md::kBodiesOrientation.value;
@@ -68,6 +69,7 @@ struct Contents {
   std::int64_t particles = 0;
   std::int64_t springs = 0;
   std::int64_t triangles = 0;  ///< cloth surface (/connectivity/triangles)
+  std::int64_t tetrahedra = 0;  ///< solid elements (/connectivity/tetrahedra)
   std::int64_t bodies = 0;     ///< rigid bodies, drawn as their centres
   std::vector<double> times;   ///< the clock: particles' and bodies' samples are the same frames
   std::int64_t sample_count = -1;  ///< the series' rows when not times.size() (a size estimate)
@@ -92,6 +94,9 @@ Contents read_contents(const std::string& h5_path) {
     if (h5::has_link(file, kTriangles)) {
       c.triangles = static_cast<std::int64_t>(h5::dataset_dims(file, kTriangles).at(0));
     }
+    if (h5::has_link(file, kTetrahedra)) {
+      c.tetrahedra = static_cast<std::int64_t>(h5::dataset_dims(file, kTetrahedra).at(0));
+    }
     for (const char* name : {h5md::kPointsMass, h5md::kPointsRadius, h5md::kPointsCharge}) {
       if (h5::has_link(file, name)) c.scalars.push_back(name);
     }
@@ -102,7 +107,7 @@ Contents read_contents(const std::string& h5_path) {
 }
 
 /// What a temporal collection shows.
-enum class Kind { kParticles, kSprings, kTriangles, kBodies };
+enum class Kind { kParticles, kSprings, kTriangles, kBodies, kTetrahedra };
 
 const char* kind_name(Kind kind) {
   switch (kind) {
@@ -110,6 +115,7 @@ const char* kind_name(Kind kind) {
     case Kind::kSprings: return "springs";
     case Kind::kTriangles: return "cloth";
     case Kind::kBodies: return "rigid_bodies";
+    case Kind::kTetrahedra: return "solids";
   }
   return "";
 }
@@ -131,15 +137,15 @@ void write_collection(std::ostream& out, const Contents& c, const std::string& f
   for (std::int64_t k = 0; k < static_cast<std::int64_t>(c.times.size()); ++k) {
     out << "      <Grid Name=\"" << name << '_' << k << "\" GridType=\"Uniform\">\n"
         << "        <Time Value=\"" << exact(c.times[static_cast<std::size_t>(k)]) << "\"/>\n";
-    if (kind == Kind::kSprings || kind == Kind::kTriangles) {
-      const bool lines = kind == Kind::kSprings;
-      const std::int64_t cells = lines ? c.springs : c.triangles;
-      const int per_cell = lines ? 2 : 3;
-      out << "        <Topology TopologyType=\"" << (lines ? "Polyline" : "Triangle") << "\" NumberOfElements=\""
-          << cells << "\" NodesPerElement=\"" << per_cell << "\">\n"
+    if (kind == Kind::kSprings || kind == Kind::kTriangles || kind == Kind::kTetrahedra) {
+      const bool lines = kind == Kind::kSprings, tets = kind == Kind::kTetrahedra;
+      const std::int64_t cells = lines ? c.springs : tets ? c.tetrahedra : c.triangles;
+      const int per_cell = lines ? 2 : tets ? 4 : 3;
+      out << "        <Topology TopologyType=\"" << (lines ? "Polyline" : tets ? "Tetrahedron" : "Triangle")
+          << "\" NumberOfElements=\"" << cells << "\" NodesPerElement=\"" << per_cell << "\">\n"
           << "          <DataItem Dimensions=\"" << cells << ' ' << per_cell
           << "\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" << file << ':'
-          << (lines ? kSprings : kTriangles) << "</DataItem>\n"
+          << (lines ? kSprings : tets ? kTetrahedra : kTriangles) << "</DataItem>\n"
           << "        </Topology>\n";
     } else {
       out << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << nodes
@@ -191,6 +197,7 @@ double estimate_xdmf_sidecar_bytes(const SidecarShape& shape) {
   c.bodies = static_cast<std::int64_t>(std::min(shape.bodies, 9.0e15));
   c.springs = static_cast<std::int64_t>(std::min(shape.springs, 9.0e15));
   c.triangles = static_cast<std::int64_t>(std::min(shape.triangles, 9.0e15));
+  c.tetrahedra = static_cast<std::int64_t>(std::min(shape.tetrahedra, 9.0e15));
   c.sample_count = static_cast<std::int64_t>(std::min(samples, 9.0e15));
   if (c.particles > 0) c.scalars.push_back(h5md::kPointsMass);
   if (shape.radius) c.scalars.push_back(h5md::kPointsRadius);
@@ -212,6 +219,7 @@ double estimate_xdmf_sidecar_bytes(const SidecarShape& shape) {
   if (c.particles > 0) kinds.push_back(Kind::kParticles);
   if (c.springs > 0 && c.particles > 0) kinds.push_back(Kind::kSprings);
   if (c.triangles > 0 && c.particles > 0) kinds.push_back(Kind::kTriangles);
+  if (c.tetrahedra > 0 && c.particles > 0) kinds.push_back(Kind::kTetrahedra);
   if (c.bodies > 0) kinds.push_back(Kind::kBodies);
   for (const Kind kind : kinds) {
     const double envelope = text_bytes(kind, 0);
@@ -247,6 +255,7 @@ std::string write_xdmf_sidecar(const std::string& read_from, const std::string& 
     if (c.particles > 0) write_collection(out, c, file, Kind::kParticles);
     if (c.springs > 0) write_collection(out, c, file, Kind::kSprings);
     if (c.triangles > 0) write_collection(out, c, file, Kind::kTriangles);
+    if (c.tetrahedra > 0) write_collection(out, c, file, Kind::kTetrahedra);
     if (c.bodies > 0) write_collection(out, c, file, Kind::kBodies);
     out << "  </Domain>\n</Xdmf>\n";
     out.flush();

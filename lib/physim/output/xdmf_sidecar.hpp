@@ -14,6 +14,8 @@
 ///       /connectivity/springs
 ///     Grid "cloth" (when there are cloth triangles): the same geometry with
 ///       Triangle topology from /connectivity/triangles
+///     Grid "solids" (when there are tetrahedra): the same geometry with
+///       Tetrahedron topology from /connectivity/tetrahedra
 ///     Grid "rigid_bodies" (when there are bodies): Polyvertex of the B body
 ///       centres from /particles/rigid_bodies/position, with velocity,
 ///       angular_velocity and orientation (w, x, y, z) as node attributes
@@ -42,6 +44,7 @@ struct SidecarShape {
   double particles = 0.0;
   double springs = 0.0;
   double triangles = 0.0;
+  double tetrahedra = 0.0;
   double bodies = 0.0;
   bool radius = false;   ///< /particles/points/radius is written
   bool charge = false;   ///< /particles/points/charge is written

@@ -103,6 +103,7 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
   sidecar.particles = in.particles;
   sidecar.springs = in.springs;
   sidecar.triangles = in.triangles;
+  sidecar.tetrahedra = in.tetrahedra;
   sidecar.bodies = in.bodies;
   sidecar.radius = in.radius;
   sidecar.charge = in.charge;
