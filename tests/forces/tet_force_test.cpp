@@ -145,7 +145,7 @@ TEST_CASE("solid scene keys: materials, pins by region, located errors", "[solid
       load(text);
     } catch (const SceneError& e) {
       const Diagnostic& d = e.diagnostics().at(0);
-      return std::to_string(d.line) + ":" + std::to_string(d.column) + " " + d.path + ": " + d.message;
+      return std::to_string(d.line) + ":" + std::to_string(d.column) + " " + d.path + ": " + d.message + " | " + d.hint;
     }
     return "accepted";
   };

@@ -54,9 +54,9 @@ TEST_CASE("solid column hanging from its top face stretches by rho g L^2 / (2 E)
       double t = 0.0;
       for (int step = 0; step < 8; ++step) REQUIRE(method.step(s.system, t, 100.0, y).accepted);
       const ConstParticleView p(s.model.layout, y);
-      // The bottom face (k = 8): 4 particles.
+      // The free bottom face (k = 0, z = 0; the top k = 8 is pinned): 4 particles.
       double bottom = 0.0;
-      for (Index i = 0; i < 4; ++i) bottom += -(p.x(2, 8 * 4 + i) - 0.0) / 4.0;
+      for (Index i = 0; i < 4; ++i) bottom += -(p.x(2, i) - 0.0) / 4.0;
       CAPTURE(bottom, tip);
       CHECK(std::abs(bottom - tip) <= rho * g * h * h / (8.0 * E));
       // Halfway down (k = 4, depth s = L/2): u = rho g (L^2 - L^2/4) / (2 E) = 3/4 tip.

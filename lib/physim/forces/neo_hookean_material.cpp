@@ -2,7 +2,9 @@
 // Simulation", ACM TOG 37(2), 2018, eq. 14 and section 3.4):
 //   Psi = mu'/2 (I_C - 3) + lambda'/2 (J - alpha)^2 - mu'/2 log(I_C + 1),
 //   I_C = |F|^2, J = det F, alpha, mu', lambda' as below.
-// No log J: finite for inverted and collapsed elements (J <= 0).
+// No log J: finite for inverted and collapsed elements (J <= 0). Psi is
+// shifted by its rest value, lambda'/2 (1 - alpha)^2 - mu'/2 log 4, so that
+// Psi(I) = 0 (the paper's form is not zero at rest; forces do not change).
 // Rest stress: P(I) = (3/4 mu' + lambda' (1 - alpha)) I = 0 gives
 //   alpha = 1 + 3 mu' / (4 lambda').
 // Lame re-parametrisation: expanding Psi to second order in H = F - I,
@@ -44,7 +46,8 @@ double energy(const Eigen::Matrix3d& F, double mu, double lambda) {
   const Parameters p = reparametrise(mu, lambda);
   const double ic = F.squaredNorm();
   const double j = F.determinant() - p.alpha;
-  return 0.5 * p.mu * (ic - 3.0) + 0.5 * p.lambda * j * j - 0.5 * p.mu * std::log(ic + 1.0);
+  const double rest = 0.5 * p.lambda * (1.0 - p.alpha) * (1.0 - p.alpha) - 0.5 * p.mu * std::log(4.0);
+  return 0.5 * p.mu * (ic - 3.0) + 0.5 * p.lambda * j * j - 0.5 * p.mu * std::log(ic + 1.0) - rest;
 }
 
 Eigen::Matrix3d stress(const Eigen::Matrix3d& F, double mu, double lambda) {

@@ -27,8 +27,9 @@
 /// Springs with stiffness 0 are not constraints here (their dampers are dropped).
 /// Particles with inverse mass 0 (fixed, pinned) are not moved.
 ///
-/// Contacts (planes, particle spheres: pbd/contact_projector.hpp) are projected
-/// after the distance sweep of every iteration, so each iteration ends on them;
+/// Tetrahedral solids (pbd/tet_projector.hpp) are swept after the springs in
+/// every iteration. Contacts (planes, particle spheres: pbd/contact_projector.hpp)
+/// are projected after those sweeps in every iteration, so each iteration ends on them;
 /// then, with rigid bodies, the body contacts (pbd/body_projector.hpp).
 #include <memory>
 #include <vector>
@@ -39,6 +40,7 @@
 #include "physim/pbd/constraint_colouring.hpp"
 #include "physim/pbd/body_projector.hpp"
 #include "physim/pbd/contact_projector.hpp"
+#include "physim/pbd/tet_projector.hpp"
 
 namespace physim::pbd {
 
@@ -102,6 +104,7 @@ class DistanceProjector final : public integrators::PositionProjector {
   std::vector<double> start_vector_[3];  ///< x_a - x_b at the substep's start (damped constraints) [m]
   double cached_h_ = 0.0;
   ContactProjector contacts_;
+  TetProjector tets_;  ///< solids' elements; inactive without
   /// Rigid bodies (null without): their prediction, contacts and velocity pass,
   /// serial, after the particle contacts of every iteration.
   std::unique_ptr<BodyProjector> bodies_;

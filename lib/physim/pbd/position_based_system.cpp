@@ -9,6 +9,7 @@ namespace {
 Model without_springs(const Model& model) {
   Model external = model;
   external.springs = SpringSet{};
+  external.tets = TetSet{};  // projected as constraints (tet_projector.hpp)
   return external;
 }
 

@@ -112,7 +112,8 @@ void GeneratorReader::read_solid(const YAML::Node& item, const std::string& path
   ok = r.number("density", Bound::kPositive, spec.density) && ok;
   const bool radius_ok = r.number("particle_radius", Bound::kNonNegative, spec.particle_radius);
   ok = radius_ok && ok;
-  ok = read_material(sink_, r, material) && ok;
+  const bool material_ok = read_material(sink_, r, material);
+  ok = material_ok && ok;
   bool lattice_ok = false;
   if (const Field* f = r.find("lattice")) {
     if (!f->value.IsMap()) {
@@ -148,14 +149,24 @@ void GeneratorReader::read_solid(const YAML::Node& item, const std::string& path
     }
   }
   ok = lattice_ok && read_pin_region(sink_, r, spec, spec.pins) && ok;
-  // Position-based methods would take the elastic forces into their prediction,
-  // explicitly: stable only at steps an explicit method needs anyway.
+  // Position-based methods project Macklin & Mueller's Neo-Hookean constraints
+  // (pbd/tet_projector.hpp): no corotated model and no viscosity there.
   const integrators::IntegratorInfo* method = integrators::find_integrator(desc_.solver.integrator);
-  if (method != nullptr && method->position_based && r.find("name") != nullptr) {
-    sink_.error(r.find("name")->mark(), r.path_of("name"),
-                "solids are not supported under " + desc_.solver.integrator + " yet",
-                "use implicit_euler (stiff solids, large steps) or an explicit method such as rk4");
-    ok = false;
+  if (method != nullptr && method->position_based && material_ok) {
+    const YAML::Node m = r.find("material")->value;
+    const std::string m_path = r.path_of("material");
+    if (material.model != TetMaterialModel::kNeoHookean) {
+      sink_.error(m["model"].Mark(), m_path + ".model",
+                  desc_.solver.integrator + " projects Neo-Hookean constraints: the corotated model is an ODE force",
+                  "use model: neo_hookean, or implicit_euler / an explicit method for corotated solids");
+      ok = false;
+    }
+    if (material.damping > 0.0) {
+      sink_.error(m["damping"].Mark(), m_path + ".damping",
+                  "the solids' viscosity is not supported under " + desc_.solver.integrator + " yet",
+                  "remove damping (the position-based step dissipates by itself), or use implicit_euler");
+      ok = false;
+    }
   }
   if (!ok) {
     if (!spec.name.empty()) failed_.push_back(spec.name);
