@@ -1,5 +1,6 @@
 #include "physim/pbd/tet_projector.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace physim::pbd {
