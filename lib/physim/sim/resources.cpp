@@ -40,6 +40,12 @@ constexpr double kAdaptiveVectors = 12.0;
 constexpr double kBytesPerSpringExplicit = 135.0;
 constexpr double kBytesPerSpringPositionBased = 245.0;
 constexpr double kBytesPerSpringImplicit = 2040.0;
+/// A tetrahedral element: its scene and model rows (vertices, Dm^-1, volume,
+/// moduli: ~140 B each) and the position-based copy; under implicit_euler also
+/// its 144 Jacobian triplets per force kind (16 B each and an 8 B slot) and its
+/// share of the assembled matrices. Counted from the arrays, not fitted.
+constexpr double kBytesPerTetExplicit = 300.0;
+constexpr double kBytesPerTetImplicit = 8000.0;
 /// A rigid body: its description, model rows, contact cache and manifold slots.
 constexpr double kBytesPerBody = 4.0e3;
 /// Frames: the render module with OSMesa, libLLVM, llvmpipe's threads and its
@@ -74,7 +80,8 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
   if (method != nullptr && method->position_based) per_spring = kBytesPerSpringPositionBased;
   const double pairwise = in.pairwise ? 24.0 * in.threads * in.particles : 0.0;
   double run = in.particles * kBytesPerParticle + kBytesPerStateValue * state_values * vectors + pairwise +
-               in.springs * per_spring + in.bodies * kBytesPerBody + 3.0 * in.scene_bytes;
+               in.springs * per_spring + in.bodies * kBytesPerBody + 3.0 * in.scene_bytes +
+               in.tetrahedra * (method != nullptr && method->implicit ? kBytesPerTetImplicit : kBytesPerTetExplicit);
   if (in.frame_pixels > 0.0) run += kFramesFixedBytes + kBytesPerFramePixel * in.frame_pixels;
   const double parse = parse_memory_bytes(in.scene_bytes, in.yaml_nodes);
   e.parse_bytes = parse > run ? parse : 0.0;
