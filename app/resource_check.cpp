@@ -110,6 +110,7 @@ sim::ResourceInputs resource_inputs(const scene::SceneDesc& scene, const sim::Si
   in.springs = static_cast<double>(particle_springs) + plan.counts.listed_springs + plan.counts.generated_springs;
   in.triangles = static_cast<double>(scene.triangles.size()) + plan.counts.generated_triangles;
   in.tetrahedra = plan.counts.generated_tetrahedra;
+  for (const scene::SolidDesc& solid : scene.solids) in.tetrahedra += static_cast<double>(solid.tets.size());
   in.bodies = static_cast<double>(scene.rigid_bodies.size()) + plan.counts.rigid_bodies;
   particle_facts(scene, in);
   in.name_bytes += plan.counts.generated_name_bytes;
