@@ -7,9 +7,9 @@
 # q L^4 / (8 E I) = 2.9 cm at the tip (q = rho g A, I = b h^3 / 12); two linear
 # tetrahedra across the thickness are stiffer in bending than the continuum
 # (shear locking), so the lattice's tip settles higher: measured 1.38 cm below
-# its start from t = 1 s on (after a first swing to 2.1 cm); 8 s of wall time.
+# its start by t = 1 s (after a first swing to 2.1 cm).
 name: cantilever_beam
-duration: 1.5
+duration: 1.0
 solver: {integrator: implicit_euler, dt: 1.0e-2}
 output: {rate: 50}
 gravity: [0, 0, -9.81]

@@ -3,11 +3,11 @@
 # tetrahedra, E = 2e4 Pa, nu = 0.4, 1000 kg/m^3, damping beta = 2e-3 s) dropped
 # from 0.5 m onto a floor (restitution 0, friction 0.5). It falls freely (its
 # centre of mass as a point), lands at about 0.32 s (117 J of kinetic energy),
-# squashes and wobbles on the floor; by 1.5 s 0.34 J of motion is left. rk4 at 1 ms: the element wave speed sqrt((lambda + 2 mu)
+# squashes and wobbles on the floor; by 1 s 3.6 J of motion is left. rk4 at 1 ms: the element wave speed sqrt((lambda + 2 mu)
 # / rho) = 6.5 m/s crosses a cell (7.5 cm) in 11 ms, so the step is stable; the
 # floor takes the particles' impacts as events (implicit_euler refuses collisions).
 name: jelly_fem
-duration: 1.5
+duration: 1.0
 solver: {integrator: rk4, dt: 1.0e-3}
 output: {rate: 60}
 gravity: [0, 0, -9.81]

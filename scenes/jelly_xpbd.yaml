@@ -5,9 +5,9 @@
 # Neo-Hookean constraints, the floor as a contact constraint (restitution 0,
 # friction 0.5). It lands at about 0.32 s, squashes and wobbles; the
 # position-based step damps the wobble itself (no damping key under xpbd):
-# 117 J of kinetic energy at impact, 3 J left at 1.5 s.
+# 117 J of kinetic energy at impact, 9 J left at 1 s.
 name: jelly_xpbd
-duration: 1.5
+duration: 1.0
 solver: {integrator: xpbd, dt: 2.0e-3, substeps: 4, iterations: 4}
 output: {rate: 60}
 gravity: [0, 0, -9.81]

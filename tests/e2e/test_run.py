@@ -92,7 +92,9 @@ def test_every_scene_runs_to_a_complete_h5md_file(scene, tmp_path):
         # Generators always make particle springs (cloth_on_ball: a sheet beside a body).
         has_springs = any(key in text.decode() for key in ("cloth:", "rope:", "soft_body:")) or (
             "springs:" in text.decode() and "rigid_bodies:" not in text.decode())
-        assert ("connectivity" in f) == has_springs
+        has_solids = "solid:" in text.decode()
+        assert ("connectivity" in f) == (has_springs or has_solids)
+        assert ("connectivity/tetrahedra" in f) == has_solids == ("observables/elastic_energy" in f)
         # Rigid bodies' orientations, renormalised after every step: unit to rounding.
         # (This is the run of the shipped rigid scenes; test_rigid_bodies.py does not
         # run them again: mixed_pile alone takes 78 s under the sanitizers.)
