@@ -8,7 +8,7 @@
 # 117 J of kinetic energy at impact, 9 J left at 1 s.
 name: jelly_xpbd
 duration: 1.0
-solver: {integrator: xpbd, dt: 2.0e-3, substeps: 4, iterations: 4}
+solver: {integrator: xpbd, dt: 2.0833333333333333e-3, substeps: 4, iterations: 4}
 output: {rate: 60}
 gravity: [0, 0, -9.81]
 planes:
