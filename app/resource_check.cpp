@@ -113,7 +113,7 @@ sim::ResourceInputs resource_inputs(const scene::SceneDesc& scene, const sim::Si
   particle_facts(scene, in);
   in.name_bytes += plan.counts.generated_name_bytes;
   in.radius = in.radius || plan.counts.generated_radius;
-  in.constraints = !scene.constraints.empty();
+  in.constraints = !scene.constraints.empty() || !scene.joints.empty();
   in.pairwise = scene.gravitation.has_value() || scene.coulomb.has_value();
   in.integrator = settings.integrator;
   in.adaptive = settings.control != sim::StepControl::kFixed;

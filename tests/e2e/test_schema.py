@@ -207,6 +207,17 @@ constraints:
   - {type: pin, particle: knot, to: {body: crate, anchor: [0.5, 0, 0]}}
 """
 
+# with every joint key (tests/constraints/joint_test.cpp runs them against truth).
+EVERY_JOINT_KEY = """\
+duration: 0.1
+rigid_bodies:
+  - {name: a, shape: box, size: [0.2, 0.2, 0.2], mass: 1, position: [0, 0, 1]}
+  - {name: b, shape: box, size: [0.2, 0.2, 0.2], mass: 1, position: [0.5, 0, 1]}
+joints:
+  - {name: hinge, type: hinge, bodies: [a, world], anchor: [0, 0, 1.5], axis: [0, 1, 0]}
+  - {type: universal, bodies: [b, a], anchor: [0.25, 0, 1], axes: [[1, 0, 0], [0, 0, 1]]}
+"""
+
 
 def schema_keys(schema):
     """Dotted paths of every property the schema defines."""
@@ -244,7 +255,7 @@ def document_keys(value, prefix=""):
 
 def test_a_scene_with_every_schema_key_passes_schema_and_loader(physim_bin, schema, validator, tmp_path):
     keys = set()
-    for text in (EVERY_KEY, EVERY_PBD_KEY, EVERY_RIGID_KEY):
+    for text in (EVERY_KEY, EVERY_PBD_KEY, EVERY_RIGID_KEY, EVERY_JOINT_KEY):
         scene = tmp_path / "every_key.yaml"
         scene.write_text(text)
         document = yaml.load(text, Loader=Yaml12Loader)

@@ -58,6 +58,12 @@ BodyContactSolver::BodyContactSolver(const Model& model)
   omega_.setZero(3, static_cast<Index>(total));
   lo_.resize(3, model.body_count());
   hi_.resize(3, model.body_count());
+  const constraints::JointSet& joints = model.constraints.joints;
+  for (Index k = 0; k < joints.size(); ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    if (joints.body_b[u] >= 0) joined_.emplace_back(std::minmax(joints.body_a[u], joints.body_b[u]));
+  }
+  std::sort(joined_.begin(), joined_.end());
   poses_.resize(n);
   pushed_.resize(total);
   impact_.resize(total);
@@ -181,6 +187,7 @@ void BodyContactSolver::find_contacts(const VectorXd& y, double h, double bounce
   std::sort(pairs_.begin(), pairs_.end());
   std::array<ContactPoint, kMaxManifoldPoints> manifold;
   for (const auto& [a, b] : pairs_) {
+    if (joined(a, b)) continue;  // jointed bodies do not collide with each other
     const int count = collide_shapes(poses_[static_cast<std::size_t>(a)], poses_[static_cast<std::size_t>(b)],
                                      kContactMargin, manifold.data());
     const std::uint64_t pair = (static_cast<std::uint64_t>(plane_count_ + a) << 32) | static_cast<std::uint64_t>(plane_count_ + b);

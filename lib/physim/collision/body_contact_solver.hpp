@@ -67,6 +67,7 @@
 /// `restitution` / `friction` (collisions.*), mixed with the body's as above.
 /// The impulse changes the particle's velocity v += J/m; a particle that took
 /// a resting impulse moves from the step's start as a body does (step 4).
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -180,6 +181,10 @@ class BodyContactSolver {
   std::vector<ShapePose> poses_;
   BroadPhase broad_phase_;
   std::vector<std::pair<int, int>> pairs_;
+  std::vector<std::pair<int, int>> joined_;  ///< body pairs (a < b) held by a joint, sorted
+  bool joined(int a, int b) const {
+    return !joined_.empty() && std::binary_search(joined_.begin(), joined_.end(), std::pair<int, int>(std::minmax(a, b)));
+  }
   std::vector<SolverContact> contacts_, previous_;
   /// Per contact, for the sweeps: levers' cross products with n, t1, t2 and
   /// their images under the world inverse inertia, per body end (a: zero for a plane).

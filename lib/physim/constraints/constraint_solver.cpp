@@ -5,6 +5,7 @@
 
 #include "physim/constraints/circle_constraint.hpp"
 #include "physim/constraints/distance_constraint.hpp"
+#include "physim/constraints/joint_kinds.hpp"
 #include "physim/constraints/pin_constraint.hpp"
 #include "physim/constraints/plane_constraint.hpp"
 #include "physim/core/assert.hpp"
@@ -29,11 +30,12 @@ ConstraintSolver::ConstraintSolver(const ConstraintSet& set, const std::vector<d
       bodies_(std::move(bodies)),
       inv_inertia_world_(bodies_.inv_inertia.size(), Eigen::Matrix3d::Zero()) {
   inv_mass_.insert(inv_mass_.end(), bodies_.inv_mass.begin(), bodies_.inv_mass.end());
-  // Rows, kind by kind: pins, distances, circles, planes.
+  // Rows, kind by kind: pins, distances, circles, planes, joints.
   append_pin_rows(set.pins, particle_count_, topology_);
   append_distance_rows(set.distances, particle_count_, topology_);
   append_circle_rows(set.circles, topology_);
   append_plane_rows(set.planes, topology_);
+  append_joint_rows(set.joints, particle_count_, topology_);
   const Index m = topology_.size();
   PHYSIM_DEMAND(m == set.row_count());
   rows_.resize(m);
@@ -120,6 +122,8 @@ void ConstraintSolver::evaluate_rows(const KinematicView& s) {
   evaluate_circles(set_.circles, first, s, rows_);
   first += 2 * set_.circles.size();
   evaluate_planes(set_.planes, first, s, rows_);
+  first += set_.planes.size();
+  if (set_.joints.size() > 0) evaluate_joints(set_.joints, first, s, rows_);
 }
 
 double ConstraintSolver::weighted_product(int end, int row_i, bool b_i, int row_j, bool b_j) const {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "physim/core/types.hpp"
+#include "physim/model/joint_set.hpp"
 
 namespace physim::constraints {
 
@@ -86,6 +87,7 @@ struct ConstraintSet {
   DistanceSet distances;
   CircleSet circles;
   PlaneSet planes;
+  JointSet joints;  ///< between rigid bodies (model/joint_set.hpp); rows after the planes'
   Feedback feedback;
   bool projection = false;  ///< project onto C = 0, C' = 0 after every accepted step
   std::vector<std::string> labels;  ///< per scene constraint, e.g. "constraints[2] (distance a-b)"
@@ -98,14 +100,16 @@ struct ConstraintSet {
       }
       return false;
     };
-    return any(pins.body) || any(pins.other_body) || any(distances.body_a) || any(distances.body_b);
+    return joints.size() > 0 || any(pins.body) || any(pins.other_body) || any(distances.body_a) ||
+           any(distances.body_b);
   }
   bool empty() const {
-    return pins.size() + distances.size() + circles.size() + planes.size() == 0;
+    return pins.size() + distances.size() + circles.size() + planes.size() + joints.size() == 0;
   }
-  /// Scalar constraint rows: 3 per pin, 1 per distance, 2 per circle, 1 per plane.
+  /// Scalar constraint rows: 3 per pin, 1 per distance, 2 per circle, 1 per plane,
+  /// and the joints' (JointSet::row_count()).
   Index row_count() const {
-    return 3 * pins.size() + distances.size() + 2 * circles.size() + planes.size();
+    return 3 * pins.size() + distances.size() + 2 * circles.size() + planes.size() + joints.row_count();
   }
 };
 

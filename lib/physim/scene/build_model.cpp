@@ -12,12 +12,41 @@ namespace physim::scene {
 
 namespace {
 
+/// The joints: anchors and frames from the world at t = 0 into each body's frame.
+void build_joints(const SceneDesc& scene, constraints::ConstraintSet& set) {
+  constraints::JointSet& joints = set.joints;
+  for (std::size_t k = 0; k < scene.joints.size(); ++k) {
+    const JointDesc& j = scene.joints[k];
+    joints.type.push_back(j.type);
+    joints.body_a.push_back(j.body_a);
+    joints.body_b.push_back(j.body_b);
+    for (const int body : {j.body_a, j.body_b}) {
+      Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+      Vec3 x = Vec3::Zero();
+      if (body >= 0) {
+        const RigidBodyDesc& b = scene.rigid_bodies[static_cast<std::size_t>(body)];
+        const Vec4d& q = b.orientation;
+        r = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+        x = b.position;
+      }
+      (body == j.body_a ? joints.anchor_a : joints.anchor_b).push_back(r.transpose() * (j.anchor - x));
+      (body == j.body_a ? joints.frame_a : joints.frame_b).push_back(r.transpose() * j.frame);
+    }
+    joints.source.push_back(static_cast<int>(set.labels.size()));
+    auto body_name = [&](int body) {
+      return body >= 0 ? "'" + scene.rigid_bodies[static_cast<std::size_t>(body)].name + "'" : std::string("world");
+    };
+    set.labels.push_back("joints[" + std::to_string(k) + "] (" + constraints::kJointTypeNames[static_cast<int>(j.type)] +
+                         " '" + j.name + "' " + body_name(j.body_a) + "-" + body_name(j.body_b) + ")");
+  }
+}
+
 /// The constraint sets of the Model, kind by kind, with a label per scene constraint.
 void build_constraints(const SceneDesc& scene, Model& model) {
   constraints::ConstraintSet& set = model.constraints;
   set.feedback.stiffness = scene.solver.constraint_stiffness;
   set.feedback.damping = scene.solver.constraint_damping;
-  set.projection = scene.solver.constraint_projection && !scene.constraints.empty();
+  set.projection = scene.solver.constraint_projection && !scene.constraints.empty();  // (joints refuse it)
   auto name = [&](int i) { return "'" + model.particle_names[static_cast<size_t>(i)] + "'"; };
   auto end_name = [&](int particle, int body) {
     return body >= 0 ? "body '" + scene.rigid_bodies[static_cast<size_t>(body)].name + "'" : name(particle);
@@ -74,6 +103,7 @@ void build_constraints(const SceneDesc& scene, Model& model) {
     }
     set.labels.push_back("constraints[" + std::to_string(k) + "] (" + what + ")");
   }
+  build_joints(scene, set);
 }
 
 /// Rigid bodies: mass properties from the shape unless given, and body springs.

@@ -11,6 +11,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/core/types.hpp"
 #include "physim/model/body_shape.hpp"
+#include "physim/model/joint_set.hpp"
 #include "physim/integrators/solver_options.hpp"
 
 namespace physim::scene {
@@ -155,6 +156,18 @@ struct RigidBodyDesc {
   double torsional_friction = 0.0;  ///< [m] spin about the normal: |tau_twist| <= this x the normal force
 };
 
+/// One joint (`joints[k]`), see model/joint_set.hpp and scenes/README.md "Joints".
+struct JointDesc {
+  std::string name;              ///< unique among joints; default "joint<index>"
+  constraints::JointType type = constraints::JointType::kBall;
+  int body_a = 0;                ///< rigid-body index
+  int body_b = -1;               ///< rigid-body index, or -1 for the world
+  Vec3 anchor = Vec3::Zero();    ///< [m] world point at t = 0
+  /// The joint frame in the world at t = 0, orthonormal columns: e0 the axis
+  /// (universal: a1, e1 = a2), identity for ball and fixed joints.
+  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
+};
+
 /// A loaded, validated scene.
 struct SceneDesc {
   std::string name;          ///< default: the scene file stem
@@ -173,6 +186,7 @@ struct SceneDesc {
   std::vector<PlaneDesc> planes;
   CollisionsDesc collisions;
   std::vector<RigidBodyDesc> rigid_bodies;
+  std::vector<JointDesc> joints;
   /// Where the scene set solver.rtol, atol, dt_min or dt_max (path and
   /// position, no message): keys that only step-size control reads, so that a
   /// fixed-step run can say it ignores them (app/scene_warnings.hpp).

@@ -47,6 +47,7 @@ extern const KeyTable kGravitationKeys;
 extern const KeyTable kCoulombKeys;
 extern const KeyTable kRigidBodyKeys;
 extern const KeyTable kSpringEndKeys;
+extern const KeyTable kJointKeys;  // joint_keys.cpp
 // Generators (generator_keys.cpp).
 extern const KeyTable kClothKeys;
 extern const KeyTable kClothStiffnessKeys;

@@ -22,6 +22,7 @@
 #include "physim/core/format.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/scene/constraint_reader.hpp"
+#include "physim/scene/joint_reader.hpp"
 #include "physim/scene/did_you_mean.hpp"
 #include "physim/scene/frames_reader.hpp"
 #include "physim/scene/generator_reader.hpp"
@@ -133,6 +134,7 @@ void SceneValidator::validate(const YAML::Node& root) {
         },
         position_ok, desc_, bodies_);
   }
+  if (const Field* f = top.find("joints")) read_joints(sink_, *f, top.path_of("joints"), desc_, bodies_);
   if (const Field* f = top.find("planes")) read_planes(*f, top.path_of("planes"));
   if (const Field* f = top.find("collisions")) read_collisions(*f, top.path_of("collisions"));
   check_collision_scene(top);

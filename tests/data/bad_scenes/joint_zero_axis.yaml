@@ -1,0 +1,9 @@
+# expect: 9:67 joints[0].axis: must not be the zero vector
+# schema: accept
+# a hinge axis of zero length
+duration: 1.0
+rigid_bodies:
+  - {name: door, shape: box, size: [0.8, 0.05, 2.0], mass: 20.0, position: [0.4, 0, 1.0]}
+  - {name: frame, shape: box, size: [0.1, 0.1, 2.0], mass: 5.0, position: [-0.1, 0, 1.0]}
+joints:
+  - {type: hinge, bodies: [door, world], anchor: [0, 0, 1], axis: [0, 0, 0]}
