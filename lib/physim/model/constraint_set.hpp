@@ -6,7 +6,7 @@
 /// Each kind is a structure-of-arrays set, and each kind's C, its Jacobian J
 /// and J-dot q-dot live in its own file (pin_, distance_, circle_,
 /// plane_constraint.hpp in constraints/). Every constraint row touches at most two particles.
-/// The constraint functions are all written so that C is a length [m]:
+/// The particle kinds write C as a length [m] (joint angle rows: [1]):
 ///   pin       C = x - p                                   (3 rows)
 ///   distance  C = (|x_a - x_b|^2 - L^2) / (2 L)            (1 row; = |d| - L to first order)
 ///   circle    C = (n . (x - c), (|x - c|^2 - R^2) / (2 R))   (2 rows: plane of the wire, sphere)

@@ -31,7 +31,13 @@ JointType type_of(const std::string& name) {
 }
 
 std::string format_vec3(const Vec3& v) {
-  return "[" + format_number(v[0], 9) + ", " + format_number(v[1], 9) + ", " + format_number(v[2], 9) + "]";
+  std::string out = "[";
+  for (int i = 0; i < 3; ++i) {
+    if (i > 0) out += ", ";
+    out += format_number(v[i], 9);
+  }
+  out += "]";
+  return out;
 }
 
 /// A unit vector normal to unit n: n x (the world axis least aligned with n), normalised.
