@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <random>
 #include <string>
 
@@ -27,10 +28,17 @@ std::string num(double v) {
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
   return buffer;
 }
-std::string vec(const Vec3& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
-std::string quat(const Eigen::Quaterniond& q) {
-  return "[" + num(q.w()) + ", " + num(q.x()) + ", " + num(q.y()) + ", " + num(q.z()) + "]";
+std::string list(std::initializer_list<double> values) {
+  std::string out = "[";
+  for (const double v : values) {
+    if (out.size() > 1) out += ", ";
+    out += num(v);
+  }
+  out += "]";
+  return out;
 }
+std::string vec(const Vec3& v) { return list({v[0], v[1], v[2]}); }
+std::string quat(const Eigen::Quaterniond& q) { return list({q.w(), q.x(), q.y(), q.z()}); }
 
 /// K(m) = K(k^2 = m) by the arithmetic-geometric mean: K = pi / (2 AGM(1, sqrt(1 - m))).
 /// The AGM converges quadratically: 8 iterations reach round-off for m <= 0.9.
@@ -199,8 +207,8 @@ TEST_CASE("hinge: a physical pendulum swings with period 4 sqrt(I_p/(M g d)) K(s
         [&](const Sample& sample) { return sample.y[px] / mass; });
     REQUIRE(times.size() >= 2);
     const double measured = 2.0 * (times.back() - times.front()) / static_cast<double>(times.size() - 1);
-    INFO("theta0 " << theta0 << ": measured " << measured << " s, exact " << exact << " s, "
-                   << out.result.stats.accepted_steps << " steps");
+    INFO("theta0 " << theta0 << ": measured " << measured << " s, exact " << exact << " s, relative error "
+                   << std::abs(measured - exact) / exact << ", " << out.result.stats.accepted_steps << " steps");
     // Error budget: dopri5 at rtol 1e-11 over two periods (~1e-10 relative in the
     // phase), the Hermite crossings (1e-12), and the feedback, which acts on C at
     // the integration-error level only: 1e-6 holds with a wide margin, while an
