@@ -6,7 +6,7 @@
 /// Each kind is a structure-of-arrays set, and each kind's C, its Jacobian J
 /// and J-dot q-dot live in its own file (pin_, distance_, circle_,
 /// plane_constraint.hpp in constraints/). Every constraint row touches at most two particles.
-/// The constraint functions are all written so that C is a length [m]:
+/// The particle kinds write C as a length [m] (joint angle rows: [1]):
 ///   pin       C = x - p                                   (3 rows)
 ///   distance  C = (|x_a - x_b|^2 - L^2) / (2 L)            (1 row; = |d| - L to first order)
 ///   circle    C = (n . (x - c), (|x - c|^2 - R^2) / (2 R))   (2 rows: plane of the wire, sphere)
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "physim/core/types.hpp"
+#include "physim/model/joint_set.hpp"
 
 namespace physim::constraints {
 
@@ -86,6 +87,7 @@ struct ConstraintSet {
   DistanceSet distances;
   CircleSet circles;
   PlaneSet planes;
+  JointSet joints;  ///< between rigid bodies (model/joint_set.hpp); rows after the planes'
   Feedback feedback;
   bool projection = false;  ///< project onto C = 0, C' = 0 after every accepted step
   std::vector<std::string> labels;  ///< per scene constraint, e.g. "constraints[2] (distance a-b)"
@@ -98,14 +100,16 @@ struct ConstraintSet {
       }
       return false;
     };
-    return any(pins.body) || any(pins.other_body) || any(distances.body_a) || any(distances.body_b);
+    return joints.size() > 0 || any(pins.body) || any(pins.other_body) || any(distances.body_a) ||
+           any(distances.body_b);
   }
   bool empty() const {
-    return pins.size() + distances.size() + circles.size() + planes.size() == 0;
+    return pins.size() + distances.size() + circles.size() + planes.size() + joints.size() == 0;
   }
-  /// Scalar constraint rows: 3 per pin, 1 per distance, 2 per circle, 1 per plane.
+  /// Scalar constraint rows: 3 per pin, 1 per distance, 2 per circle, 1 per plane,
+  /// and the joints' (JointSet::row_count()).
   Index row_count() const {
-    return 3 * pins.size() + distances.size() + 2 * circles.size() + planes.size();
+    return 3 * pins.size() + distances.size() + 2 * circles.size() + planes.size() + joints.row_count();
   }
 };
 
