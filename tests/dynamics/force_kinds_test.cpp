@@ -69,6 +69,39 @@ const std::map<std::string, std::function<scene::SceneDesc()>>& test_models() {
            d.gravity = Vec3(0.0, 0.0, -9.81);
          });
        }},
+      // A uniform wind (its position term is constant: the model's Jacobian is
+      // the drag row's alone), inside a region holding every particle.
+      {"field_drag", [] {
+         return particles_with([](scene::SceneDesc& d) {
+           ForceField wind;
+           wind.velocity = Vec3(1.0, -2.0, 0.5);
+           wind.drag = 0.7;
+           wind.bounded = true;
+           wind.region = FieldRegion{Vec3::Constant(-1.0), Vec3::Constant(2.0)};
+           d.fields.push_back(wind);
+         });
+       }},
+      // Every type, with the position terms the Jacobian leaves to the explicit side.
+      {"fields", [] {
+         return particles_with([](scene::SceneDesc& d) {
+           ForceField wind;
+           wind.drag = 0.3;
+           wind.turbulence.amplitude = 1.0;
+           wind.turbulence.scale = 0.7;
+           ForceField vortex;
+           vortex.type = FieldType::kVortex;
+           vortex.strength = 0.4;
+           vortex.falloff = 1.0;
+           vortex.softening = 0.1;
+           ForceField attractor;
+           attractor.type = FieldType::kAttractor;
+           attractor.point = Vec3(0.5, 0.5, 0.5);
+           attractor.strength = -0.2;
+           attractor.falloff = 2.0;
+           attractor.softening = 0.1;
+           d.fields = {wind, vortex, attractor};
+         });
+       }},
   };
   return models;
 }

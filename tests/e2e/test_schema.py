@@ -160,6 +160,11 @@ constraints:
   - {type: distance, particle: d, point: [3, 0, 1], length: 1.0}
   - {type: circle, particle: e, center: [4, 0, 1], axis: [0, 1, 0], radius: 1.0}
   - {type: plane, particle: b, point: [0, 0, 0], normal: [0, 0, 1]}
+fields:
+  - {type: wind, velocity: [3, 0, 0], drag: 0.5, turbulence: {amplitude: 1.0, scale: 0.5, seed: 1},
+     region: {min: [-1, -1, -1], max: [5, 1, 1]}}
+  - {type: vortex, center: [0, 0, 0], axis: [0, 0, 1], strength: 2.0, falloff: 1.0, softening: 0.1}
+  - {type: attractor, point: [0, 0, 1], strength: 1.0, falloff: 2.0, softening: 0.1}
 """
 
 # The keys that need a position-based integrator (which refuses step doubling),
@@ -197,6 +202,9 @@ rigid_bodies:
      linear_damping: 0.1, angular_damping: 0.01, restitution: 0.5, friction: 0.4, rolling_friction: 0.002,
      torsional_friction: 0.001}
   - {name: ball, shape: sphere, size: 0.1, mass: 1, position: [1, 0, 1]}
+  - {name: paddle, shape: box, size: [0.1, 1, 1], mass: 1, position: [3, 0, 1],
+     motion: {keyframes: [{t: 0, position: [3, 0, 1], orientation: [1, 0, 0, 0]}, {t: 1, position: [4, 0, 1]},
+                          {t: 2, position: [3, 0, 1]}], interpolation: cubic, loop: true}}
 solver: {contact_iterations: 30}
 springs:
   - {between: [hook, {body: crate, anchor: [0, 0, 0.125]}], stiffness: 100.0}

@@ -50,7 +50,10 @@ BodyContactSolver::BodyContactSolver(const Model& model)
   rotation_.assign(total, Eigen::Matrix3d::Identity());
   inv_inertia_.assign(total, Eigen::Matrix3d::Zero());
   inv_mass_.assign(total, 0.0);
-  for (std::size_t k = 0; k < n; ++k) inv_mass_[k] = model.bodies.inv_mass[k];
+  // A keyframed body has infinite mass: impulses change nothing of it.
+  for (std::size_t k = 0; k < n; ++k) {
+    inv_mass_[k] = model.bodies.kinematic(static_cast<Index>(k)) ? 0.0 : model.bodies.inv_mass[k];
+  }
   for (Index i = 0; i < model.particle_count(); ++i) {
     inv_mass_[n + static_cast<std::size_t>(i)] = model.particles.inv_mass[static_cast<std::size_t>(i)];
   }
@@ -148,6 +151,7 @@ void BodyContactSolver::find_contacts(const VectorXd& y, double h, double bounce
     inv_inertia_[i] = rigid::world_inverse_inertia(rotation_[i], model_.bodies.inv_inertia[i]);
     velocity_.col(k) = model_.bodies.inv_mass[i] * view.P.col(k);
     omega_.col(k) = inv_inertia_[i] * view.L.col(k);
+    if (model_.bodies.kinematic(k)) inv_inertia_[i].setZero();  // its velocities are its motion's
     poses_[i].x = view.x.col(k);
     poses_[i].rotation = rotation_[i];
     const Vec3 half = shape_half_extents(poses_[i]);

@@ -72,7 +72,7 @@ Status eval_derivative(const Model& model, double t, const VectorXd& y, VectorXd
     a[3 * i + 1] = force[3 * i + 1] * w;
     a[3 * i + 2] = force[3 * i + 2] * w;
   }
-  if (model.body_count() > 0) rigid::write_body_derivative(model, y, ws.bodies, dydt);
+  if (model.body_count() > 0) rigid::write_body_derivative(model, t, y, ws.bodies, dydt);
   return Status::ok();
 }
 

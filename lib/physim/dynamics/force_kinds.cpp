@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "physim/forces/field_table.hpp"
 #include "physim/forces/pairwise_force.hpp"
 #include "physim/forces/spring_force.hpp"
 #include "physim/forces/uniform_forces.hpp"
@@ -94,6 +95,22 @@ void body_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& 
   if (m.body_springs.size() > 0) tally.add(rigid::body_spring_potential(m, y));
 }
 
+// Force fields (forces/field_table.hpp): their velocity term -c v (winds'
+// drag), exact Jacobian -c I; and their position term f0(x), whose Jacobian
+// (not symmetric, or not negative semidefinite) implicit Euler cannot take.
+bool has_field_drag(const Model& m) { return forces::fields_have_drag(m.fields); }
+void field_drag_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  const ConstParticleView p(m.layout, y);
+  forces::accumulate_field_drag(m.fields, p.x, p.v, ws.force);
+}
+void field_drag_jacobian(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::add_field_drag_jacobian(m.fields, ConstParticleView(m.layout, y).x, ws.linearisation.dfdv.triplets);
+}
+bool has_fields(const Model& m) { return !m.fields.empty(); }
+void field_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_field_forces(m.fields, m.particles, ConstParticleView(m.layout, y).x, ws.force);
+}
+
 constexpr std::array kForceKinds{
     ForceKind{.name = "gravity", .present = &has_gravity, .accumulate = &gravity_force,
               .potential = &gravity_potential, .fused = true},
@@ -108,6 +125,10 @@ constexpr std::array kForceKinds{
     // Body dampers do work without a potential; the springs and gravity have one.
     ForceKind{.name = "rigid_bodies", .present = &has_bodies, .accumulate = &body_forces,
               .potential = &body_potential, .dissipative = true},
+    // Fields do work without a potential (wind, swirl; the attractor's is left out).
+    ForceKind{.name = "field_drag", .present = &has_field_drag, .accumulate = &field_drag_force,
+              .dissipative = true, .jacobian = &field_drag_jacobian},
+    ForceKind{.name = "fields", .present = &has_fields, .accumulate = &field_force, .dissipative = true},
 };
 
 }  // namespace

@@ -11,6 +11,9 @@
 ///                        against 4 per spring), so it is treated explicitly; an
 ///                        implicit method then resolves its time scales (close
 ///                        encounters) no better than explicit Euler would.
+///   force fields         f, df/dv = -c I of the winds' drag; their position terms
+///                        f only (forces/field_table.hpp: not symmetric negative
+///                        semidefinite, so conjugate gradients cannot take them)
 ///   constraint forces    f only (Q_c = J^T lambda for the applied force at y): the
 ///                        multipliers are treated explicitly, see scenes/README.md "Constraints".
 /// The Jacobians are symmetric and, with the compression clamp, negative

@@ -9,6 +9,8 @@
 #include "physim/model/constraint_set.hpp"
 #include "physim/core/types.hpp"
 #include "physim/model/body_shape.hpp"
+#include "physim/model/force_field.hpp"
+#include "physim/model/keyframe_motion.hpp"
 #include "physim/state/state.hpp"
 
 namespace physim {
@@ -101,7 +103,16 @@ struct RigidBodySet {
   /// |tau_twist| <= torsional_friction N (MuJoCo's condim 6, in its units).
   std::vector<double> rolling_friction;
   std::vector<double> torsional_friction;
+  /// Keyframed (kinematic) bodies: index into `motions`, or -1 for a dynamic
+  /// body. A kinematic body follows its motion exactly (rigid/body_dynamics.hpp
+  /// apply_motions) and has infinite mass in every contact; its `mass` and
+  /// `inertia` only convert its velocities into the P and L of the state.
+  std::vector<int> motion;
+  std::vector<KeyframeMotion> motions;
   Index size() const { return static_cast<Index>(mass.size()); }
+  bool kinematic(Index k) const { return !motion.empty() && motion[static_cast<std::size_t>(k)] >= 0; }
+  bool any_kinematic() const { return !motions.empty(); }
+  const KeyframeMotion& motion_of(Index k) const { return motions[static_cast<std::size_t>(motion[static_cast<std::size_t>(k)])]; }
 };
 
 /// Springs with dampers of which at least one end is a point fixed in a rigid
@@ -127,6 +138,7 @@ struct Model {
   double drag = 0.0;            ///< nu [N s/m]
   std::optional<PairLaw> gravitation;  ///< coupling = -G
   std::optional<PairLaw> coulomb;      ///< coupling = k
+  std::vector<ForceField> fields;      ///< `fields:` in scene order (forces/field_table.hpp)
   constraints::ConstraintSet constraints;  ///< empty: no constraint solve
   std::vector<Plane> planes;
   std::optional<CollisionModel> collisions;  ///< null: no collision pass at all

@@ -86,14 +86,45 @@ void accumulate_body_forces(const Model& model, const VectorXd& y, BodyScratch& 
   }
 }
 
-void write_body_derivative(const Model& model, const VectorXd& /*y*/, const BodyScratch& s, VectorXd& dydt) {
+void write_body_derivative(const Model& model, double t, const VectorXd& /*y*/, const BodyScratch& s,
+                           VectorXd& dydt) {
   BodyView d(model.layout, dydt);
   for (Index k = 0; k < model.body_count(); ++k) {
+    if (model.bodies.kinematic(k)) {
+      const MotionSample m = model.bodies.motion_of(k).at(t);
+      d.x.col(k) = m.velocity;
+      d.q.col(k) = quaternion_rate(s.unit[static_cast<std::size_t>(k)], m.angular_velocity);
+      d.P.col(k).setZero();
+      d.L.col(k).setZero();
+      continue;
+    }
     d.x.col(k) = s.velocity.col(k);
     d.q.col(k) = quaternion_rate(s.unit[static_cast<std::size_t>(k)], s.omega.col(k));
     d.P.col(k) = s.force.col(k);
     d.L.col(k) = s.torque.col(k);
   }
+}
+
+bool apply_motions(const Model& model, double t, VectorXd& y) {
+  if (!model.bodies.any_kinematic()) return false;
+  BodyView b(model.layout, y);
+  bool changed = false;
+  for (Index k = 0; k < model.body_count(); ++k) {
+    if (!model.bodies.kinematic(k)) continue;
+    const auto i = static_cast<std::size_t>(k);
+    const MotionSample m = model.bodies.motion_of(k).at(t);
+    const Eigen::Matrix3d r = m.orientation.toRotationMatrix();
+    const Vec3 x = m.position;
+    const Vec4 q = to_wxyz(m.orientation);
+    const Vec3 p = model.bodies.mass[i] * m.velocity;
+    const Vec3 l = r * model.bodies.inertia[i] * r.transpose() * m.angular_velocity;
+    changed = changed || b.x.col(k) != x || b.q.col(k) != q || b.P.col(k) != p || b.L.col(k) != l;
+    b.x.col(k) = x;
+    b.q.col(k) = q;
+    b.P.col(k) = p;
+    b.L.col(k) = l;
+  }
+  return changed;
 }
 
 void normalise_quaternions(const StateLayout& layout, VectorXd& y) {

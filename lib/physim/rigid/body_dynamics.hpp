@@ -30,9 +30,16 @@ void compute_kinematics(const Model& model, const VectorXd& y, BodyScratch& scra
 void accumulate_body_forces(const Model& model, const VectorXd& y, BodyScratch& scratch,
                             Matrix3Xd& particle_force);
 
-/// Writes the body blocks of dydt: [v | 1/2 omega (x) q | F | tau].
-void write_body_derivative(const Model& model, const VectorXd& y, const BodyScratch& scratch,
+/// Writes the body blocks of dydt: [v | 1/2 omega (x) q | F | tau]; for a
+/// kinematic body [v(t) | 1/2 omega(t) (x) q | 0 | 0] from its motion at t, so
+/// that forces do not move it and a stage's pose follows the keyframes.
+void write_body_derivative(const Model& model, double t, const VectorXd& y, const BodyScratch& scratch,
                            VectorXd& dydt);
+
+/// Sets every kinematic body's x, q, P = M v and L = I_world omega in y to its
+/// motion at t (after each step, and between contact impulses, which must not
+/// move it). Returns whether any number changed.
+bool apply_motions(const Model& model, double t, VectorXd& y);
 
 /// Rescales every body quaternion of y to unit length: the one place where the
 /// drift of |q| is removed (the Simulator calls it after every accepted step).

@@ -6,6 +6,7 @@
 
 #include "physim/collision/geometry.hpp"
 #include "physim/integrators/registry.hpp"
+#include "physim/rigid/body_dynamics.hpp"
 #include "physim/rigid/mass_properties.hpp"
 
 namespace physim::scene {
@@ -93,8 +94,11 @@ void build_bodies(const SceneDesc& scene, Model& model) {
     set.friction.push_back(b.friction);
     set.rolling_friction.push_back(b.rolling_friction);
     set.torsional_friction.push_back(b.torsional_friction);
+    set.motion.push_back(b.motion ? static_cast<int>(set.motions.size()) : -1);
+    if (b.motion) set.motions.push_back(*b.motion);
     model.body_names.push_back(b.name);
   }
+  if (set.motions.empty()) set.motion.clear();
   model.layout.body_count = set.size();
 }
 
@@ -178,6 +182,10 @@ Model build_model(const SceneDesc& scene) {
   if (scene.coulomb) {
     model.coulomb = PairLaw{scene.coulomb->k, scene.coulomb->softening};
   }
+  model.fields = scene.fields;
+  for (ForceField& f : model.fields) {
+    if (f.type == FieldType::kWind && f.turbulence.amplitude > 0.0) make_turbulence_modes(f.turbulence);
+  }
   build_constraints(scene, model);
 
   // The collision pass only with planes or at least two spheres.
@@ -235,6 +243,7 @@ State initial_state(const SceneDesc& scene, const Model& model) {
     b.P.col(k) = model.bodies.mass[i] * d.velocity;
     b.L.col(k) = r * model.bodies.inertia[i] * r.transpose() * d.angular_velocity;
   }
+  if (model.bodies.any_kinematic()) rigid::apply_motions(model, 0.0, state.y);
   return state;
 }
 

@@ -130,6 +130,10 @@ const KeyTable* item_table(const KeySpec& spec, const YAML::Node& item) {
     const YAML::Node type = lookup(item, "type");
     return &constraint_keys(type.IsDefined() && type.IsScalar() ? type.Scalar() : "");
   }
+  if (spec.child == &kFieldKeys && item.IsMap()) {
+    const YAML::Node type = lookup(item, "type");
+    return &field_keys(type.IsDefined() && type.IsScalar() ? type.Scalar() : "");
+  }
   return spec.child;
 }
 

@@ -8,6 +8,7 @@
 #include "physim/collision/geometry.hpp"
 #include "physim/collision/shape_pairs.hpp"
 #include "physim/core/format.hpp"
+#include "physim/scene/motion_reader.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/rigid/mass_properties.hpp"
 #include "physim/rigid/shape_table.hpp"
@@ -184,6 +185,28 @@ void read_body(DiagnosticSink& sink, MapReader& r, RigidBodyDesc& b, bool& shape
     }
   }
   placed = position_ok && orientation_ok;
+  if (const Field* motion = r.find("motion")) {
+    KeyframeMotion m;
+    if (read_motion(sink, *motion, r.path_of("motion"), m)) {
+      // The keys are world poses: the body's own must be the motion's at t = 0.
+      const MotionSample start = m.at(0.0);
+      const Eigen::Quaterniond q0(b.orientation[0], b.orientation[1], b.orientation[2], b.orientation[3]);
+      const double scale = 1.0 + b.position.cwiseAbs().maxCoeff();
+      if (placed && ((start.position - b.position).cwiseAbs().maxCoeff() > 1.0e-9 * scale ||
+                     std::abs(std::abs(start.orientation.dot(q0)) - 1.0) > 1.0e-9)) {
+        sink.error(motion->mark(), r.path_of("motion"),
+                   "the motion at t = 0 is not the body's position and orientation",
+                   "give `position` and `orientation` the pose the keyframes have at t = 0");
+      }
+      for (const char* key : {"velocity", "angular_velocity"}) {
+        if (r.find(key) != nullptr) {
+          sink.error(r.find(key)->mark(), r.path_of(key), "a keyframed body's velocities follow its keyframes",
+                     "remove `" + std::string(key) + "`");
+        }
+      }
+      b.motion = std::move(m);
+    }
+  }
   r.vec3("velocity", b.velocity);
   r.vec3("angular_velocity", b.angular_velocity);
   r.number("linear_damping", Bound::kNonNegative, b.linear_damping);
@@ -360,6 +383,35 @@ void check_rigid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDe
                    std::string(key) + " is a row of the impulse contact solver, which integrator '" +
                        desc.solver.integrator + "' does not use",
                    "remove it, or use a first-order integrator (rk4, dopri5, ...)");
+      }
+    }
+  }
+  // Keyframed bodies are the impulse solver's; constraints would treat them as free.
+  for (std::size_t k = 0; k < bodies->value.size() && k < desc.rigid_bodies.size(); ++k) {
+    const YAML::Node& body = bodies->value[k];
+    if (!desc.rigid_bodies[k].motion || !body.IsMap() || !body["motion"]) continue;
+    if (info != nullptr && info->position_based) {
+      sink.error(body["motion"].Mark(), "rigid_bodies[" + std::to_string(k) + "].motion",
+                 "keyframed bodies are moved by the impulse contact solver, which integrator '" +
+                     desc.solver.integrator + "' does not use",
+                 "use a first-order integrator (rk4, dopri5, ...)");
+    }
+  }
+  if (const Field* constraints = top.find("constraints");
+      constraints != nullptr && constraints->value.IsSequence() &&
+      constraints->value.size() == desc.constraints.size()) {
+    for (std::size_t k = 0; k < desc.constraints.size(); ++k) {
+      const ConstraintDesc& c = desc.constraints[k];
+      for (const int body : {c.body, c.other_body}) {
+        if (body < 0 || static_cast<std::size_t>(body) >= desc.rigid_bodies.size() ||
+            !desc.rigid_bodies[static_cast<std::size_t>(body)].motion) {
+          continue;
+        }
+        sink.error(constraints->value[k].Mark(), "constraints[" + std::to_string(k) + "]",
+                   "rigid body '" + desc.rigid_bodies[static_cast<std::size_t>(body)].name +
+                       "' is keyframed: constraints on keyframed bodies are not supported",
+                   "attach the particle with a stiff spring (`springs: [{between: [p, {body: ...}]}]`)");
+        break;
       }
     }
   }

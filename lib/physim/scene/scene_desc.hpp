@@ -11,6 +11,8 @@
 #include "physim/core/errors.hpp"
 #include "physim/core/types.hpp"
 #include "physim/model/body_shape.hpp"
+#include "physim/model/force_field.hpp"
+#include "physim/model/keyframe_motion.hpp"
 #include "physim/integrators/solver_options.hpp"
 
 namespace physim::scene {
@@ -153,6 +155,7 @@ struct RigidBodyDesc {
   double friction = 0.5;            ///< body-body contact, Coulomb mu >= 0
   double rolling_friction = 0.0;    ///< [m] rolling resistance: |tau_roll| <= this x the normal force
   double torsional_friction = 0.0;  ///< [m] spin about the normal: |tau_twist| <= this x the normal force
+  std::optional<KeyframeMotion> motion;  ///< keyframed: kinematic (infinite mass in contacts)
 };
 
 /// A loaded, validated scene.
@@ -168,6 +171,8 @@ struct SceneDesc {
   std::optional<GravitationDesc> gravitation;
   std::optional<CoulombDesc> coulomb;
   std::vector<ConstraintDesc> constraints;
+  /// Force fields (`fields:`), in scene order; turbulence modes are made by build_model().
+  std::vector<ForceField> fields;
   /// Surface triangles of generated cloth (particle indices, counter-clockwise).
   std::vector<std::array<int, 3>> triangles;
   std::vector<PlaneDesc> planes;

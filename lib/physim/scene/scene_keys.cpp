@@ -1,5 +1,7 @@
 #include "physim/scene/scene_keys.hpp"
 
+#include "physim/scene/motion_reader.hpp"
+
 namespace physim::scene {
 
 namespace {
@@ -285,6 +287,10 @@ constexpr KeySpec kRigidBodySpecs[] = {
      "torsional friction [m] of every contact of the body (planes too; a pair takes the larger): the "
      "torque about the normal is at most this times the normal force, on top of a face's own, >= 0, default 0",
      "torsional_friction: 0.01"},
+    {"motion", KeyShape::kMapping, &kMotionKeys, false, true,
+     "keyframes {keyframes: [{t, position, orientation}], interpolation: linear | cubic, loop} the body follows "
+     "exactly (kinematic: infinite mass in contacts); the keys at t = 0 must be its position and orientation",
+     "motion: {keyframes: [{t: 0, position: [0, 0, 1]}, {t: 1, position: [1, 0, 1]}]}"},
 };
 
 constexpr KeySpec kSpringEndSpecs[] = {
@@ -356,6 +362,9 @@ const KeySpec kSceneSpecs[] = {
      "springs: [{between: [a, b], stiffness: 100.0}]"},
     {"interactions", KeyShape::kList, &kInteractionKeys, false, true,
      "a list of all-pairs interactions", "interactions: [{type: gravitation}]"},
+    {"fields", KeyShape::kList, &kFieldKeys, false, true,
+     "a list of force fields on the particles (wind, vortex, attractor)",
+     "fields: [{type: wind, velocity: [3, 0, 0], drag: 0.5}]"},
     {"planes", KeyShape::kList, &kPlaneKeys, false, true, "a list of collision planes",
      "planes: [{point: [0, 0, 0], normal: [0, 0, 1]}]"},
     {"constraints", KeyShape::kList, &kConstraintKeys, false, true,

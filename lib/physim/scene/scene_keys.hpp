@@ -70,6 +70,19 @@ inline constexpr std::string_view kConstraintTypes[] = {"pin", "distance", "circ
 /// The table for constraints of `type`, or kConstraintKeys for an unknown type.
 const KeyTable& constraint_keys(std::string_view type);
 
+// Force fields (field_reader.cpp).
+/// Every key any field type accepts: used when the type is unknown.
+extern const KeyTable kFieldKeys;
+extern const KeyTable kWindKeys;
+extern const KeyTable kVortexKeys;
+extern const KeyTable kAttractorKeys;
+extern const KeyTable kTurbulenceKeys;
+extern const KeyTable kFieldRegionKeys;
+/// The field types, in documented order (forces/field_table.cpp's rows).
+inline constexpr std::string_view kFieldTypes[] = {"wind", "vortex", "attractor"};
+/// The table for fields of `type`, or kFieldKeys for an unknown type.
+const KeyTable& field_keys(std::string_view type);
+
 /// The interaction types, in documented order.
 inline constexpr std::string_view kInteractionTypes[] = {"gravitation", "coulomb"};
 

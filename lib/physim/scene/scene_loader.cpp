@@ -23,6 +23,7 @@
 #include "physim/integrators/registry.hpp"
 #include "physim/scene/constraint_reader.hpp"
 #include "physim/scene/did_you_mean.hpp"
+#include "physim/scene/field_reader.hpp"
 #include "physim/scene/frames_reader.hpp"
 #include "physim/scene/generator_reader.hpp"
 #include "physim/scene/yaml_limits.hpp"
@@ -123,6 +124,7 @@ void SceneValidator::validate(const YAML::Node& root) {
   desc_.springs.insert(desc_.springs.end(), generators.springs().begin(), generators.springs().end());
   generators_ = nullptr;
   if (const Field* f = top.find("interactions")) read_interactions(*f, top.path_of("interactions"));
+  if (const Field* f = top.find("fields")) read_fields(sink_, *f, top.path_of("fields"), desc_);
   if (const Field* f = top.find("constraints")) {
     std::vector<bool> position_ok;
     for (const ParticleInfo& info : info_) position_ok.push_back(info.position_ok);

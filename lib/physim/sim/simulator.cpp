@@ -528,7 +528,12 @@ bool Simulator::finish_step(Recorder* recorder, double h, int finite_checked, st
   // The one place where quaternion drift is removed (rigid/body_dynamics.hpp);
   // f(t, y) reads q / |q| anyway, so the method's cached derivative stays exact.
   if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
+  // Keyframed bodies are where their motion says (their P and L at this time's
+  // velocities, which the contact solver reads), before and after the impulses.
+  const bool keyed = rigid::apply_motions(model_, state_.t, state_.y);
   bodies_moved = resolve_body_contacts(h, row);
+  if (bodies_moved) rigid::apply_motions(model_, state_.t, state_.y);
+  bodies_moved = bodies_moved || keyed;
   if (!project_if_asked(result)) return false;
   // The one chokepoint for numerical failure. A step that tested all of y as
   // it wrote it (the fused pass: no contacts or projection follow it) spares

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 
+#include "physim/forces/field_table.hpp"
 #include "physim/integrators/registry.hpp"
 
 namespace physim::sim {
@@ -50,6 +51,9 @@ double mode_growth(const std::string& integrator, double omega, double gamma, do
 
 SpringMode stiffest_mode(const Model& model) {
   SpringMode mode;
+  // The drag on a particle: the scene's and every wind's (a region may spare some: an upper bound).
+  double drag = model.drag;
+  for (const ForceField& field : model.fields) drag += forces::field_kind(field.type).drag(field);
   for (Index k = 0; k < model.springs.size(); ++k) {
     const auto s = static_cast<size_t>(k);
     const double wa = model.particles.inv_mass[static_cast<size_t>(model.springs.i[s])];
@@ -58,7 +62,7 @@ SpringMode stiffest_mode(const Model& model) {
     if (omega > mode.omega) {
       mode.spring = k;
       mode.omega = omega;
-      mode.gamma = 0.5 * (model.springs.damping[s] * (wa + wb) + model.drag * std::max(wa, wb));
+      mode.gamma = 0.5 * (model.springs.damping[s] * (wa + wb) + drag * std::max(wa, wb));
     }
   }
   return mode;

@@ -1,0 +1,8 @@
+# expect: 8:47 fields[0].drag: must be > 0 (got 0)
+# schema: reject
+# a wind without drag pushes nothing
+duration: 1.0
+particles:
+  - {position: [0, 0, 0]}
+fields:
+  - {type: wind, velocity: [1, 0, 0], drag: 0}
