@@ -95,9 +95,10 @@ TEST_CASE("motion: two keys move at constant velocity, ends hold still, a loop r
   m.keys = {{1.0, Vec3(0, 0, 0)}, {3.0, Vec3(4, -2, 0)}};
   for (const double t : {1.0, 1.3, 2.0, 2.9}) {
     CAPTURE(t);
-    // One-sided end tangents make the cubic through two keys the straight line.
-    CHECK((m.at(t).velocity - Vec3(2, -1, 0)).cwiseAbs().maxCoeff() <= 1.0e-15);
-    CHECK((m.at(t).position - Vec3(2, -1, 0) * (t - 1.0)).cwiseAbs().maxCoeff() <= 1.0e-15);
+    // One-sided end tangents make the cubic through two keys the straight line
+    // (the Hermite basis sums to u and 1: a few ulps of the 4 m and 2 m/s involved).
+    CHECK((m.at(t).velocity - Vec3(2, -1, 0)).cwiseAbs().maxCoeff() <= 1.0e-14);
+    CHECK((m.at(t).position - Vec3(2, -1, 0) * (t - 1.0)).cwiseAbs().maxCoeff() <= 1.0e-14);
   }
   CHECK(m.at(0.0).velocity.isZero(0.0));
   CHECK(m.at(0.0).position.isZero(0.0));

@@ -14,8 +14,9 @@
 /// Orientation. In both modes the spherical linear interpolation of the keys'
 /// unit quaternions (the shorter way), whose angular velocity is constant on
 /// each segment: omega = theta u / (t_{k+1} - t_k) for q_{k+1} q_k^-1 = exp(theta u / 2).
-/// Outside [t_first, t_last] the motion holds the end pose at rest, unless it
-/// loops, when time is taken modulo t_last - t_first.
+/// Before t_first and from t_last on the motion holds the end pose at rest
+/// (at t_first itself it already moves), unless it loops, when time is taken
+/// modulo t_last - t_first.
 #include <cmath>
 #include <vector>
 
@@ -57,8 +58,8 @@ struct KeyframeMotion {
       const double period = t1 - t0;
       t = t0 + (t - t0) - std::floor((t - t0) / period) * period;
       if (t > t1) t = t1;  // rounding of the modulo
-    } else if (t <= t0 || t >= t1) {
-      const Keyframe& end = t <= t0 ? keys.front() : keys.back();
+    } else if (t < t0 || t >= t1) {
+      const Keyframe& end = t < t0 ? keys.front() : keys.back();
       s.position = end.position;
       s.orientation = end.orientation;
       return s;

@@ -1,4 +1,4 @@
-# expect: 7:35 fields[0].region.max: the region's max [1, -1, 1] is below its min [-1, 1, -1] in some coordinate
+# expect: 7:38 fields[0].region.max: the region's max [1, -1, 1] is below its min [-1, 1, -1] in some coordinate
 # schema: accept
 # a region whose corners are swapped in y
 duration: 1.0

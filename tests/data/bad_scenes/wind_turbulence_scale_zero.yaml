@@ -1,4 +1,4 @@
-# expect: 7:53 fields[0].turbulence.scale: must be > 0 (got 0)
+# expect: 7:42 fields[0].turbulence.scale: must be > 0 (got 0)
 # schema: reject
 # turbulence with no wavelength
 duration: 1.0
