@@ -1,12 +1,14 @@
 # yaml-language-server: $schema=../schemas/scene.schema.json
 # Particles around a vortex: 24 beads start at rest on three rings about the z
-# axis. The vortex (falloff 1: a swirl of s / r) spins them up counter-clockwise,
-# an attractor (falloff 0: a constant pull of 0.8 m/s^2 towards the axis' foot)
-# holds them in, and the drag lets each settle on the orbit where the pull
-# balances v^2 / r: they spiral in and circle the axis, the inner ones faster.
+# axis. The vortex (falloff 1: a swirl of s / r = 0.3 / r m/s^2) spins them up
+# counter-clockwise against the drag (0.02 N s/m on 0.1 kg: terminal speed
+# 1.5 / r m/s), and an attractor (falloff 0: a constant pull of 0.8 m/s^2
+# towards the origin) holds them in. They settle where the pull balances
+# v^2 / r = 2.25 / r^3, on a ring of radius (2.25 / 0.8)^(1/3) = 1.41 m: the
+# inner rings spiral out to it, jostling as spheres of 3 cm.
 name: vortex_particles
-duration: 8.0
-output: {rate: 30, frames: {fps: 30, size: [480, 360], camera: {eye: [0, -4, 3], target: [0, 0, 0]}}}
+duration: 6.0
+output: {rate: 30}
 drag: 0.02
 particles:
   - {name: p0, position: [0.6000, 0.0000, 0.0], mass: 0.1, radius: 0.03}

@@ -76,7 +76,7 @@ TEST_CASE("fields: the table has one complete row per type, named as the scene t
     CHECK(row.force != nullptr);
     CHECK(row.jacobian != nullptr);
     CHECK(row.drag != nullptr);
-    CHECK(&forces::field_kind(static_cast<FieldType>(k)) != nullptr);
+    CHECK(forces::field_kind(static_cast<FieldType>(k)).name == row.name);
   }
 }
 
@@ -200,7 +200,7 @@ fields:
   - {type: wind, velocity: [3, -1, 0], drag: 0.5}
 )";
   const test::CollisionRun run = test::run_yaml(yaml);
-  REQUIRE(run.result.status.is_ok());
+  REQUIRE(run.result.status == output::RunStatus::kComplete);
   REQUIRE(run.times.size() == 33);
   const Vec3 w(3, -1, 0), v0(0, 0, 2), x0(0, 0, 1);
   const double tau = 4.0;
@@ -232,7 +232,7 @@ fields:
   - {type: wind, velocity: [2, 0, 0], drag: 10.0}
 )";
   const test::CollisionRun run = test::run_yaml(yaml);
-  REQUIRE(run.result.status.is_ok());
+  REQUIRE(run.result.status == output::RunStatus::kComplete);
   REQUIRE(run.times.size() == 6);
   const Vec3 w(2, 0, 0);
   Vec3 gap = Vec3(0, 0, 5) - w;
@@ -260,7 +260,7 @@ fields:
   - {type: vortex, center: [0, 0, -3], axis: [0, 0, 1], strength: 0.2, falloff: 1.0}
 )";
   const test::CollisionRun run = test::run_yaml(yaml);
-  REQUIRE(run.result.status.is_ok());
+  REQUIRE(run.result.status == output::RunStatus::kComplete);
   for (std::size_t k = 0; k < run.times.size(); ++k) {
     const double t = run.times[k];
     const double angle = 0.4 * t * t / (2.0 * 0.5);
@@ -292,7 +292,7 @@ fields:
   - {type: attractor, point: [0.5, 1, 1], strength: 0.2, falloff: 0, softening: 0.1}
 )";
   const test::CollisionRun one = run_on(yaml, 1), two = run_on(yaml, 2), again = run_on(yaml, 1);
-  REQUIRE(one.result.status.is_ok());
+  REQUIRE(one.result.status == output::RunStatus::kComplete);
   REQUIRE(one.states.size() == 5);
   REQUIRE(two.states.size() == one.states.size());
   REQUIRE(again.states.size() == one.states.size());

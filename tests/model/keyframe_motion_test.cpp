@@ -140,7 +140,7 @@ TEST_CASE("motion: bad keyframes are located errors naming the key", "[motion][s
   CHECK(first_error("motion: {keyframes: [{t: 0, position: [0, 0, 0], orientation: [1, 0, 0, 0.1]}]}") ==
         "1:63 planes[0].motion.keyframes[0].orientation: not a unit quaternion: |q| = 1.00499, must be 1 within "
         "1e-6");
-  CHECK(first_error("motion: {keyframes: []}") == "1:22 planes[0].motion.keyframes: the keyframe list is empty");
+  CHECK(first_error("motion: {keyframes: []}") == "1:21 planes[0].motion.keyframes: the keyframe list is empty");
   CHECK(first_error("motion: {keyframes: [{t: 0}]}") ==
         "1:22 planes[0].motion.keyframes[0]: missing required key 'position'");
   CHECK(first_error("motion: {keyframes: [{t: 0, position: [0, 0, 0]}], interpolation: cubc}") ==

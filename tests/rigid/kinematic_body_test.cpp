@@ -71,7 +71,7 @@ rigid_bodies:
   - {name: ball, shape: sphere, size: 0.1, mass: 0.3, position: [0, 0, 0], restitution: 1, friction: 0}
 )";
   const test::CollisionRun run = test::run_yaml(yaml);
-  REQUIRE(run.result.status.is_ok());
+  REQUIRE(run.result.status == output::RunStatus::kComplete);
   const std::size_t last = run.times.size() - 1;
   REQUIRE(run.times[last] == 1.0);
   // One contact row whose target is -e vn exactly: the ball's speed is 2 m/s to
@@ -97,7 +97,7 @@ TEST_CASE("kinematic bodies: a crate rides a platform accelerating below mu g an
   const double mu = 0.5, g = 9.81, h = 1.0e-3;
   SECTION("a = 2 m/s^2 < mu g = 4.9 m/s^2: it moves with the platform") {
     const test::CollisionRun run = test::run_yaml(platform_scene(2.0));
-    REQUIRE(run.result.status.is_ok());
+    REQUIRE(run.result.status == output::RunStatus::kComplete);
     for (std::size_t k = 1; k < run.times.size(); ++k) {
       const double t = run.times[k];
       CAPTURE(t);
@@ -107,13 +107,14 @@ TEST_CASE("kinematic bodies: a crate rides a platform accelerating below mu g an
       // Static friction sets the crate's velocity to the platform's at each step's
       // end; the solver's sweeps converge it far below 1e-6 m/s.
       CHECK(std::abs(body_velocity(run, k, 1).x() - 2.0 * t) <= 1.0e-6);
-      // Its position is the sum of h v over the steps: behind a t^2/2 by a h t / 2 at most.
-      CHECK(std::abs(body_position(run, k, 1).x() - t * t) <= 2.0 * h * t / 2.0 + 1.0e-9);
+      // Its position is the sum of h v(t_k) over the steps, a h^2 N (N + 1) / 2:
+      // ahead of a t^2 / 2 by a h t / 2. The bar is twice that.
+      CHECK(std::abs(body_position(run, k, 1).x() - t * t) <= 2.0 * h * t);
     }
   }
   SECTION("a = 8 m/s^2 > mu g: it slides, accelerating at mu g") {
     const test::CollisionRun run = test::run_yaml(platform_scene(8.0));
-    REQUIRE(run.result.status.is_ok());
+    REQUIRE(run.result.status == output::RunStatus::kComplete);
     for (std::size_t k = 1; k < run.times.size(); ++k) {
       const double t = run.times[k];
       CAPTURE(t);

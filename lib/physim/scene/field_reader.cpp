@@ -63,10 +63,23 @@ constexpr KeySpec kAttractorSpecs[] = {
     kFieldSofteningSpec,
     kRegionSpec,
 };
-// Every key of any type, for an item whose type is unknown.
+// Every key of any type, none required, for an item whose type is unknown.
+constexpr KeySpec optional(KeySpec spec) {
+  spec.required = false;
+  return spec;
+}
 constexpr KeySpec kAnyFieldSpecs[] = {
-    kFieldTypeSpec, kWindSpecs[1],   kWindSpecs[2],   kWindSpecs[3],      kVortexSpecs[1],
-    kVortexSpecs[2], kStrengthSpec, kVortexSpecs[4], kFieldSofteningSpec, kAttractorSpecs[1], kRegionSpec,
+    kFieldTypeSpec,
+    optional(kWindSpecs[1]),
+    optional(kWindSpecs[2]),
+    optional(kWindSpecs[3]),
+    optional(kVortexSpecs[1]),
+    optional(kVortexSpecs[2]),
+    optional(kStrengthSpec),
+    optional(kVortexSpecs[4]),
+    optional(kFieldSofteningSpec),
+    optional(kAttractorSpecs[1]),
+    optional(kRegionSpec),
 };
 constexpr KeySpec kTurbulenceSpecs[] = {
     {"amplitude", KeyShape::kValue, nullptr, true, true, "the RMS gust speed [m/s], >= 0", "amplitude: 1.0"},

@@ -147,6 +147,14 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   for (Index i = 0; i < model.particle_count(); ++i) {
     if (model.particles.inv_mass[static_cast<size_t>(i)] == 0.0 && !p.v.col(i).isZero(0.0)) watch_energy_ = false;
   }
+  // So do keyframed bodies, and fields other than still air (forces/field_table.hpp:
+  // no potential is counted for them).
+  if (model.bodies.any_kinematic()) watch_energy_ = false;
+  for (const ForceField& field : model.fields) {
+    if (field.type != FieldType::kWind || !field.velocity.isZero(0.0) || !field.turbulence.modes.empty()) {
+      watch_energy_ = false;
+    }
+  }
   // Collisions: contact forces join f(t, y); events are resolved between steps.
   // Position-based methods project their contacts instead (pbd/contact_projector).
   if (model.collisions && !method.position_based) {

@@ -201,7 +201,7 @@ class Simulator {
   std::int32_t pending_evaluations_ = 0;  ///< start-up evaluations, charged to the first solver row
   std::int64_t events_in_a_row_ = 0;  ///< adaptive: consecutive steps ended by an event at their start
   double initial_energy_content_ = 0.0;  ///< KE + sum |U| at t = 0, for the energy watch
-  bool watch_energy_ = true;             ///< off when kinematic fixed particles can feed energy
+  bool watch_energy_ = true;             ///< off when moving fixed particles, keyframed bodies or fields can feed energy
   /// pbd/xpbd: external forces and the spring constraints (pbd/), bound to the integrator.
   std::unique_ptr<pbd::PositionBasedSystem> position_based_;
   /// Rigid-body contact (bodies with planes or with each other), warm-started across steps.
