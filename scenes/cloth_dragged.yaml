@@ -16,7 +16,7 @@ cloth:
     size: [0.6, 0.6]
     resolution: [12, 12]
     axes: [[1, 0, 0], [0, 0, -1]]
-    mass: 0.1
+    mass: 0.4
     stiffness: {stretch: 200.0, shear: 20.0, bend: 0.2}
     damping: 0.02
 rigid_bodies:
@@ -39,4 +39,4 @@ rigid_bodies:
         - {t: 3.5, position: [0.35355339059327373, -0.35355339059327373, 1.5]}
         - {t: 4.0, position: [0.5, 0, 1.5]}
 springs:
-  - {between: ["sheet[0,0]", {body: hand}], stiffness: 2000.0, damping: 2.0, rest_length: 0.0}
+  - {between: ["sheet[0,0]", {body: hand}], stiffness: 1000.0, damping: 2.0, rest_length: 0.0}
