@@ -147,6 +147,14 @@ Simulator::Simulator(const Model& model, State initial, const SimulationSettings
   for (Index i = 0; i < model.particle_count(); ++i) {
     if (model.particles.inv_mass[static_cast<size_t>(i)] == 0.0 && !p.v.col(i).isZero(0.0)) watch_energy_ = false;
   }
+  // So do keyframed bodies, and fields other than still air (forces/field_table.hpp:
+  // no potential is counted for them).
+  if (model.bodies.any_kinematic()) watch_energy_ = false;
+  for (const ForceField& field : model.fields) {
+    if (field.type != FieldType::kWind || !field.velocity.isZero(0.0) || !field.turbulence.modes.empty()) {
+      watch_energy_ = false;
+    }
+  }
   // Collisions: contact forces join f(t, y); events are resolved between steps.
   // Position-based methods project their contacts instead (pbd/contact_projector).
   if (model.collisions && !method.position_based) {
@@ -528,7 +536,12 @@ bool Simulator::finish_step(Recorder* recorder, double h, int finite_checked, st
   // The one place where quaternion drift is removed (rigid/body_dynamics.hpp);
   // f(t, y) reads q / |q| anyway, so the method's cached derivative stays exact.
   if (model_.body_count() > 0) rigid::normalise_quaternions(model_.layout, state_.y);
+  // Keyframed bodies are where their motion says (their P and L at this time's
+  // velocities, which the contact solver reads), before and after the impulses.
+  const bool keyed = rigid::apply_motions(model_, state_.t, state_.y);
   bodies_moved = resolve_body_contacts(h, row);
+  if (bodies_moved) rigid::apply_motions(model_, state_.t, state_.y);
+  bodies_moved = bodies_moved || keyed;
   if (!project_if_asked(result)) return false;
   // The one chokepoint for numerical failure. A step that tested all of y as
   // it wrote it (the fused pass: no contacts or projection follow it) spares
