@@ -17,7 +17,7 @@ set(PHYSIM_LAYER_DEPS_output core)               # the file format knows no Mode
 set(PHYSIM_LAYER_DEPS_dynamics forces constraints rigid output model state core)  # output: its records
 set(PHYSIM_LAYER_DEPS_pbd dynamics collision integrators rigid model state core)
 set(PHYSIM_LAYER_DEPS_render rigid model state core)   # rigid: the shapes' meshes
-set(PHYSIM_LAYER_DEPS_scene collision rigid integrators model state core)  # the only yaml-cpp user
+set(PHYSIM_LAYER_DEPS_scene collision rigid forces integrators model state core)  # the only yaml-cpp user; forces: the bending hinges' rest state
 set(PHYSIM_LAYER_DEPS_sim scene pbd dynamics collision output render integrators constraints forces rigid model
                           state core)
 set(PHYSIM_LAYER_DEPS_study sim scene output integrators model state core)

@@ -44,6 +44,20 @@ void add_chain(scene::SceneDesc& desc) {
   for (scene::SpringDesc& s : desc.springs) s.rest_length = 0.01;
 }
 
+/// Four bending hinges among the random particles (edge, wings), bent away from
+/// their rest: the dihedral ones' rest angle is set to 0.3 rad, and the
+/// isometric energy of a non-flat rest shape is not zero.
+void add_hinges(scene::SceneDesc& desc, scene::BendingModel model) {
+  for (const std::array<int, 4>& p : {std::array<int, 4>{0, 1, 2, 3}, {2, 3, 4, 5}, {6, 7, 8, 9}, {1, 4, 10, 11}}) {
+    scene::HingeDesc h;
+    h.particles = p;
+    h.model = model;
+    h.stiffness = 0.5;
+    if (model == scene::BendingModel::kDihedral) h.rest_angle = 0.3;
+    desc.hinges.push_back(h);
+  }
+}
+
 /// One scene per force kind, in which that kind is present. A new kind needs a row here.
 const std::map<std::string, std::function<scene::SceneDesc()>>& test_models() {
   static const std::map<std::string, std::function<scene::SceneDesc()>> models{
@@ -56,6 +70,10 @@ const std::map<std::string, std::function<scene::SceneDesc()>>& test_models() {
       {"coulomb", [] {
          return particles_with([](scene::SceneDesc& d) { d.coulomb = scene::CoulombDesc{0.3, 0.1}; });
        }},
+      {"dihedral_bending",
+       [] { return particles_with([](scene::SceneDesc& d) { add_hinges(d, scene::BendingModel::kDihedral); }); }},
+      {"isometric_bending",
+       [] { return particles_with([](scene::SceneDesc& d) { add_hinges(d, scene::BendingModel::kIsometric); }); }},
       {"rigid_bodies", [] {
          return particles_with([](scene::SceneDesc& d) {
            scene::RigidBodyDesc body;

@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "physim/forces/bending_force.hpp"
 #include "physim/forces/pairwise_force.hpp"
 #include "physim/forces/spring_force.hpp"
 #include "physim/forces/uniform_forces.hpp"
@@ -94,6 +95,26 @@ void body_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& 
   if (m.body_springs.size() > 0) tally.add(rigid::body_spring_potential(m, y));
 }
 
+// Cloth bending (forces/bending_force.hpp): dihedral (no Jacobian: it enters
+// implicit_euler explicitly) and isometric (constant, exact Jacobian).
+bool has_dihedral_bending(const Model& m) { return m.dihedral_bending.size() > 0; }
+void dihedral_bending_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_dihedral_bending(m.dihedral_bending, ConstParticleView(m.layout, y).x, ws.force);
+}
+void dihedral_bending_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& tally) {
+  tally.add(forces::dihedral_bending_potential(m.dihedral_bending, ConstParticleView(m.layout, y).x));
+}
+bool has_isometric_bending(const Model& m) { return m.isometric_bending.size() > 0; }
+void isometric_bending_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_isometric_bending(m.isometric_bending, ConstParticleView(m.layout, y).x, ws.force);
+}
+void isometric_bending_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& tally) {
+  tally.add(forces::isometric_bending_potential(m.isometric_bending, ConstParticleView(m.layout, y).x));
+}
+void isometric_bending_jacobian(const Model& m, const VectorXd&, Workspace& ws) {
+  forces::add_isometric_bending_jacobian(m.isometric_bending, ws.linearisation.dfdx.triplets);
+}
+
 constexpr std::array kForceKinds{
     ForceKind{.name = "gravity", .present = &has_gravity, .accumulate = &gravity_force,
               .potential = &gravity_potential, .fused = true},
@@ -108,6 +129,11 @@ constexpr std::array kForceKinds{
     // Body dampers do work without a potential; the springs and gravity have one.
     ForceKind{.name = "rigid_bodies", .present = &has_bodies, .accumulate = &body_forces,
               .potential = &body_potential, .dissipative = true},
+    ForceKind{.name = "dihedral_bending", .present = &has_dihedral_bending, .accumulate = &dihedral_bending_force,
+              .potential = &dihedral_bending_potential},
+    ForceKind{.name = "isometric_bending", .present = &has_isometric_bending,
+              .accumulate = &isometric_bending_force, .potential = &isometric_bending_potential,
+              .jacobian = &isometric_bending_jacobian},
 };
 
 }  // namespace

@@ -32,6 +32,33 @@ struct SpringSet {
   Index size() const { return static_cast<Index>(i.size()); }
 };
 
+/// Bending hinges (forces/bending_force.hpp): the interior edges of a triangle
+/// mesh, each with the two triangles that share it. particles = {p0, p1, p2, p3}:
+/// the edge p0-p1, the wing p2 of triangle (p0, p1, p2) and the wing p3 of
+/// triangle (p1, p0, p3). Rest quantities are taken from the initial positions.
+struct HingeSet {
+  std::vector<std::array<int, 4>> particles;
+  std::vector<double> stiffness;   ///< k [J] (= N m, the plate's bending stiffness)
+  std::vector<double> weight;      ///< |e|^2 / (A0 + A1) at rest [1]
+  std::vector<double> area;        ///< A0 + A1 at rest [m^2]
+  std::vector<double> rest_angle;  ///< signed dihedral angle at rest [rad]
+  /// Cotangent weights K of the isometric model (Bergou et al. 2006), at rest [1].
+  std::vector<std::array<double, 4>> cotangent;
+  Index size() const { return static_cast<Index>(particles.size()); }
+};
+
+/// Shape-matching clusters (Müller et al. 2005; pbd/shape_matching_projector.hpp),
+/// one per soft_body with model shape_matching: the particles
+/// particles[offsets[c] .. offsets[c+1]) of cluster c, their rest positions
+/// relative to the cluster's rest centre of mass, and the stiffness alpha.
+struct ShapeMatchingSet {
+  std::vector<int> offsets{0};
+  std::vector<int> particles;
+  std::vector<Vec3> rest;          ///< [m] x_i^0 - c^0, c^0 the mass-weighted rest centre
+  std::vector<double> stiffness;   ///< alpha in (0, 1] per cluster
+  Index size() const { return static_cast<Index>(stiffness.size()); }
+};
+
 /// Inverse-square all-pairs law U = c s_i s_j / sqrt(r^2 + eps^2), where s is the
 /// mass (gravitation, c = -G) or the charge (Coulomb, c = k).
 struct PairLaw {
@@ -132,6 +159,9 @@ struct Model {
   std::optional<CollisionModel> collisions;  ///< null: no collision pass at all
   RigidBodySet bodies;          ///< empty: no rigid-body slices in y
   BodySpringSet body_springs;
+  HingeSet dihedral_bending;   ///< empty: no dihedral bending
+  HingeSet isometric_bending;  ///< empty: no isometric bending
+  ShapeMatchingSet shape_matching;  ///< empty: no shape matching (pbd and xpbd only)
 
   // Cold data.
   std::vector<std::string> particle_names;

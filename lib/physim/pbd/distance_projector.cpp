@@ -16,6 +16,8 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
       pool_(pool),
       parallel_minimum_(parallel_minimum),
       inv_mass_(model.particles.inv_mass),
+      bending_(model, method == Method::kXpbd),
+      shape_matching_(model),
       contacts_(model, pool, parallel_minimum),
       bodies_(model.body_count() > 0 ? std::make_unique<BodyProjector>(model) : nullptr) {
   // Constraints: the springs with stiffness > 0, in spring order, then coloured.
@@ -176,8 +178,11 @@ void DistanceProjector::sweep(bool first, int begin, int end, const double* x_st
 void DistanceProjector::project(double h, const double* x_start, double* p) {
   const std::size_t count = a_.size();
   const bool contacts = contacts_.active();
-  if (count == 0 && !contacts && !bodies_) return;
+  const bool bending = bending_.active();
+  const bool matching = shape_matching_.active();
+  if (count == 0 && !contacts && !bodies_ && !bending && !matching) return;
   if (contacts) contacts_.begin_substep(x_start, p);
+  if (bending) bending_.begin_substep(h);
 
   // Per-substep constants, recomputed only when the substep changes.
   if (h != cached_h_) {
@@ -195,9 +200,9 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
 
   const int colours = colour_count();
   const int tasks = pool_ != nullptr ? pool_->thread_count() : 1;
-  if (tasks > 1 && splits_a_colour_ && !contacts && !bodies_) {
+  if (tasks > 1 && splits_a_colour_ && !contacts && !bodies_ && !bending && !matching) {
     // One parallel region for all sweeps: a barrier per colour instead of a
-    // hand-off through the pool per colour. (With contacts or bodies, their
+    // hand-off through the pool per colour. (With bending, shape matching, contacts or bodies, their
     // passes run between sweeps, the contacts' on the pool themselves: the
     // hand-off path below.) The lambda captures one
     // reference, so std::function stores it without allocating.
@@ -236,6 +241,8 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
         job.self->sweep(job.first, lo, hi, job.x_start, job.p);
       });
     }
+    if (bending) bending_.project(p);
+    if (matching) shape_matching_.project(p);
     if (contacts) contacts_.project(x_start, p);
     if (bodies_) {
       PHYSIM_ASSERT(body_state_ != nullptr && body_state_->data() == p);

@@ -27,8 +27,10 @@
 /// Springs with stiffness 0 are not constraints here (their dampers are dropped).
 /// Particles with inverse mass 0 (fixed, pinned) are not moved.
 ///
-/// Contacts (planes, particle spheres: pbd/contact_projector.hpp) are projected
-/// after the distance sweep of every iteration, so each iteration ends on them;
+/// Bending hinges (pbd/bending_projector.hpp) are projected after the distance
+/// sweep of every iteration, serially, then the shape-matching clusters
+/// (pbd/shape_matching_projector.hpp). Contacts (planes, particle spheres:
+/// pbd/contact_projector.hpp) are projected after them, so each iteration ends on them;
 /// then, with rigid bodies, the body contacts (pbd/body_projector.hpp).
 #include <memory>
 #include <vector>
@@ -36,9 +38,11 @@
 #include "physim/core/thread_pool.hpp"
 #include "physim/integrators/position_based_integrator.hpp"
 #include "physim/model/model.hpp"
+#include "physim/pbd/bending_projector.hpp"
 #include "physim/pbd/constraint_colouring.hpp"
 #include "physim/pbd/body_projector.hpp"
 #include "physim/pbd/contact_projector.hpp"
+#include "physim/pbd/shape_matching_projector.hpp"
 
 namespace physim::pbd {
 
@@ -101,6 +105,8 @@ class DistanceProjector final : public integrators::PositionProjector {
   std::vector<double> inv_denominator_;  ///< 1 / ((1 + gamma)(w_a + w_b) + alpha~); 0 when both ends are fixed
   std::vector<double> start_vector_[3];  ///< x_a - x_b at the substep's start (damped constraints) [m]
   double cached_h_ = 0.0;
+  BendingProjector bending_;
+  ShapeMatchingProjector shape_matching_;
   ContactProjector contacts_;
   /// Rigid bodies (null without): their prediction, contacts and velocity pass,
   /// serial, after the particle contacts of every iteration.

@@ -6,9 +6,12 @@ namespace physim::pbd {
 
 namespace {
 
+/// The model without what the projector takes as constraints: springs and bending hinges.
 Model without_springs(const Model& model) {
   Model external = model;
   external.springs = SpringSet{};
+  external.dihedral_bending = HingeSet{};
+  external.isometric_bending = HingeSet{};
   return external;
 }
 

@@ -25,7 +25,7 @@ class PositionBasedSystem {
   DistanceProjector& projector() { return *projector_; }
 
  private:
-  Model external_;  ///< the model without springs
+  Model external_;  ///< the model without springs and bending hinges
   dynamics::Workspace workspace_;
   std::unique_ptr<DistanceProjector> projector_;
 };

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "physim/collision/geometry.hpp"
+#include "physim/forces/bending_force.hpp"
 #include "physim/integrators/registry.hpp"
 #include "physim/rigid/mass_properties.hpp"
 
@@ -166,6 +167,34 @@ Model build_model(const SceneDesc& scene) {
   }
 
   model.triangles = scene.triangles;
+  // Bending hinges, their rest state from the initial positions.
+  if (!scene.hinges.empty()) {
+    Matrix3Xd x(3, n);
+    for (Index i = 0; i < n; ++i) x.col(i) = scene.particles[static_cast<std::size_t>(i)].position;
+    for (const HingeDesc& h : scene.hinges) {
+      HingeSet& set = h.model == BendingModel::kDihedral ? model.dihedral_bending : model.isometric_bending;
+      forces::add_hinge(set, h.particles, h.stiffness, x);
+      if (h.rest_angle) set.rest_angle.back() = *h.rest_angle;
+    }
+  }
+
+  // Shape-matching clusters: rest offsets from the mass-weighted initial centre.
+  for (const ShapeMatchingDesc& c : scene.shape_matching) {
+    double mass = 0.0;
+    Vec3 centre = Vec3::Zero();
+    for (const int i : c.particles) {
+      const ParticleDesc& p = scene.particles[static_cast<std::size_t>(i)];
+      mass += p.mass;
+      centre += p.mass * p.position;
+    }
+    centre /= mass;
+    for (const int i : c.particles) {
+      model.shape_matching.particles.push_back(i);
+      model.shape_matching.rest.push_back(scene.particles[static_cast<std::size_t>(i)].position - centre);
+    }
+    model.shape_matching.offsets.push_back(static_cast<int>(model.shape_matching.particles.size()));
+    model.shape_matching.stiffness.push_back(c.stiffness);
+  }
 
   // Unary forces only when they do something.
   model.gravity = scene.gravity;

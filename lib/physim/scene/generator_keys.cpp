@@ -20,6 +20,22 @@ const KeyTable kClothStiffnessKeys{"in cloth stiffness", kClothStiffnessSpecs};
 
 namespace {
 
+constexpr KeySpec kClothBendingSpecs[] = {
+    {"model", KeyShape::kValue, nullptr, false, true,
+     "dihedral (the hinge angle, Bridson et al. 2003) or isometric (Bergou et al. 2006: quadratic, "
+     "exact constant Jacobian), default dihedral",
+     "model: isometric"},
+    {"stiffness", KeyShape::kValue, nullptr, true, true,
+     "the plate's bending stiffness D [N m], > 0: E = (D/2) integral of curvature^2 over the area",
+     "stiffness: 1.0e-3"},
+};
+
+}  // namespace
+
+const KeyTable kClothBendingKeys{"in cloth bending", kClothBendingSpecs};
+
+namespace {
+
 constexpr KeySpec kClothSpecs[] = {
     {"name", KeyShape::kValue, nullptr, true, true,
      "a unique non-empty string; particles are named NAME[i,j]", "name: sheet"},
@@ -38,6 +54,10 @@ constexpr KeySpec kClothSpecs[] = {
     {"stiffness", KeyShape::kMapping, &kClothStiffnessKeys, true, true,
      "a mapping with stretch, shear and bend [N/m]",
      "stiffness: {stretch: 1.0e4, shear: 1.0e3, bend: 10.0}"},
+    {"bending", KeyShape::kMapping, &kClothBendingKeys, false, true,
+     "bending hinges on every interior edge: a mapping with model (dihedral | isometric) and "
+     "stiffness [N m]; default none",
+     "bending: {model: isometric, stiffness: 1.0e-3}"},
     {"damping", KeyShape::kValue, nullptr, false, true,
      "the damping kd of every generated spring [N s/m], >= 0, default 0", "damping: 0.1"},
     {"particle_radius", KeyShape::kValue, nullptr, false, true,
@@ -77,8 +97,13 @@ constexpr KeySpec kRopeSpecs[] = {
 };
 
 constexpr KeySpec kSoftBodyStiffnessSpecs[] = {
-    {"structural", KeyShape::kValue, nullptr, true, true,
-     "the stiffness of the lattice-edge springs [N/m], > 0", "structural: 1.0e3"},
+    {"structural", KeyShape::kValue, nullptr, false, true,
+     "the stiffness of the lattice-edge springs [N/m], > 0; required with model springs, "
+     "optional (0: none) with shape_matching",
+     "structural: 1.0e3"},
+    {"matching", KeyShape::kValue, nullptr, false, true,
+     "model shape_matching only: the fraction alpha in (0, 1] of the way to the goal per projection, default 1",
+     "matching: 0.5"},
     {"shear", KeyShape::kValue, nullptr, false, true,
      "the stiffness of the face- and body-diagonal springs [N/m], >= 0, default 0 (none)",
      "shear: 1.0e3"},
@@ -102,8 +127,12 @@ constexpr KeySpec kSoftBodySpecs[] = {
      "the particles along x, y, z, 3 integers from 2 to 256", "resolution: [5, 5, 5]"},
     {"mass", KeyShape::kValue, nullptr, false, true,
      "the total mass [kg], > 0, default 1, shared equally by the particles", "mass: 1.0"},
-    {"stiffness", KeyShape::kMapping, &kSoftBodyStiffnessKeys, true, true,
-     "a mapping with structural and shear [N/m]", "stiffness: {structural: 1.0e3, shear: 1.0e3}"},
+    {"model", KeyShape::kValue, nullptr, false, true,
+     "springs (a lattice of springs) or shape_matching (Müller et al. 2005, pbd and xpbd only), default springs",
+     "model: shape_matching"},
+    {"stiffness", KeyShape::kMapping, &kSoftBodyStiffnessKeys, false, true,
+     "a mapping with structural and shear [N/m] (and matching with shape_matching); required with model springs",
+     "stiffness: {structural: 1.0e3, shear: 1.0e3}"},
     {"damping", KeyShape::kValue, nullptr, false, true,
      "the damping kd of every generated spring [N s/m], >= 0, default 0", "damping: 0.1"},
     {"particle_radius", KeyShape::kValue, nullptr, false, true,

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "physim/core/format.hpp"
+#include "physim/integrators/registry.hpp"
 #include "physim/scene/did_you_mean.hpp"
 #include "physim/scene/scene_keys.hpp"
 
@@ -189,6 +190,37 @@ const Field* stiffness_field(DiagnosticSink& sink, const MapReader& r, const Key
   return field;
 }
 
+/// `bending: {model: dihedral | isometric, stiffness: k}` of a cloth.
+bool read_bending(DiagnosticSink& sink, const MapReader& r, ClothSpec& spec) {
+  const Field* field = r.find("bending");
+  if (field == nullptr) return true;
+  const std::string path = r.path_of("bending");
+  if (!field->value.IsMap()) {
+    report_shape(sink, *field, path, "a mapping", *kClothKeys.find("bending"));
+    return false;
+  }
+  MapReader b(sink, field->value, path, kClothBendingKeys);
+  bool ok = b.find("stiffness") != nullptr && b.number("stiffness", Bound::kPositive, spec.bending_stiffness);
+  if (!ok) spec.bending_stiffness = 0.0;
+  std::string model = "dihedral";
+  if (b.find("model") != nullptr && b.string("model", model)) {
+    if (model == "dihedral") {
+      spec.bending_model = BendingModel::kDihedral;
+    } else if (model == "isometric") {
+      spec.bending_model = BendingModel::kIsometric;
+    } else {
+      sink.error(b.find("model")->mark(), b.path_of("model"),
+                 "unknown bending model '" + model + "'" +
+                     did_you_mean(model, std::vector<std::string_view>{"dihedral", "isometric"}),
+                 "use dihedral (Bridson's hinge angle) or isometric (Bergou's quadratic energy)");
+      ok = false;
+    }
+  } else if (b.find("model") != nullptr) {
+    ok = false;
+  }
+  return ok;
+}
+
 }  // namespace
 
 bool GeneratorReader::from_failed_generator(const std::string& particle) const {
@@ -250,6 +282,9 @@ void GeneratorReader::append(Generated& generated, const YAML::Mark& name_mark, 
   origins_.insert(origins_.end(), generated.particles.size(), Origin{name_mark, name_path});
   springs_.insert(springs_.end(), generated.springs.begin(), generated.springs.end());
   desc_.triangles.insert(desc_.triangles.end(), generated.triangles.begin(), generated.triangles.end());
+  desc_.hinges.insert(desc_.hinges.end(), generated.hinges.begin(), generated.hinges.end());
+  desc_.shape_matching.insert(desc_.shape_matching.end(), generated.shape_matching.begin(),
+                              generated.shape_matching.end());
 }
 
 void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path) {
@@ -273,6 +308,7 @@ void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path
   } else {
     ok = false;
   }
+  ok = read_bending(sink_, r, spec) && ok;
   if (!resolution_ok) {
     if (!spec.name.empty()) failed_.push_back(spec.name);
     return;
@@ -373,6 +409,65 @@ void GeneratorReader::read_rope(const YAML::Node& item, const std::string& path)
   append(generated, r.find("name")->mark(), r.path_of("name"));
 }
 
+bool GeneratorReader::read_soft_body_model(MapReader& r, SoftBodySpec& spec) {
+  bool ok = true;
+  if (const Field* f = r.find("model")) {
+    std::string model;
+    if (!r.string("model", model)) return false;
+    if (model == "shape_matching") {
+      spec.shape_matching = true;
+    } else if (model != "springs") {
+      sink_.error(f->mark(), r.path_of("model"),
+                  "unknown soft_body model '" + model + "'" +
+                      did_you_mean(model, std::vector<std::string_view>{"springs", "shape_matching"}),
+                  "use springs (a lattice of springs) or shape_matching (Müller et al. 2005; pbd and xpbd)");
+      return false;
+    }
+    // Shape matching is a projection: only the position-based methods have one.
+    const integrators::IntegratorInfo* method = integrators::find_integrator(desc_.solver.integrator);
+    if (spec.shape_matching && method != nullptr && !method->position_based) {
+      sink_.error(f->mark(), r.path_of("model"),
+                  "model shape_matching is a position projection, which integrator " + desc_.solver.integrator +
+                      " does not have",
+                  "use solver.integrator: xpbd or pbd, or model: springs");
+      ok = false;
+    }
+  }
+  const Field* f = r.find("stiffness");
+  if (f == nullptr) {
+    if (spec.shape_matching) return ok;
+    sink_.error(r.mark(), r.path(), "missing required key 'stiffness'",
+                "give the springs' stiffness, e.g. `" + std::string(kSoftBodyKeys.find("stiffness")->example) + "`");
+    return false;
+  }
+  if (stiffness_field(sink_, r, kSoftBodyKeys) == nullptr) return false;
+  MapReader s(sink_, f->value, r.path_of("stiffness"), kSoftBodyStiffnessKeys);
+  if (spec.shape_matching) {
+    ok = s.number("structural", Bound::kNonNegative, spec.structural) && ok;
+    ok = s.number("matching", Bound::kPositive, spec.matching) && ok;
+    if (spec.matching > 1.0) {
+      sink_.error(s.find("matching")->mark(), s.path_of("matching"),
+                  "the shape-matching stiffness " + format_number(spec.matching) + " is above 1 (it would overshoot the goal)",
+                  "use a fraction in (0, 1]: 1 moves every particle onto its goal in each projection");
+      ok = false;
+    }
+  } else {
+    if (s.find("structural") == nullptr) {
+      sink_.error(f->mark(), r.path_of("stiffness"), "missing required key 'structural'",
+                  "give the lattice springs' stiffness, e.g. `stiffness: {structural: 1.0e3}`");
+      ok = false;
+    }
+    ok = s.number("structural", Bound::kPositive, spec.structural) && ok;
+    if (const Field* m = s.find("matching")) {
+      sink_.error(m->key.Mark(), s.path_of("matching"), "'matching' applies only to model: shape_matching",
+                  "set model: shape_matching, or remove it");
+      ok = false;
+    }
+  }
+  ok = s.number("shear", Bound::kNonNegative, spec.shear) && ok;
+  return ok;
+}
+
 void GeneratorReader::read_soft_body(const YAML::Node& item, const std::string& path) {
   MapReader r(sink_, item, path, kSoftBodyKeys);
   SoftBodySpec spec;
@@ -386,13 +481,7 @@ void GeneratorReader::read_soft_body(const YAML::Node& item, const std::string& 
   ok = r.number("damping", Bound::kNonNegative, spec.damping) && ok;
   const bool radius_ok = r.number("particle_radius", Bound::kNonNegative, spec.particle_radius);
   ok = radius_ok && ok;
-  if (const Field* f = stiffness_field(sink_, r, kSoftBodyKeys)) {
-    MapReader s(sink_, f->value, r.path_of("stiffness"), kSoftBodyStiffnessKeys);
-    ok = s.find("structural") != nullptr && s.number("structural", Bound::kPositive, spec.structural) && ok;
-    ok = s.number("shear", Bound::kNonNegative, spec.shear) && ok;
-  } else {
-    ok = false;
-  }
+  ok = read_soft_body_model(r, spec) && ok;
   if (!resolution_ok) {
     if (!spec.name.empty()) failed_.push_back(spec.name);
     return;

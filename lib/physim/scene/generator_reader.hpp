@@ -39,6 +39,8 @@ class GeneratorReader {
   void read_cloth(const YAML::Node& item, const std::string& path);
   void read_rope(const YAML::Node& item, const std::string& path);
   void read_soft_body(const YAML::Node& item, const std::string& path);
+  /// model, stiffness (springs or shape matching) of a soft_body; false after reporting.
+  bool read_soft_body_model(MapReader& r, SoftBodySpec& spec);
   /// Appends `generated` to the scene; reports the first name clash at `name_mark`.
   void append(Generated& generated, const YAML::Mark& name_mark, const std::string& name_path);
 

@@ -1,5 +1,8 @@
 #include "physim/scene/generators.hpp"
 
+#include <map>
+#include <utility>
+
 namespace physim::scene {
 
 namespace {
@@ -96,6 +99,31 @@ void generate_cloth(const ClothSpec& spec, int first_particle, Generated& out) {
       out.triangles.push_back({a, c, d});
     }
   }
+  if (spec.bending_stiffness > 0.0) {
+    const std::vector<std::array<int, 3>> own(out.triangles.end() - 2L * (nu - 1) * (nv - 1), out.triangles.end());
+    append_hinges(own, spec.bending_model, spec.bending_stiffness, out.hinges);
+  }
+}
+
+void append_hinges(const std::vector<std::array<int, 3>>& triangles, BendingModel model, double stiffness,
+                   std::vector<HingeDesc>& out) {
+  // Each undirected edge: the first triangle that has it, as (from, to, wing).
+  std::map<std::pair<int, int>, std::array<int, 3>> first_of;
+  for (const std::array<int, 3>& t : triangles) {
+    for (int c = 0; c < 3; ++c) {
+      const int from = t[static_cast<std::size_t>(c)], to = t[static_cast<std::size_t>((c + 1) % 3)];
+      const int wing = t[static_cast<std::size_t>((c + 2) % 3)];
+      const auto key = std::minmax(from, to);
+      const auto [it, inserted] = first_of.try_emplace({key.first, key.second}, std::array<int, 3>{from, to, wing});
+      if (inserted) continue;
+      const std::array<int, 3>& first = it->second;
+      HingeDesc h;
+      h.particles = {first[0], first[1], first[2], wing};
+      h.model = model;
+      h.stiffness = stiffness;
+      out.push_back(h);
+    }
+  }
 }
 
 void generate_rope(const RopeSpec& spec, int first_particle, Generated& out) {
@@ -143,17 +171,26 @@ void generate_soft_body(const SoftBodySpec& spec, int first_particle, Generated&
   }
   for (const auto& pin : spec.pins) out.particles[first_local + id(pin[0], pin[1], pin[2])].fixed = true;
 
+  if (spec.shape_matching) {
+    ShapeMatchingDesc cluster;
+    cluster.stiffness = spec.matching;
+    for (int i = 0; i < nx * ny * nz; ++i) cluster.particles.push_back(first_particle + i);
+    out.shape_matching.push_back(std::move(cluster));
+  }
+
   const auto spring = [&](int a, int b, double ks) { add_spring(out, first_particle, a, b, ks, spec.damping); };
-  // Structural: lattice edges along x, y, z.
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i + 1 < nx; ++i) spring(id(i, j, k), id(i + 1, j, k), spec.structural);
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j + 1 < ny; ++j)
-      for (int i = 0; i < nx; ++i) spring(id(i, j, k), id(i, j + 1, k), spec.structural);
-  for (int k = 0; k + 1 < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) spring(id(i, j, k), id(i, j, k + 1), spec.structural);
+  // Structural: lattice edges along x, y, z (none at stiffness 0: shape matching alone).
+  if (spec.structural > 0.0) {
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i + 1 < nx; ++i) spring(id(i, j, k), id(i + 1, j, k), spec.structural);
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j + 1 < ny; ++j)
+        for (int i = 0; i < nx; ++i) spring(id(i, j, k), id(i, j + 1, k), spec.structural);
+    for (int k = 0; k + 1 < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) spring(id(i, j, k), id(i, j, k + 1), spec.structural);
+  }
 
   if (spec.shear > 0.0) {
     const double ks = spec.shear;

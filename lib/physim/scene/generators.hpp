@@ -25,6 +25,8 @@ struct Generated {
   std::vector<ParticleDesc> particles;
   std::vector<SpringDesc> springs;
   std::vector<std::array<int, 3>> triangles;
+  std::vector<HingeDesc> hinges;
+  std::vector<ShapeMatchingDesc> shape_matching;
 };
 
 /// A rectangular (or parallelogram) sheet of nu x nv particles.
@@ -36,7 +38,8 @@ struct Generated {
 ///  - bend (when bend > 0): (i,j)-(i+2,j), then (i,j)-(i,j+2).
 /// Triangles: each cell (i,j) split along its (i,j)-(i+1,j+1) diagonal into
 /// [(i,j), (i+1,j), (i+1,j+1)] and [(i,j), (i+1,j+1), (i,j+1)], counter-clockwise
-/// about u x v. Every particle has mass mass/(nu nv).
+/// about u x v. Every particle has mass mass/(nu nv). With bending_stiffness > 0,
+/// one hinge per interior edge (append_hinges()).
 struct ClothSpec {
   std::string name;
   Vec3 corner = Vec3::Zero();           ///< [m] position of particle (0, 0)
@@ -51,7 +54,18 @@ struct ClothSpec {
   double damping = 0.0;                 ///< [N s/m] every generated spring's kd
   double particle_radius = 0.0;         ///< [m] every particle's collision radius (0: a point)
   std::vector<std::array<int, 2>> pins; ///< grid indices (i, j) made fixed
+  BendingModel bending_model = BendingModel::kDihedral;
+  double bending_stiffness = 0.0;       ///< k [J], 0: no bending hinges
 };
+
+/// Appends one hinge per edge shared by two of `triangles` (counter-clockwise,
+/// global indices), in the order in which the edge's second triangle comes:
+/// particles {p0, p1, p2, p3} such that (p0, p1, p2) is the first of the two
+/// triangles (it runs the edge p0 -> p1) and the second runs p1 -> p0 with wing p3.
+/// An edge that two triangles run the same way (an inconsistently oriented mesh)
+/// gets its wing order from the first triangle all the same.
+void append_hinges(const std::vector<std::array<int, 3>>& triangles, BendingModel model, double stiffness,
+                   std::vector<HingeDesc>& out);
 
 /// A chain of `segments` springs from `start` to `end`: segments + 1 particles
 /// named "NAME[k]", k = 0 (at start) .. segments (at end), each of mass
@@ -74,18 +88,22 @@ struct RopeSpec {
 /// first_particle + i + nx (j + ny k). Springs: structural (edges of the lattice,
 /// along x, then y, then z) and, when shear > 0, the face diagonals (both of every
 /// face of every cell, in the xy, xz, yz planes) and the four body diagonals of
-/// every cell. Every particle has mass mass/(nx ny nz).
+/// every cell (structural > 0 only; with shape_matching the springs are optional).
+/// Every particle has mass mass/(nx ny nz). With shape_matching, the lattice is
+/// also one shape-matching cluster of all its particles.
 struct SoftBodySpec {
   std::string name;
   Vec3 corner = Vec3::Zero();
   Vec3 size = Vec3::Ones();               ///< [m] edge lengths, > 0
   std::array<int, 3> resolution{2, 2, 2};   ///< particles along x, y, z, >= 2
   double mass = 1.0;                      ///< [kg] total
-  double structural = 0.0;                ///< [N/m] > 0
+  double structural = 0.0;                ///< [N/m] > 0 (springs), >= 0 (shape_matching; 0: none)
   double shear = 0.0;                     ///< [N/m] face and body diagonals, 0: none
   double damping = 0.0;                   ///< [N s/m]
   double particle_radius = 0.0;           ///< [m] every particle's collision radius (0: a point)
   std::vector<std::array<int, 3>> pins;   ///< lattice indices made fixed
+  bool shape_matching = false;            ///< model shape_matching: one cluster of every particle
+  double matching = 1.0;                  ///< the cluster's stiffness alpha in (0, 1]
 };
 
 /// Appends the cloth's particles, springs and triangles to `out`.

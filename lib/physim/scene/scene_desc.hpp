@@ -100,6 +100,27 @@ struct SpringDesc {
   Vec3 anchor_b = Vec3::Zero();  ///< [m] body frame (body_b >= 0)
 };
 
+/// Which bending energy a hinge has (forces/bending_force.hpp).
+enum class BendingModel { kDihedral, kIsometric };
+
+/// A bending hinge of generated cloth: the edge particles[0]-particles[1], the
+/// wings particles[2] (triangle 0, 1, 2) and particles[3] (triangle 1, 0, 3).
+struct HingeDesc {
+  std::array<int, 4> particles{};
+  BendingModel model = BendingModel::kDihedral;
+  double stiffness = 0.0;  ///< k [J] > 0
+  /// [rad] the dihedral model's rest angle; default (and always for generated
+  /// cloth): the angle of the initial positions.
+  std::optional<double> rest_angle;
+};
+
+/// A shape-matching cluster (soft_body model shape_matching): its particles
+/// (global indices) pulled towards the best rigid image of their initial shape.
+struct ShapeMatchingDesc {
+  std::vector<int> particles;
+  double stiffness = 1.0;  ///< alpha in (0, 1]
+};
+
 /// All-pairs Newtonian gravitation with Plummer softening:
 /// U = -G m_i m_j / sqrt(r^2 + eps^2).
 struct GravitationDesc {
@@ -170,6 +191,10 @@ struct SceneDesc {
   std::vector<ConstraintDesc> constraints;
   /// Surface triangles of generated cloth (particle indices, counter-clockwise).
   std::vector<std::array<int, 3>> triangles;
+  /// Bending hinges of generated cloth (cloth[].bending).
+  std::vector<HingeDesc> hinges;
+  /// Shape-matching clusters of generated soft bodies.
+  std::vector<ShapeMatchingDesc> shape_matching;
   std::vector<PlaneDesc> planes;
   CollisionsDesc collisions;
   std::vector<RigidBodyDesc> rigid_bodies;

@@ -50,6 +50,7 @@ extern const KeyTable kSpringEndKeys;
 // Generators (generator_keys.cpp).
 extern const KeyTable kClothKeys;
 extern const KeyTable kClothStiffnessKeys;
+extern const KeyTable kClothBendingKeys;
 extern const KeyTable kRopeKeys;
 extern const KeyTable kSoftBodyKeys;
 extern const KeyTable kSoftBodyStiffnessKeys;

@@ -115,7 +115,16 @@ void count_soft_body(const YAML::Node& item, SceneCounts& c) {
     return;
   }
   c.generated_particles += nx * ny * nz;
-  c.generated_springs += (nx - 1.0) * ny * nz + nx * (ny - 1.0) * nz + nx * ny * (nz - 1.0);
+  // A shape-matching body has its lattice springs only with structural > 0.
+  bool matching = false;
+  try {
+    const YAML::Node model = item["model"];
+    matching = model && model.IsScalar() && model.Scalar() == "shape_matching";
+  } catch (const YAML::Exception&) {
+  }
+  if (!matching || positive_at(item, "structural", true)) {
+    c.generated_springs += (nx - 1.0) * ny * nz + nx * (ny - 1.0) * nz + nx * ny * (nz - 1.0);
+  }
   if (positive_at(item, "shear", true)) {
     c.generated_springs += 2.0 * ((nx - 1.0) * (ny - 1.0) * nz + (nx - 1.0) * ny * (nz - 1.0) + nx * (ny - 1.0) * (nz - 1.0)) +
                            4.0 * (nx - 1.0) * (ny - 1.0) * (nz - 1.0);
