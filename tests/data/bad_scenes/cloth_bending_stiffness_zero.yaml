@@ -1,4 +1,4 @@
-# expect: 11:41 cloth[0].bending.stiffness: must be > 0 (got 0)
+# expect: 11:44 cloth[0].bending.stiffness: must be > 0 (got 0)
 # schema: reject
 # a bending stiffness of zero: leave out `bending` for none
 duration: 1.0

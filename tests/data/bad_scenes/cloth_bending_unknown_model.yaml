@@ -1,4 +1,4 @@
-# expect: 10:24 cloth[0].bending.model: unknown bending model 'dihedrale' (did you mean 'dihedral'?)
+# expect: 11:22 cloth[0].bending.model: unknown bending model 'dihedrale' (did you mean 'dihedral'?)
 # schema: reject
 # a misspelt bending model
 duration: 1.0

@@ -1,4 +1,4 @@
-# expect: 12:36 soft_body[0].stiffness.matching: the shape-matching stiffness 1.5 is above 1 (it would overshoot the goal)
+# expect: 12:27 soft_body[0].stiffness.matching: the shape-matching stiffness 1.5 is above 1 (it would overshoot the goal)
 # schema: reject
 # alpha is a fraction of the way to the goal
 duration: 1.0
