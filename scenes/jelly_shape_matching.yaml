@@ -4,8 +4,10 @@
 # rest shape with alpha = 0.2 per iteration, dropped from 1 m onto a floor
 # (restitution 0, friction 0.5). Before it lands the projection leaves the
 # free fall untouched (its goals are the prediction itself, a translation of
-# the rest shape); on impact the bottom layer stops while the rest keeps
-# falling, the cube squashes, and the cluster pulls it back to its shape.
+# the rest shape). It lands at about 0.43 s, squashes for a few milliseconds
+# (between two samples) and, pulled back to its shape by the cluster, bounces
+# to 0.19 m: restitution 0 stops only the contact, the bounce is the jelly's
+# own elasticity. A second, lower bounce, and it rests on the floor from 1.2 s.
 name: jelly_shape_matching
 duration: 2.0
 solver: {integrator: xpbd, dt: 2.0e-3, substeps: 2, iterations: 4}

@@ -42,7 +42,7 @@ def attr_str(value):
 # Under the sanitizers (PHYSIM_SANITIZED=1) the three slowest scenes run a quarter
 # of their duration: in full they took 67 s, 42 s and 39 s there (0.3 to 2 s in
 # Release), and every step runs the same code.
-SANITIZED_DURATIONS = {"gas_box": 0.25, "cloth_on_sphere": 0.75, "granular_pile": 0.75}
+SANITIZED_DURATIONS = {"gas_box": 0.25, "cloth_on_sphere": 0.75, "granular_pile": 0.75, "cloth_drape_bending": 0.4}
 
 
 @pytest.mark.parametrize("scene", SCENES, ids=[s.stem for s in SCENES])
@@ -89,9 +89,12 @@ def test_every_scene_runs_to_a_complete_h5md_file(scene, tmp_path):
         # Only what the scene has.
         # /connectivity/springs holds particle pairs; the rigid-body scenes' springs all
         # have a body end, which it does not list.
-        # Generators always make particle springs (cloth_on_ball: a sheet beside a body).
-        has_springs = any(key in text.decode() for key in ("cloth:", "rope:", "soft_body:")) or (
-            "springs:" in text.decode() and "rigid_bodies:" not in text.decode())
+        # Generators make particle springs (cloth_on_ball: a sheet beside a body), except
+        # a shape-matching soft body without structural springs (jelly_shape_matching).
+        body = text.decode()
+        spring_soft_body = "soft_body:" in body and ("model: shape_matching" not in body or "structural:" in body)
+        has_springs = any(key in body for key in ("cloth:", "rope:")) or spring_soft_body or (
+            "springs:" in body and "rigid_bodies:" not in body)
         assert ("connectivity" in f) == has_springs
         # Rigid bodies' orientations, renormalised after every step: unit to rounding.
         # (This is the run of the shipped rigid scenes; test_rigid_bodies.py does not
