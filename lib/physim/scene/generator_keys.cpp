@@ -54,6 +54,10 @@ constexpr KeySpec kClothSpecs[] = {
     {"stiffness", KeyShape::kMapping, &kClothStiffnessKeys, true, true,
      "a mapping with stretch, shear and bend [N/m]",
      "stiffness: {stretch: 1.0e4, shear: 1.0e3, bend: 10.0}"},
+    {"mass_distribution", KeyShape::kValue, nullptr, false, true,
+     "equal (every particle mass/(nu nv), the default) or area (lumped: a third of the area of the "
+     "particle's triangles times the areal density)",
+     "mass_distribution: area"},
     {"bending", KeyShape::kMapping, &kClothBendingKeys, false, true,
      "bending hinges on every interior edge: a mapping with model (dihedral | isometric) and "
      "stiffness [N m]; default none",

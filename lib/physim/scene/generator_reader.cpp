@@ -309,6 +309,20 @@ void GeneratorReader::read_cloth(const YAML::Node& item, const std::string& path
     ok = false;
   }
   ok = read_bending(sink_, r, spec) && ok;
+  if (const Field* f = r.find("mass_distribution")) {
+    std::string distribution;
+    if (!r.string("mass_distribution", distribution)) {
+      ok = false;
+    } else if (distribution == "area") {
+      spec.area_masses = true;
+    } else if (distribution != "equal") {
+      sink_.error(f->mark(), r.path_of("mass_distribution"),
+                  "unknown mass_distribution '" + distribution + "'" +
+                      did_you_mean(distribution, std::vector<std::string_view>{"equal", "area"}),
+                  "use equal (every particle the same) or area (a third of its triangles' area)");
+      ok = false;
+    }
+  }
   if (!resolution_ok) {
     if (!spec.name.empty()) failed_.push_back(spec.name);
     return;

@@ -99,6 +99,15 @@ void generate_cloth(const ClothSpec& spec, int first_particle, Generated& out) {
       out.triangles.push_back({a, c, d});
     }
   }
+  // Lumped masses: every triangle has the same area, a third of it to each corner.
+  if (spec.area_masses) {
+    std::vector<int> incident(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv), 0);
+    for (auto t = out.triangles.end() - 2L * (nu - 1) * (nv - 1); t != out.triangles.end(); ++t) {
+      for (const int i : *t) ++incident[static_cast<std::size_t>(i - first_particle)];
+    }
+    const double per_incidence = spec.mass / (6.0 * (nu - 1) * (nv - 1));
+    for (std::size_t k = 0; k < incident.size(); ++k) out.particles[first_local + k].mass = incident[k] * per_incidence;
+  }
   if (spec.bending_stiffness > 0.0) {
     const std::vector<std::array<int, 3>> own(out.triangles.end() - 2L * (nu - 1) * (nv - 1), out.triangles.end());
     append_hinges(own, spec.bending_model, spec.bending_stiffness, out.hinges);

@@ -38,7 +38,10 @@ struct Generated {
 ///  - bend (when bend > 0): (i,j)-(i+2,j), then (i,j)-(i,j+2).
 /// Triangles: each cell (i,j) split along its (i,j)-(i+1,j+1) diagonal into
 /// [(i,j), (i+1,j), (i+1,j+1)] and [(i,j), (i+1,j+1), (i,j+1)], counter-clockwise
-/// about u x v. Every particle has mass mass/(nu nv). With bending_stiffness > 0,
+/// about u x v. Every particle has mass mass/(nu nv), or with area_masses a third
+/// of the area of its triangles times mass/area (lumped masses: an inner
+/// particle mass/((nu-1)(nv-1)), an edge one half that, the corners (0,0) and
+/// (nu-1,nv-1) a third, the other two a sixth). With bending_stiffness > 0,
 /// one hinge per interior edge (append_hinges()).
 struct ClothSpec {
   std::string name;
@@ -54,6 +57,7 @@ struct ClothSpec {
   double damping = 0.0;                 ///< [N s/m] every generated spring's kd
   double particle_radius = 0.0;         ///< [m] every particle's collision radius (0: a point)
   std::vector<std::array<int, 2>> pins; ///< grid indices (i, j) made fixed
+  bool area_masses = false;             ///< lumped (area-weighted) rather than equal masses
   BendingModel bending_model = BendingModel::kDihedral;
   double bending_stiffness = 0.0;       ///< k [J], 0: no bending hinges
 };
