@@ -74,6 +74,17 @@ void add_solid(scene::SceneDesc& desc, double damping) {
     const double k = static_cast<double>(i);
     Vec3& x = desc.particles[i].position;
     x = spec.corner + 1.05 * (x - spec.corner) + 0.005 * Vec3(std::sin(1.3 * k), std::cos(2.1 * k), std::sin(0.7 * k + 1.0));
+/// Four bending hinges among the random particles (edge, wings), bent away from
+/// their rest: the dihedral ones' rest angle is set to 0.3 rad, and the
+/// isometric energy of a non-flat rest shape is not zero.
+void add_hinges(scene::SceneDesc& desc, scene::BendingModel model) {
+  for (const std::array<int, 4>& p : {std::array<int, 4>{0, 1, 2, 3}, {2, 3, 4, 5}, {6, 7, 8, 9}, {1, 4, 10, 11}}) {
+    scene::HingeDesc h;
+    h.particles = p;
+    h.model = model;
+    h.stiffness = 0.5;
+    if (model == scene::BendingModel::kDihedral) h.rest_angle = 0.3;
+    desc.hinges.push_back(h);
   }
 }
 
@@ -91,6 +102,10 @@ const std::map<std::string, std::function<scene::SceneDesc()>>& test_models() {
        }},
       {"solids", [] { return particles_with([](scene::SceneDesc& d) { add_solid(d, 0.0); }); }},
       {"solid_damping", [] { return particles_with([](scene::SceneDesc& d) { add_solid(d, 0.05); }); }},
+      {"dihedral_bending",
+       [] { return particles_with([](scene::SceneDesc& d) { add_hinges(d, scene::BendingModel::kDihedral); }); }},
+      {"isometric_bending",
+       [] { return particles_with([](scene::SceneDesc& d) { add_hinges(d, scene::BendingModel::kIsometric); }); }},
       {"rigid_bodies", [] {
          return particles_with([](scene::SceneDesc& d) {
            scene::RigidBodyDesc body;

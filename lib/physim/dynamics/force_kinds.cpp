@@ -3,6 +3,7 @@
 #include <array>
 
 #include "physim/forces/field_table.hpp"
+#include "physim/forces/bending_force.hpp"
 #include "physim/forces/pairwise_force.hpp"
 #include "physim/forces/spring_force.hpp"
 #include "physim/forces/tet_force.hpp"
@@ -129,6 +130,25 @@ bool has_fields(const Model& m) { return !m.fields.empty(); }
 void field_force(const Model& m, const VectorXd& y, Workspace& ws) {
   forces::accumulate_field_forces(m.fields, m.particles, ConstParticleView(m.layout, y).x, ws.force);
 }
+// Cloth bending (forces/bending_force.hpp): dihedral (no Jacobian: it enters
+// implicit_euler explicitly) and isometric (constant, exact Jacobian).
+bool has_dihedral_bending(const Model& m) { return m.dihedral_bending.size() > 0; }
+void dihedral_bending_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_dihedral_bending(m.dihedral_bending, ConstParticleView(m.layout, y).x, ws.force);
+}
+void dihedral_bending_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& tally) {
+  tally.add(forces::dihedral_bending_potential(m.dihedral_bending, ConstParticleView(m.layout, y).x));
+}
+bool has_isometric_bending(const Model& m) { return m.isometric_bending.size() > 0; }
+void isometric_bending_force(const Model& m, const VectorXd& y, Workspace& ws) {
+  forces::accumulate_isometric_bending(m.isometric_bending, ConstParticleView(m.layout, y).x, ws.force);
+}
+void isometric_bending_potential(const Model& m, const VectorXd& y, Workspace&, EnergyTally& tally) {
+  tally.add(forces::isometric_bending_potential(m.isometric_bending, ConstParticleView(m.layout, y).x));
+}
+void isometric_bending_jacobian(const Model& m, const VectorXd&, Workspace& ws) {
+  forces::add_isometric_bending_jacobian(m.isometric_bending, ws.linearisation.dfdx.triplets);
+}
 
 constexpr std::array kForceKinds{
     ForceKind{.name = "gravity", .present = &has_gravity, .accumulate = &gravity_force,
@@ -152,6 +172,11 @@ constexpr std::array kForceKinds{
     ForceKind{.name = "field_drag", .present = &has_field_drag, .accumulate = &field_drag_force,
               .dissipative = true, .jacobian = &field_drag_jacobian},
     ForceKind{.name = "fields", .present = &has_fields, .accumulate = &field_force, .dissipative = true},
+    ForceKind{.name = "dihedral_bending", .present = &has_dihedral_bending, .accumulate = &dihedral_bending_force,
+              .potential = &dihedral_bending_potential},
+    ForceKind{.name = "isometric_bending", .present = &has_isometric_bending,
+              .accumulate = &isometric_bending_force, .potential = &isometric_bending_potential,
+              .jacobian = &isometric_bending_jacobian},
 };
 
 }  // namespace

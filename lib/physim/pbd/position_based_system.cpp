@@ -6,10 +6,13 @@ namespace physim::pbd {
 
 namespace {
 
+/// The model without what the projector takes as constraints: springs and bending hinges.
 Model without_springs(const Model& model) {
   Model external = model;
   external.springs = SpringSet{};
   external.tets = TetSet{};  // projected as constraints (tet_projector.hpp)
+  external.dihedral_bending = HingeSet{};
+  external.isometric_bending = HingeSet{};
   return external;
 }
 

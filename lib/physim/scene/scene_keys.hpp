@@ -51,6 +51,7 @@ extern const KeyTable kJointKeys;  // joint_keys.cpp
 // Generators (generator_keys.cpp).
 extern const KeyTable kClothKeys;
 extern const KeyTable kClothStiffnessKeys;
+extern const KeyTable kClothBendingKeys;
 extern const KeyTable kRopeKeys;
 extern const KeyTable kSoftBodyKeys;
 extern const KeyTable kSoftBodyStiffnessKeys;
