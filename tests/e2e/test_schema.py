@@ -182,6 +182,9 @@ soft_body:
   - {name: jelly, corner: [0, 2, 1], size: [0.2, 0.2, 0.2], resolution: [2, 2, 3], mass: 1.0,
      stiffness: {structural: 1.0e3, shear: 1.0e2}, damping: 0.1, particle_radius: 0.04,
      pin: [[0, 0, 0]]}
+fluids:
+  - {name: water, block: {corner: [3, 0, 0], size: [0.1, 0.1, 0.1]}, spacing: 0.05, rest_density: 1000,
+     viscosity: 0.01, surface_tension: 0.0, vorticity: 0.01, method: pbf}
 """
 
 

@@ -9,6 +9,7 @@
 #include "physim/model/constraint_set.hpp"
 #include "physim/core/types.hpp"
 #include "physim/model/body_shape.hpp"
+#include "physim/model/fluid_set.hpp"
 #include "physim/state/state.hpp"
 
 namespace physim {
@@ -132,6 +133,7 @@ struct Model {
   std::optional<CollisionModel> collisions;  ///< null: no collision pass at all
   RigidBodySet bodies;          ///< empty: no rigid-body slices in y
   BodySpringSet body_springs;
+  std::vector<Fluid> fluids;    ///< empty: no fluid projection (pbd/fluid_projector.hpp)
 
   // Cold data.
   std::vector<std::string> particle_names;

@@ -111,6 +111,7 @@ inline constexpr Element kLinearMomentum = element("/observables/linear_momentum
 inline constexpr Element kAngularMomentum = element("/observables/angular_momentum");
 inline constexpr Element kConstraintViolation = element("/observables/constraint_violation");
 inline constexpr Element kContactCount = element("/observables/contact_count");
+inline constexpr Element kDensityError = element("/observables/density_error");
 
 // Time series on the solver clock: 1-D columns of /physim/solver.
 inline constexpr const char* kSolverTime = "/physim/solver/time";

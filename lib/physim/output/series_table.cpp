@@ -51,6 +51,9 @@ constexpr SeriesRow kSeriesTable[] = {
     {.path = h5md::kContactCount.path, .type = ElementType::kInt32, .presence = Presence::kCollisions,
      .source = Source::kSample,
      .row = [](const In& in) -> const void* { return &in.observables->contact_count; }},
+    // Mean and max of the compression max(rho/rho0 - 1, 0) over the fluid particles.
+    {.path = h5md::kDensityError.path, .components = 2, .presence = Presence::kFluids, .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return in.observables->density_error.data(); }},
 
     // /physim/solver: one row per accepted step.
     {.path = h5md::kSolverTime, .unit = "s", .source = Source::kSolverRow,
@@ -85,6 +88,7 @@ bool present(Presence presence, const SeriesContents& contents) {
     case Presence::kBodies: return contents.bodies;
     case Presence::kConstraints: return contents.constraints;
     case Presence::kCollisions: return contents.collisions;
+    case Presence::kFluids: return contents.fluids;
   }
   return false;
 }

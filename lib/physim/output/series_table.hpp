@@ -42,6 +42,7 @@ enum class Presence {
   kBodies,       ///< some rigid bodies
   kConstraints,  ///< some constraint rows (ParticleTopology::has_constraints)
   kCollisions,   ///< a collision pass (RunInfo::collisions)
+  kFluids,       ///< some fluids (RunInfo::fluids)
 };
 
 /// Which TrajectoryWriter call appends one row, and so the clock of the series,
@@ -92,6 +93,7 @@ struct SeriesContents {
   bool bodies = false;
   bool constraints = false;
   bool collisions = false;
+  bool fluids = false;
 };
 
 /// Every series. Rows are grouped by parent group in the order the writer

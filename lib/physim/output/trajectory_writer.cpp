@@ -326,7 +326,7 @@ void TrajectoryWriter::Impl::add_solver_column(hid_t parent, const SeriesRow& ro
 
 void TrajectoryWriter::Impl::write_layout(const RunInfo& info, const ParticleTopology& topology) {
   contents = {.particles = particle_count > 0, .bodies = body_count > 0,
-              .constraints = topology.has_constraints, .collisions = info.collisions};
+              .constraints = topology.has_constraints, .collisions = info.collisions, .fluids = info.fluids};
 
   // /h5md: specification version and provenance, fixed-length strings as H5MD asks.
   {

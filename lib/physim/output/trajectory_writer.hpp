@@ -35,6 +35,7 @@ struct RunInfo {
   double rate = 0.0;          ///< [Hz] output sample rate
   double duration = 0.0;      ///< [s]
   bool collisions = false;    ///< the model has a collision pass: contact columns are written
+  bool fluids = false;        ///< the model has fluids: /observables/density_error is written
   /// [s] --checkpoint-every of the run (0: none), /parameters@checkpoint_every: a
   /// resumed run keeps it unless told otherwise.
   double checkpoint_every = 0.0;
@@ -81,6 +82,9 @@ struct Observables {
   /// max |C| [m] and max |C'| [m/s] over the constraint rows (scenes with constraints).
   std::array<double, 2> constraint_violation{0.0, 0.0};
   std::int32_t contact_count = 0;  ///< touching or penetrating contacts (collisions only)
+  /// Mean and max over the fluid particles of max(rho/rho0 - 1, 0), the
+  /// compression (fluids only; pbd/fluid_projector.hpp).
+  std::array<double, 2> density_error{0.0, 0.0};
 };
 
 /// One accepted step (/physim/solver).

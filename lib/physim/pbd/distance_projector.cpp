@@ -17,6 +17,7 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
       parallel_minimum_(parallel_minimum),
       inv_mass_(model.particles.inv_mass),
       contacts_(model, pool, parallel_minimum),
+      fluids_(model, pool),
       bodies_(model.body_count() > 0 ? std::make_unique<BodyProjector>(model) : nullptr) {
   // Constraints: the springs with stiffness > 0, in spring order, then coloured.
   std::vector<int> spring_of, a, b;
@@ -176,7 +177,11 @@ void DistanceProjector::sweep(bool first, int begin, int end, const double* x_st
 void DistanceProjector::project(double h, const double* x_start, double* p) {
   const std::size_t count = a_.size();
   const bool contacts = contacts_.active();
-  if (count == 0 && !contacts && !bodies_) return;
+  // A fluid whose grid refuses its cloud (non-finite, or wider than the grid:
+  // collision/neighbour_grid.hpp) is left unprojected this substep; the finite
+  // check after the step reports non-finite positions.
+  const bool fluids = fluids_.active() && fluids_.begin_substep(p);
+  if (count == 0 && !contacts && !bodies_ && !fluids) return;
   if (contacts) contacts_.begin_substep(x_start, p);
 
   // Per-substep constants, recomputed only when the substep changes.
@@ -195,7 +200,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
 
   const int colours = colour_count();
   const int tasks = pool_ != nullptr ? pool_->thread_count() : 1;
-  if (tasks > 1 && splits_a_colour_ && !contacts && !bodies_) {
+  if (tasks > 1 && splits_a_colour_ && !contacts && !bodies_ && !fluids) {
     // One parallel region for all sweeps: a barrier per colour instead of a
     // hand-off through the pool per colour. (With contacts or bodies, their
     // passes run between sweeps, the contacts' on the pool themselves: the
@@ -236,6 +241,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
         job.self->sweep(job.first, lo, hi, job.x_start, job.p);
       });
     }
+    if (fluids) fluids_.project(p);
     if (contacts) contacts_.project(x_start, p);
     if (bodies_) {
       PHYSIM_ASSERT(body_state_ != nullptr && body_state_->data() == p);
@@ -250,6 +256,7 @@ void DistanceProjector::predict_bodies(double h, const VectorXd& dydt, VectorXd&
 }
 
 void DistanceProjector::correct_velocities(const double* v_start, double* y) {
+  if (fluids_.has_velocity_pass()) fluids_.correct_velocities(cached_h_, y);
   if (contacts_.active()) contacts_.correct_velocities(v_start, y);
   if (bodies_) {
     PHYSIM_ASSERT(body_state_ != nullptr && body_state_->data() == y);

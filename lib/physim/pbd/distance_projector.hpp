@@ -27,8 +27,9 @@
 /// Springs with stiffness 0 are not constraints here (their dampers are dropped).
 /// Particles with inverse mass 0 (fixed, pinned) are not moved.
 ///
-/// Contacts (planes, particle spheres: pbd/contact_projector.hpp) are projected
-/// after the distance sweep of every iteration, so each iteration ends on them;
+/// Fluids (pbd/fluid_projector.hpp) get one density pass after the distance
+/// sweep of every iteration. Contacts (planes, particle spheres:
+/// pbd/contact_projector.hpp) are projected after those, so each iteration ends on them;
 /// then, with rigid bodies, the body contacts (pbd/body_projector.hpp).
 #include <memory>
 #include <vector>
@@ -39,6 +40,7 @@
 #include "physim/pbd/constraint_colouring.hpp"
 #include "physim/pbd/body_projector.hpp"
 #include "physim/pbd/contact_projector.hpp"
+#include "physim/pbd/fluid_projector.hpp"
 
 namespace physim::pbd {
 
@@ -60,11 +62,14 @@ class DistanceProjector final : public integrators::PositionProjector {
                     int parallel_minimum = kDefaultParallelMinimum);
 
   void project(double h, const double* x_start, double* p) override;
-  bool has_velocity_pass() const override { return contacts_.active() || bodies_ != nullptr; }
+  bool has_velocity_pass() const override {
+    return contacts_.active() || bodies_ != nullptr || fluids_.has_velocity_pass();
+  }
   void correct_velocities(const double* v_start, double* y) override;
   Index body_state_size() const override { return bodies_ ? bodies_->state_size() : 0; }
   void predict_bodies(double h, const VectorXd& dydt, VectorXd& y, const double* x_start) override;
   const ContactProjector& contacts() const { return contacts_; }
+  FluidProjector& fluids() { return fluids_; }
   /// Contacts for /observables/contact_count: the particles' (ContactProjector)
   /// and the bodies' active in the last substep.
   int contact_count(const double* x) const {
@@ -102,6 +107,7 @@ class DistanceProjector final : public integrators::PositionProjector {
   std::vector<double> start_vector_[3];  ///< x_a - x_b at the substep's start (damped constraints) [m]
   double cached_h_ = 0.0;
   ContactProjector contacts_;
+  FluidProjector fluids_;
   /// Rigid bodies (null without): their prediction, contacts and velocity pass,
   /// serial, after the particle contacts of every iteration.
   std::unique_ptr<BodyProjector> bodies_;

@@ -16,6 +16,12 @@ BodyGeometry body_geometry(const ShapeSize& shape) {
 SceneGeometry scene_geometry(const Model& model) {
   SceneGeometry geometry;
   geometry.radius = model.particles.radius;
+  // Fluid particles (collision points) are drawn as spheres of half their spacing.
+  for (const Fluid& fluid : model.fluids) {
+    for (int i = fluid.first; i < fluid.first + fluid.count; ++i) {
+      geometry.radius[static_cast<std::size_t>(i)] = 0.5 * fluid.spacing;
+    }
+  }
   // Cloth is drawn as its surface: springs between two of its mesh vertices
   // (stretch, shear, bend) are not drawn as lines on top of it.
   geometry.triangles = model.triangles;

@@ -167,6 +167,23 @@ Model build_model(const SceneDesc& scene) {
 
   model.triangles = scene.triangles;
 
+  // Fluids: their particles are the model's; the kernel radius is two spacings.
+  for (const FluidDesc& f : scene.fluids) {
+    Fluid fluid;
+    fluid.name = f.name;
+    fluid.first = f.first;
+    fluid.count = f.count;
+    fluid.spacing = f.spacing;
+    fluid.support = 2.0 * f.spacing;
+    fluid.rest_density = f.rest_density;
+    fluid.particle_mass = f.count > 0 ? scene.particles[static_cast<std::size_t>(f.first)].mass : 0.0;
+    fluid.viscosity = f.viscosity;
+    fluid.vorticity = f.vorticity;
+    fluid.surface_tension = f.surface_tension;
+    fluid.method = f.method;
+    model.fluids.push_back(std::move(fluid));
+  }
+
   // Unary forces only when they do something.
   model.gravity = scene.gravity;
   model.has_gravity = !scene.gravity.isZero(0.0);

@@ -210,6 +210,7 @@ void GeneratorReader::read(const MapReader& top) {
       {"cloth", &GeneratorReader::read_cloth},
       {"rope", &GeneratorReader::read_rope},
       {"soft_body", &GeneratorReader::read_soft_body},
+      {"fluids", &GeneratorReader::read_fluid},
   };
   for (const auto& [key, reader] : kinds) {
     const Field* field = top.find(key);
@@ -223,7 +224,8 @@ void GeneratorReader::read(const MapReader& top) {
       const YAML::Node item = field->value[k];
       const std::string item_path = indexed(path, k);
       if (!item.IsMap()) {
-        sink_.error(item_mark(item, field->value), item_path, "expected a " + std::string(key) + " mapping, got " + describe(item),
+        sink_.error(item_mark(item, field->value), item_path,
+                    "expected a " + std::string(key == "fluids" ? "fluid" : key) + " mapping, got " + describe(item),
                     "e.g. `" + std::string(kSceneKeys.find(key)->example) + "`");
         continue;
       }

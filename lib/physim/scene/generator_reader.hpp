@@ -1,5 +1,5 @@
 #pragma once
-/// Validates the generator keys (cloth, rope, soft_body) and expands them into
+/// Validates the generator keys (cloth, rope, soft_body, fluids) and expands them into
 /// particles and springs (private to scene/). Runs after `particles` and before
 /// `springs`, so springs can name generated particles.
 #include <map>
@@ -18,7 +18,7 @@ class GeneratorReader {
   /// `index_of_name` (reported when they clash with existing names).
   GeneratorReader(DiagnosticSink& sink, SceneDesc& desc, std::map<std::string, std::size_t>& index_of_name);
 
-  /// Reads the cloth, rope and soft_body lists of the top-level mapping.
+  /// Reads the cloth, rope, soft_body and fluids lists of the top-level mapping.
   void read(const MapReader& top);
 
   /// The generated springs, for the caller to append after the scene's own.
@@ -39,6 +39,8 @@ class GeneratorReader {
   void read_cloth(const YAML::Node& item, const std::string& path);
   void read_rope(const YAML::Node& item, const std::string& path);
   void read_soft_body(const YAML::Node& item, const std::string& path);
+  /// `fluids[k]` (fluid_reader.cpp).
+  void read_fluid(const YAML::Node& item, const std::string& path);
   /// Appends `generated` to the scene; reports the first name clash at `name_mark`.
   void append(Generated& generated, const YAML::Mark& name_mark, const std::string& name_path);
 
@@ -50,5 +52,12 @@ class GeneratorReader {
   std::vector<SpringDesc> springs_;
   std::vector<std::string> failed_;  ///< names of generators that had errors
 };
+
+/// The checks of fluids against the rest of the scene at t = 0, after rigid
+/// bodies are read (fluid_reader.cpp): no fluid particle starts inside a
+/// rigid body (the policy: refused, naming the first such particle; the fluid
+/// is not carved around it). Particles behind a plane are refused by the
+/// particles' own check, as for every particle.
+void check_fluid_scene(DiagnosticSink& sink, const MapReader& top, const SceneDesc& desc);
 
 }  // namespace physim::scene

@@ -88,6 +88,13 @@ struct SoftBodySpec {
   std::vector<std::array<int, 3>> pins;   ///< lattice indices made fixed
 };
 
+/// Particles of a fluid block along one axis: one per cube of edge `spacing`,
+/// size/spacing rounded to the nearest integer (0: the block is too thin).
+inline long fluid_lattice_count(double size, double spacing) {
+  const double n = size / spacing + 0.5;
+  return n >= 1.0 && n < 1.0e9 ? static_cast<long>(n) : (n >= 1.0e9 ? 1000000000L : 0L);
+}
+
 /// Appends the cloth's particles, springs and triangles to `out`.
 /// Precondition: the spec is valid (the reader checks it).
 void generate_cloth(const ClothSpec& spec, int first_particle, Generated& out);

@@ -11,6 +11,7 @@
 #include "physim/core/errors.hpp"
 #include "physim/core/types.hpp"
 #include "physim/model/body_shape.hpp"
+#include "physim/model/fluid_set.hpp"
 #include "physim/integrators/solver_options.hpp"
 
 namespace physim::scene {
@@ -155,6 +156,20 @@ struct RigidBodyDesc {
   double torsional_friction = 0.0;  ///< [m] spin about the normal: |tau_twist| <= this x the normal force
 };
 
+/// A particle fluid (`fluids[k]`): a block of particles on a cubic lattice,
+/// generated like cloth (named NAME[i], appended to `particles`).
+struct FluidDesc {
+  std::string name;
+  int first = 0;                ///< index of its first particle in `particles`
+  int count = 0;                ///< its particles
+  double spacing = 0.0;         ///< [m] > 0
+  double rest_density = 1000.0; ///< [kg/m^3] > 0
+  double viscosity = 0.0;       ///< XSPH c in [0, 1]
+  double surface_tension = 0.0; ///< 0 (not in this build)
+  double vorticity = 0.0;       ///< [m/s] >= 0
+  FluidMethod method = FluidMethod::kPbf;
+};
+
 /// A loaded, validated scene.
 struct SceneDesc {
   std::string name;          ///< default: the scene file stem
@@ -173,6 +188,7 @@ struct SceneDesc {
   std::vector<PlaneDesc> planes;
   CollisionsDesc collisions;
   std::vector<RigidBodyDesc> rigid_bodies;
+  std::vector<FluidDesc> fluids;
   /// Where the scene set solver.rtol, atol, dt_min or dt_max (path and
   /// position, no message): keys that only step-size control reads, so that a
   /// fixed-step run can say it ignores them (app/scene_warnings.hpp).

@@ -373,6 +373,8 @@ const KeySpec kSceneSpecs[] = {
     {"soft_body", KeyShape::kList, &kSoftBodyKeys, false, true, "a list of soft_body generators",
      "soft_body: [{name: jelly, corner: [0, 0, 1], size: [0.5, 0.5, 0.5], resolution: [4, 4, 4], "
      "stiffness: {structural: 1.0e3}}]"},
+    {"fluids", KeyShape::kList, &kFluidKeys, false, true, "a list of particle fluids",
+     "fluids: [{name: water, block: {corner: [0, 0, 0], size: [0.2, 0.1, 0.4]}, spacing: 0.01}]"},
 };
 
 }  // namespace

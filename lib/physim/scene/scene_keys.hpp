@@ -53,6 +53,9 @@ extern const KeyTable kClothStiffnessKeys;
 extern const KeyTable kRopeKeys;
 extern const KeyTable kSoftBodyKeys;
 extern const KeyTable kSoftBodyStiffnessKeys;
+// Fluids (fluid_keys.cpp).
+extern const KeyTable kFluidKeys;
+extern const KeyTable kFluidBlockKeys;
 /// Every key any interaction type accepts: used when the type is unknown.
 extern const KeyTable kInteractionKeys;
 

@@ -137,6 +137,7 @@ void SceneValidator::validate(const YAML::Node& root) {
   if (const Field* f = top.find("collisions")) read_collisions(*f, top.path_of("collisions"));
   check_collision_scene(top);
   check_rigid_scene(sink_, top, desc_, bodies_);
+  check_fluid_scene(sink_, top, desc_);
 }
 
 void SceneValidator::read_restitution(MapReader& r, std::string_view key, double& out) {

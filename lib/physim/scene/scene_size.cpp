@@ -126,6 +126,28 @@ void count_soft_body(const YAML::Node& item, SceneCounts& c) {
   c.generated_radius = c.generated_radius || positive_at(item, "particle_radius", false);
 }
 
+/// A fluid block: one particle per cube of edge `spacing` (fluid_reader.cpp), "NAME[i]".
+void count_fluid(const YAML::Node& item, SceneCounts& c) {
+  double n = 1.0;
+  try {
+    const YAML::Node spacing = item["spacing"];
+    const YAML::Node block = item["block"];
+    if (!spacing || !spacing.IsScalar() || !block || !block.IsMap()) return;
+    const double s = spacing.as<double>();
+    const YAML::Node size = block["size"];
+    if (!(s > 0.0) || !size || !size.IsSequence() || size.size() != 3) return;
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (!size[a].IsScalar()) return;
+      n *= static_cast<double>(fluid_lattice_count(size[a].as<double>(), s));
+    }
+  } catch (const YAML::Exception&) {
+    return;
+  }
+  if (!within(n, 1.0, kMaxGeneratedParticles)) return;
+  c.generated_particles += n;
+  c.generated_name_bytes += n * static_cast<double>(name_length(item) + 2) + digit_sum(n);
+}
+
 }  // namespace
 
 double count_yaml_nodes(const std::string& text) {
@@ -148,7 +170,8 @@ SceneCounts count_scene(const YAML::Node& root) {
   SceneCounts c;
   if (!root.IsMap()) return c;
   const std::pair<const char*, void (*)(const YAML::Node&, SceneCounts&)> kinds[] = {
-      {"cloth", &count_cloth}, {"rope", &count_rope}, {"soft_body", &count_soft_body}};
+      {"cloth", &count_cloth}, {"rope", &count_rope}, {"soft_body", &count_soft_body},
+      {"fluids", &count_fluid}};
   for (const auto& [key, count] : kinds) {
     const YAML::Node list = root[key];
     if (!list || !list.IsSequence()) continue;

@@ -24,7 +24,7 @@ struct ParseSize {
 /// valid YAML (yaml-cpp's load then reports where).
 double count_yaml_nodes(const std::string& text);
 
-/// What a scene's generators (cloth, rope, soft_body) and lists will make,
+/// What a scene's generators (cloth, rope, soft_body, fluids) and lists will make,
 /// read from the YAML tree without validating it: an entry with a missing or
 /// malformed count adds nothing (the validator reports it).
 struct SceneCounts {

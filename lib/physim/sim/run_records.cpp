@@ -27,6 +27,7 @@ output::RunInfo run_info(const scene::SceneDesc& scene, const Model& model, cons
   info.rate = settings.rate;
   info.duration = settings.duration;
   info.collisions = model.collisions.has_value();
+  info.fluids = !model.fluids.empty();
   return info;
 }
 

@@ -217,6 +217,21 @@ bool Simulator::record_sample(Recorder* recorder, std::int64_t step, double t, c
   } else if (position_based_ && model_.collisions) {
     observables.contact_count = position_based_->projector().contact_count(y.data());
   }
+  if (position_based_ && !model_.fluids.empty()) {
+    // Compression only: a particle at the free surface or a wall has fewer
+    // neighbours and reads below rho0 without the fluid being stretched.
+    position_based_->projector().fluids().densities(y.data(), densities_);
+    double sum = 0.0, largest = 0.0;
+    std::size_t at = 0;
+    for (const Fluid& fluid : model_.fluids) {
+      for (int i = 0; i < fluid.count; ++i, ++at) {
+        const double error = std::max(densities_[at] / fluid.rest_density - 1.0, 0.0);
+        sum += error;
+        largest = std::max(largest, error);
+      }
+    }
+    observables.density_error = {at > 0 ? sum / static_cast<double>(at) : 0.0, largest};
+  }
   if (result.samples == 0) {
     result.initial_energy = observables.total_energy;
     initial_energy_content_ = content;

@@ -204,6 +204,7 @@ class Simulator {
   bool watch_energy_ = true;             ///< off when kinematic fixed particles can feed energy
   /// pbd/xpbd: external forces and the spring constraints (pbd/), bound to the integrator.
   std::unique_ptr<pbd::PositionBasedSystem> position_based_;
+  std::vector<double> densities_;        ///< fluid densities at a sample [kg/m^3]
   /// Rigid-body contact (bodies with planes or with each other), warm-started across steps.
   std::unique_ptr<collision::BodyContactSolver> body_contacts_;
   VectorXd y_body_start_;  ///< the state at the start of the step (body contact only)
