@@ -39,7 +39,7 @@ class NeighbourGrid {
   /// Points whose cloud spans more than this many radii along an axis are refused.
   static constexpr std::int64_t kMaxCells = std::int64_t{1} << 21;
   /// Fewer points than this are searched on the calling thread (no bit depends on it).
-  static constexpr int kParallelMinimum = 2048;
+  static constexpr int kParallelMinimum = 1024;
 
   /// Builds the lists of the `count` points at x (3 x count, column-major
   /// doubles: x[3 i + c]) for support radius `radius` > 0. `pool` may be null

@@ -10,7 +10,7 @@ namespace physim::pbd {
 namespace {
 
 /// Fewer particles than this are handled on the calling thread (no bit depends on it).
-constexpr int kParallelMinimum = 2048;
+constexpr int kParallelMinimum = 1024;
 
 /// sum_j |(m/rho0) grad W(x_j)|^2 over the rest lattice around a point (the
 /// point's own gradient sum is 0 by symmetry) [1/m^2].

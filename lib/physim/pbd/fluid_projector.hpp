@@ -15,9 +15,13 @@
 ///       surface; the paper's artificial pressure is the other remedy, kept below),
 ///     lambda_i = -C_i / (sum_k |grad_k C_i|^2 + eps), grad_k C_i = (m/rho0) grad W,
 ///     dp_i = (m/rho0) sum_j (lambda_i + lambda_j + s_corr) grad W(p_i - p_j),
-///     s_corr = -k (W(p_i - p_j) / W(0.2 h))^4 / D0  (the paper's k = 0.1, n = 4,
+///     s_corr = -k (W(p_i - p_j) / W(0.2 h))^4 / D0  (the paper's n = 4 and
 ///       dq = 0.2 h, with lambda's scale: D0 is sum_k |grad_k C|^2 at an interior
-///       point of the rest lattice, so k is a fraction of a unit density error),
+///       point of the rest lattice, so k is a fraction of a unit density error;
+///       k = 0.01, not the paper's 0.1, whose repulsion in these units swelled
+///       the low-pressure layers under a free surface by 5 to 15 %, the
+///       one-sided constraint having nothing to pull them back with; with no
+///       s_corr at all a tank at rest jittered at twice the speed),
 ///     eps = kRelaxation D0 (the paper's constraint-force mixing: Jacobi passes
 ///       overshoot when neighbours correct the same gap, and under-relaxation
 ///       keeps them converging);
@@ -58,7 +62,7 @@ namespace physim::pbd {
 class FluidProjector {
  public:
   /// Artificial pressure strength k, a fraction of a unit density error (see above).
-  static constexpr double kArtificialPressure = 0.1;
+  static constexpr double kArtificialPressure = 0.01;
   /// eps / D0: constraint-force mixing of the Jacobi passes.
   static constexpr double kRelaxation = 0.1;
 
