@@ -25,7 +25,14 @@ constexpr double kG = 9.81;
 /// Keeps the largest compression seen at any sample and the mean over samples.
 class DensityLog : public sim::Recorder {
  public:
-  void sample(const Model&, std::int64_t, double t, const VectorXd&, const output::Observables& o) override {
+  void sample(const Model& model, std::int64_t, double t, const VectorXd& y, const output::Observables& o) override {
+    // The surge front: the largest x of any particle.
+    const ConstParticleView p(model.layout, y);
+    double front = 0.0;
+    for (Index i = 0; i < model.particle_count(); ++i) front = std::max(front, p.x(0, i));
+    if (!times.empty()) fastest_front = std::max(fastest_front, (front - fronts.back()) / (t - times.back()));
+    times.push_back(t);
+    fronts.push_back(front);
     // The initial lattice is the scene's, not the solver's: next to the walls
     // the discrete half lattice plus the walls' continuum reads a few per cent
     // high (16 % in a corner of three walls) until the first projection.
@@ -38,6 +45,8 @@ class DensityLog : public sim::Recorder {
   void solver_row(const output::SolverRow&) override {}
   double mean_sum = 0.0, worst_mean = 0.0, worst_max = 0.0;
   int samples = 0;
+  std::vector<double> times, fronts;
+  double fastest_front = 0.0;  ///< [m/s] between consecutive samples
 };
 
 struct Run {
@@ -253,6 +262,13 @@ TEST_CASE("fluid dam break: compression below 1 %, same bits on 1 and 2 threads"
   CHECK(log1.worst_mean < 0.01);
   INFO("worst max compression " << log1.worst_max);
   CHECK(log1.worst_max < 0.2);
+  // The front never outruns the shallow-water (Ritter) dry-bed front speed
+  // 2 sqrt(g h0), h0 = 2a = 0.36 m: 3.76 m/s, the inviscid limit a real
+  // surge (and Martin & Moyce's measured one) stays below; the speed is
+  // averaged over each 1/40 s between samples.
+  INFO("fastest front " << log1.fastest_front << " m/s");
+  CHECK(log1.fastest_front < 2.0 * std::sqrt(kG * 0.36));
+  CHECK(log1.fastest_front > 0.0);
 }
 
 }  // namespace physim
