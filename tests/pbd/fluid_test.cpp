@@ -110,9 +110,12 @@ TEST_CASE("fluid tank at rest: bulk density, flat surface, still particles", "[p
   // 10 x 6 x 12 particles (s = 2 cm) in a tank of their size, 1.5 s of
   // settling (about 4 periods of the slowest sloshing mode, whose period in a
   // tank of length L = 0.2 m and depth H = 0.24 m is 2 pi / sqrt(g k tanh(k H)),
-  // k = pi/L: 0.36 s) with strong XSPH damping (c = 0.2).
+  // k = pi/L: 0.36 s) with strong XSPH damping (c = 0.2). Under the
+  // sanitizers 0.5 s (about 2.2 s of CPU in Release for 1.5 s; every bound
+  // below held at 0.5 s too: bulk within 0.94 %, columns within 0.48 s).
   const double s = 0.02, lx = 0.2, ly = 0.12, height = 0.24;
-  const std::string yaml = "duration: 1.5\n"
+  const double duration = test::under_sanitizers() ? 0.5 : 1.5;
+  const std::string yaml = "duration: " + std::to_string(duration) + "\n"
                            "solver: {integrator: pbd, dt: 0.008333333333333333, substeps: 4, iterations: 4}\n"
                            "output: {rate: 10}\n"
                            "gravity: [0, 0, -9.81]\n" +
