@@ -189,6 +189,9 @@ soft_body:
      pin: [[0, 0, 0]]}
   - {name: blob, corner: [1, 2, 1], size: [0.2, 0.2, 0.2], resolution: [2, 2, 2], model: shape_matching,
      stiffness: {structural: 1.0e3, matching: 0.5}}
+fluids:
+  - {name: water, block: {corner: [3, 0, 0], size: [0.1, 0.1, 0.1]}, spacing: 0.05, rest_density: 1000,
+     viscosity: 0.01, surface_tension: 0.0, vorticity: 0.01, method: pbf}
 """
 
 

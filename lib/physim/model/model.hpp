@@ -12,6 +12,7 @@
 #include "physim/model/tet_set.hpp"
 #include "physim/model/force_field.hpp"
 #include "physim/model/keyframe_motion.hpp"
+#include "physim/model/fluid_set.hpp"
 #include "physim/state/state.hpp"
 
 namespace physim {
@@ -176,6 +177,7 @@ struct Model {
   HingeSet dihedral_bending;   ///< empty: no dihedral bending
   HingeSet isometric_bending;  ///< empty: no isometric bending
   ShapeMatchingSet shape_matching;  ///< empty: no shape matching (pbd and xpbd only)
+  std::vector<Fluid> fluids;    ///< empty: no fluid projection (pbd/fluid_projector.hpp)
 
   // Cold data.
   std::vector<std::string> particle_names;

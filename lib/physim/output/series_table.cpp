@@ -53,6 +53,9 @@ constexpr SeriesRow kSeriesTable[] = {
      .row = [](const In& in) -> const void* { return &in.observables->contact_count; }},
     {.path = h5md::kElasticEnergy.path, .unit = "J", .presence = Presence::kSolids, .source = Source::kSample,
      .row = [](const In& in) -> const void* { return &in.observables->elastic_energy; }},
+    // Mean and max of the compression max(rho/rho0 - 1, 0) over the fluid particles.
+    {.path = h5md::kDensityError.path, .components = 2, .presence = Presence::kFluids, .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return in.observables->density_error.data(); }},
 
     // /physim/solver: one row per accepted step.
     {.path = h5md::kSolverTime, .unit = "s", .source = Source::kSolverRow,
@@ -88,6 +91,7 @@ bool present(Presence presence, const SeriesContents& contents) {
     case Presence::kConstraints: return contents.constraints;
     case Presence::kCollisions: return contents.collisions;
     case Presence::kSolids: return contents.solids;
+    case Presence::kFluids: return contents.fluids;
   }
   return false;
 }

@@ -43,6 +43,7 @@ enum class Presence {
   kConstraints,  ///< some constraint rows (ParticleTopology::has_constraints)
   kCollisions,   ///< a collision pass (RunInfo::collisions)
   kSolids,       ///< some tetrahedral elements (ParticleTopology::tetrahedra)
+  kFluids,       ///< some fluids (RunInfo::fluids)
 };
 
 /// Which TrajectoryWriter call appends one row, and so the clock of the series,
@@ -94,6 +95,7 @@ struct SeriesContents {
   bool constraints = false;
   bool collisions = false;
   bool solids = false;
+  bool fluids = false;
 };
 
 /// Every series. Rows are grouped by parent group in the order the writer

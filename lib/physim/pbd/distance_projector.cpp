@@ -20,6 +20,7 @@ DistanceProjector::DistanceProjector(const Model& model, Method method, int iter
       shape_matching_(model),
       contacts_(model, pool, parallel_minimum),
       tets_(model, method == Method::kXpbd),
+      fluids_(model, pool),
       bodies_(model.body_count() > 0 ? std::make_unique<BodyProjector>(model) : nullptr) {
   // Constraints: the springs with stiffness > 0, in spring order, then coloured.
   std::vector<int> spring_of, a, b;
@@ -181,7 +182,11 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
   const bool contacts = contacts_.active();
   const bool bending = bending_.active();
   const bool matching = shape_matching_.active();
-  if (count == 0 && !contacts && !bodies_ && !tets_.active() && !bending && !matching) return;
+  // A fluid whose grid refuses its cloud (non-finite, or wider than the grid:
+  // collision/neighbour_grid.hpp) is left unprojected this substep; the finite
+  // check after the step reports non-finite positions.
+  const bool fluids = fluids_.active() && fluids_.begin_substep(p);
+  if (count == 0 && !contacts && !bodies_ && !tets_.active() && !bending && !matching && !fluids) return;
   if (contacts) contacts_.begin_substep(x_start, p);
   if (tets_.active()) tets_.begin_substep(h);
   if (bending) bending_.begin_substep(h);
@@ -202,7 +207,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
 
   const int colours = colour_count();
   const int tasks = pool_ != nullptr ? pool_->thread_count() : 1;
-  if (tasks > 1 && splits_a_colour_ && !contacts && !bodies_ && !tets_.active() && !bending && !matching) {
+  if (tasks > 1 && splits_a_colour_ && !contacts && !bodies_ && !tets_.active() && !bending && !matching && !fluids) {
     // One parallel region for all sweeps: a barrier per colour instead of a
     // hand-off through the pool per colour. (With bending, shape matching, contacts or bodies, their
     // passes run between sweeps, the contacts' on the pool themselves: the
@@ -246,6 +251,7 @@ void DistanceProjector::project(double h, const double* x_start, double* p) {
     if (tets_.active()) tets_.sweep(p);
     if (bending) bending_.project(p);
     if (matching) shape_matching_.project(p);
+    if (fluids) fluids_.project(p);
     if (contacts) contacts_.project(x_start, p);
     if (bodies_) {
       PHYSIM_ASSERT(body_state_ != nullptr && body_state_->data() == p);
@@ -260,6 +266,7 @@ void DistanceProjector::predict_bodies(double h, const VectorXd& dydt, VectorXd&
 }
 
 void DistanceProjector::correct_velocities(const double* v_start, double* y) {
+  if (fluids_.has_velocity_pass()) fluids_.correct_velocities(cached_h_, y);
   if (contacts_.active()) contacts_.correct_velocities(v_start, y);
   if (bodies_) {
     PHYSIM_ASSERT(body_state_ != nullptr && body_state_->data() == y);

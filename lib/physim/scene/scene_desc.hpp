@@ -15,6 +15,7 @@
 #include "physim/model/joint_set.hpp"
 #include "physim/model/force_field.hpp"
 #include "physim/model/keyframe_motion.hpp"
+#include "physim/model/fluid_set.hpp"
 #include "physim/integrators/solver_options.hpp"
 
 namespace physim::scene {
@@ -208,6 +209,20 @@ struct JointDesc {
   Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
 };
 
+/// A particle fluid (`fluids[k]`): a block of particles on a cubic lattice,
+/// generated like cloth (named NAME[i], appended to `particles`).
+struct FluidDesc {
+  std::string name;
+  int first = 0;                ///< index of its first particle in `particles`
+  int count = 0;                ///< its particles
+  double spacing = 0.0;         ///< [m] > 0
+  double rest_density = 1000.0; ///< [kg/m^3] > 0
+  double viscosity = 0.0;       ///< XSPH c in [0, 1]
+  double surface_tension = 0.0; ///< 0 (not in this build)
+  double vorticity = 0.0;       ///< [m/s] >= 0
+  FluidMethod method = FluidMethod::kPbf;
+};
+
 /// A loaded, validated scene.
 struct SceneDesc {
   std::string name;          ///< default: the scene file stem
@@ -234,6 +249,7 @@ struct SceneDesc {
   CollisionsDesc collisions;
   std::vector<RigidBodyDesc> rigid_bodies;
   std::vector<JointDesc> joints;
+  std::vector<FluidDesc> fluids;
   /// Where the scene set solver.rtol, atol, dt_min or dt_max (path and
   /// position, no message): keys that only step-size control reads, so that a
   /// fixed-step run can say it ignores them (app/scene_warnings.hpp).

@@ -388,6 +388,8 @@ const KeySpec kSceneSpecs[] = {
     {"solid", KeyShape::kList, &kSolidKeys, false, true, "a list of tetrahedral solids (finite elements)",
      "solid: [{name: jelly, lattice: {corner: [0, 0, 0], size: [0.3, 0.3, 0.3], resolution: [6, 6, 6]}, "
      "material: {model: neo_hookean, young: 1.0e5, poisson: 0.45}}]"},
+    {"fluids", KeyShape::kList, &kFluidKeys, false, true, "a list of particle fluids",
+     "fluids: [{name: water, block: {corner: [0, 0, 0], size: [0.2, 0.1, 0.4]}, spacing: 0.01}]"},
 };
 
 }  // namespace

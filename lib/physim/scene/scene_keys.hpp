@@ -61,6 +61,10 @@ extern const KeyTable kSolidLatticeKeys;
 extern const KeyTable kSolidMaterialKeys;
 extern const KeyTable kSolidPinKeys;
 extern const KeyTable kSolidRegionKeys;
+
+// Fluids (fluid_keys.cpp).
+extern const KeyTable kFluidKeys;
+extern const KeyTable kFluidBlockKeys;
 /// Every key any interaction type accepts: used when the type is unknown.
 extern const KeyTable kInteractionKeys;
 
