@@ -160,6 +160,7 @@ int run_scene(const RunOptions& given, std::chrono::steady_clock::time_point wal
   if (const int code = load_scene_or_report(options.scene_path, options.overrides, scene, &checks); code != 0) {
     return code;
   }
+  if (!options.author.empty()) scene.output.author = options.author;
 
   // The output: -o as given; the scene's output.path or <stem>.h5 under
   // --output-dir; a resumed run's own file.

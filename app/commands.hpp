@@ -22,6 +22,7 @@ struct RunOptions {
   int threads = 0;                        ///< 0: one per usable CPU (cpu_budget.hpp)
   double flush_interval = 1.0;            ///< [s] of wall time
   std::string frames_dir;                 ///< --frames DIR: write PNG frames there (enables output.frames)
+  std::string author;                     ///< --author NAME: overrides output.author
   bool quiet = false;
   /// [s] of simulated time between checkpoints; 0: none; negative: not given
   /// (0 for a new run, the file's /parameters@checkpoint_every for --resume).

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--flush-interval", run.flush_interval, "seconds of wall time between output flushes (0: every sample)")
       ->check(lower_bound(false));
   run_cmd->add_option("--frames", run.frames_dir, "write PNG frames into DIR (overrides output.frames.dir, enables frames)");
+  run_cmd->add_option("--author", run.author, "the person responsible, written to /h5md/author (overrides output.author)");
   run_cmd->add_flag("-q,--quiet", run.quiet, "no warnings or progress on stderr (errors still print)");
   run_cmd->add_option("--checkpoint-every", run.checkpoint_every,
                       "seconds of simulated time between checkpoints in the output (0: only on SIGINT/SIGTERM/SIGHUP/SIGUSR1; "

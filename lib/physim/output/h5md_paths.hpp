@@ -65,6 +65,8 @@ constexpr Element element(const char* path) {
 inline constexpr const char* kH5md = "/h5md";  ///< @version; author, creator
 inline constexpr const char* kH5mdAuthor = "/h5md/author";
 inline constexpr const char* kH5mdCreator = "/h5md/creator";
+inline constexpr const char* kH5mdModules = "/h5md/modules";
+inline constexpr const char* kH5mdUnits = "/h5md/modules/units";  ///< @version 1 0, @system "SI"
 inline constexpr const char* kParticles = "/particles";
 inline constexpr const char* kPoints = "/particles/points";
 inline constexpr const char* kPointsBox = "/particles/points/box";
@@ -104,6 +106,8 @@ inline constexpr Element kBodiesPosition = element("/particles/rigid_bodies/posi
 inline constexpr Element kBodiesOrientation = element("/particles/rigid_bodies/orientation");
 inline constexpr Element kBodiesVelocity = element("/particles/rigid_bodies/velocity");
 inline constexpr Element kBodiesAngularVelocity = element("/particles/rigid_bodies/angular_velocity");
+/// The orientation as axis times angle [rad], |r| <= pi: 3 components, what every XDMF reader reads.
+inline constexpr Element kBodiesRotationVector = element("/particles/rigid_bodies/rotation_vector");
 inline constexpr Element kKineticEnergy = element("/observables/kinetic_energy");
 inline constexpr Element kPotentialEnergy = element("/observables/potential_energy");
 inline constexpr Element kTotalEnergy = element("/observables/total_energy");
@@ -111,6 +115,8 @@ inline constexpr Element kLinearMomentum = element("/observables/linear_momentum
 inline constexpr Element kAngularMomentum = element("/observables/angular_momentum");
 inline constexpr Element kConstraintViolation = element("/observables/constraint_violation");
 inline constexpr Element kContactCount = element("/observables/contact_count");
+inline constexpr Element kConstraintPositionViolation = element("/observables/constraint_position_violation");
+inline constexpr Element kConstraintVelocityViolation = element("/observables/constraint_velocity_violation");
 
 // Time series on the solver clock: 1-D columns of /physim/solver.
 inline constexpr const char* kSolverTime = "/physim/solver/time";

@@ -32,6 +32,11 @@ constexpr SeriesRow kSeriesTable[] = {
     {.path = h5md::kBodiesAngularVelocity.path, .extent = Extent::kPerBody, .components = 3, .unit = "rad s-1",
      .presence = Presence::kBodies, .source = Source::kBodySample,
      .row = [](const In& in) -> const void* { return in.bodies->angular_velocity.data(); }},
+    // The orientation again, as XDMF readers of every VTK version read it (3 components).
+    {.path = h5md::kBodiesRotationVector.path, .extent = Extent::kPerBody, .components = 3, .unit = "rad",
+     .note_name = "components", .note = "axis times angle, |r| <= pi", .presence = Presence::kBodies,
+     .source = Source::kBodySample,
+     .row = [](const In& in) -> const void* { return in.rotation_vector->data(); }},
 
     // /observables: one value or vector per sample.
     {.path = h5md::kKineticEnergy.path, .unit = "J", .source = Source::kSample,
@@ -42,15 +47,24 @@ constexpr SeriesRow kSeriesTable[] = {
      .row = [](const In& in) -> const void* { return &in.observables->total_energy; }},
     {.path = h5md::kLinearMomentum.path, .components = 3, .unit = "kg m s-1", .source = Source::kSample,
      .row = [](const In& in) -> const void* { return in.observables->linear_momentum.data(); }},
-    {.path = h5md::kAngularMomentum.path, .components = 3, .unit = "kg m2 s-1", .source = Source::kSample,
+    {.path = h5md::kAngularMomentum.path, .components = 3, .unit = "kg m+2 s-1", .source = Source::kSample,
      .row = [](const In& in) -> const void* { return in.observables->angular_momentum.data(); }},
-    // Two columns of different units: max |C| [m], max |C'| [m/s].
-    {.path = h5md::kConstraintViolation.path, .components = 2, .unit = "m, m s-1", .presence = Presence::kConstraints,
-     .source = Source::kSample,
+    // Both columns, max |C| [m] and max |C'| [m/s], for readers of files before the
+    // two elements below: two units in one element, so no `unit` attribute.
+    {.path = h5md::kConstraintViolation.path, .components = 2, .unit = nullptr, .note_name = "components",
+     .note = "max |C| [m], max |C'| [m s-1]; also constraint_position_violation and constraint_velocity_violation",
+     .presence = Presence::kConstraints, .source = Source::kSample,
      .row = [](const In& in) -> const void* { return in.observables->constraint_violation.data(); }},
     {.path = h5md::kContactCount.path, .type = ElementType::kInt32, .presence = Presence::kCollisions,
      .source = Source::kSample,
      .row = [](const In& in) -> const void* { return &in.observables->contact_count; }},
+    // One quantity each (H5MD: one unit per element): max |C| [m] and max |C'| [m/s].
+    {.path = h5md::kConstraintPositionViolation.path, .unit = "m", .presence = Presence::kConstraints,
+     .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return &in.observables->constraint_violation[0]; }},
+    {.path = h5md::kConstraintVelocityViolation.path, .unit = "m s-1", .presence = Presence::kConstraints,
+     .source = Source::kSample,
+     .row = [](const In& in) -> const void* { return &in.observables->constraint_violation[1]; }},
 
     // /physim/solver: one row per accepted step.
     {.path = h5md::kSolverTime, .unit = "s", .source = Source::kSolverRow,

@@ -63,6 +63,7 @@ struct RowInput {
   const Matrix3Xd* velocity = nullptr;         ///< kSample: 3 x N
   const Observables* observables = nullptr;    ///< kSample
   const RigidBodySample* bodies = nullptr;     ///< kBodySample
+  const Matrix3Xd* rotation_vector = nullptr;  ///< kBodySample: 3 x B, from bodies->orientation
   const SolverRow* solver = nullptr;           ///< kSolverRow
 };
 

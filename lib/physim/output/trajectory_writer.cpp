@@ -180,6 +180,7 @@ struct TrajectoryWriter::Impl {
   Index particle_count = 0;
   Index body_count = 0;
   SeriesContents contents;  ///< what the scene has: which series write_layout() creates
+  Matrix3Xd rotation_vectors;  ///< write_body_sample()'s orientations as rotation vectors
   std::size_t sample_rows = 0;  ///< expected samples, for chunk sizes
   std::size_t solver_rows = 0;  ///< expected solver rows, for chunk sizes
   Clock::time_point last_flush;
@@ -268,6 +269,14 @@ void TrajectoryWriter::Impl::create_file() {
   });
 }
 
+namespace {
+
+/// An H5MD units-module `unit`: a scalar fixed-length ASCII string, unit
+/// factors separated by spaces, powers signed ("kg m+2 s-1").
+void set_unit(hid_t object, const char* unit) { h5::set_fixed_string_attribute(object, "unit", unit); }
+
+}  // namespace
+
 void TrajectoryWriter::Impl::add_series(hid_t parent, const char* group) {
   const std::span<const SeriesRow> table = series_table();
   for (std::size_t i = 0; i < table.size(); ++i) {
@@ -292,7 +301,7 @@ void TrajectoryWriter::Impl::add_element(hid_t parent, const SeriesRow& row, std
                  h5::series_chunk_shape({}, sizeof(std::int64_t), sample_rows));
     time.emplace(group, h5md::kTime, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{},
                  h5::series_chunk_shape({}, sizeof(double), sample_rows));
-    h5::set_attribute(time->id(), "unit", std::string_view("s"));
+    set_unit(time->id(), "s");
   } else {
     for (const char* shared : {h5md::kStep, h5md::kTime}) {
       const std::string target = clock_path + "/" + shared;
@@ -310,7 +319,7 @@ void TrajectoryWriter::Impl::add_element(hid_t parent, const SeriesRow& row, std
   const hid_t memory = memory_type(row.type);
   value.emplace(group, h5md::kValue, file_type(row.type), memory, row_shape,
                 h5::series_chunk_shape(row_shape, H5Tget_size(memory), sample_rows));
-  if (row.unit != nullptr) h5::set_attribute(value->id(), "unit", std::string_view(row.unit));
+  if (row.unit != nullptr) set_unit(value->id(), row.unit);
   if (row.note_name != nullptr) h5::set_attribute(value->id(), row.note_name, std::string_view(row.note));
 }
 
@@ -320,7 +329,7 @@ void TrajectoryWriter::Impl::add_solver_column(hid_t parent, const SeriesRow& ro
   const hid_t memory = memory_type(row.type);
   column.emplace(parent, h5md::leaf(row.path), file_type(row.type), memory, std::vector<hsize_t>{},
                  h5::series_chunk_shape({}, H5Tget_size(memory), solver_rows));
-  if (row.unit != nullptr) h5::set_attribute(column->id(), "unit", std::string_view(row.unit));
+  if (row.unit != nullptr) set_unit(column->id(), row.unit);
   if (row.note_name != nullptr) h5::set_attribute(column->id(), row.note_name, std::string_view(row.note));
 }
 
@@ -333,10 +342,15 @@ void TrajectoryWriter::Impl::write_layout(const RunInfo& info, const ParticleTop
     h5::Group spec = h5::create_group(file, h5md::leaf(h5md::kH5md));
     h5::set_attribute(spec, "version", std::vector<std::int32_t>{1, 1});
     h5::Group author = h5::create_group(spec, h5md::leaf(h5md::kH5mdAuthor));
-    h5::set_fixed_string_attribute(author, "name", "physim");
+    h5::set_fixed_string_attribute(author, "name", info.author);
     h5::Group creator = h5::create_group(spec, h5md::leaf(h5md::kH5mdCreator));
     h5::set_fixed_string_attribute(creator, "name", "physim");
     h5::set_fixed_string_attribute(creator, "version", kVersion);
+    // H5MD 1.1 modules: units (version 1.0, SI), as every `unit` attribute follows it.
+    h5::Group modules = h5::create_group(spec, h5md::leaf(h5md::kH5mdModules));
+    h5::Group units = h5::create_group(modules, h5md::leaf(h5md::kH5mdUnits));
+    h5::set_attribute(units, "version", std::vector<std::int32_t>{1, 0});
+    h5::set_fixed_string_attribute(units, "system", "SI");
   }
   if (particle_count > 0) write_particles(topology);
   if (body_count > 0) write_bodies(topology.bodies);
@@ -357,15 +371,15 @@ void TrajectoryWriter::Impl::write_bodies(const RigidBodyTopology& bodies) {
   add_series(group, h5md::kBodies);
   h5::Dataset mass = h5::write_fixed_dataset(group, h5md::leaf(h5md::kBodiesMass), H5T_IEEE_F64LE,
                                              H5T_NATIVE_DOUBLE, {b}, bodies.mass.data());
-  h5::set_attribute(mass, "unit", std::string_view("kg"));
+  set_unit(mass, "kg");
   h5::Dataset inertia = h5::write_fixed_dataset(group, h5md::leaf(h5md::kBodiesInertia), H5T_IEEE_F64LE,
                                                 H5T_NATIVE_DOUBLE, {b, 3, 3}, bodies.inertia.data());
-  h5::set_attribute(inertia, "unit", std::string_view("kg m2"));
+  set_unit(inertia, "kg m+2");
   h5::write_string_dataset(group, h5md::leaf(h5md::kBodiesName), bodies.names);
   h5::write_string_dataset(group, h5md::leaf(h5md::kBodiesShape), bodies.shape);
   h5::Dataset size = h5::write_fixed_dataset(group, h5md::leaf(h5md::kBodiesSize), H5T_IEEE_F64LE,
                                              H5T_NATIVE_DOUBLE, {b, 3}, bodies.size.data());
-  h5::set_attribute(size, "unit", std::string_view("m"));
+  set_unit(size, "m");
 }
 
 void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
@@ -387,18 +401,18 @@ void TrajectoryWriter::Impl::write_particles(const ParticleTopology& topology) {
   {
     h5::Dataset mass = h5::write_fixed_dataset(points, h5md::leaf(h5md::kPointsMass), H5T_IEEE_F64LE,
                                                H5T_NATIVE_DOUBLE, {n}, topology.mass.data());
-    h5::set_attribute(mass, "unit", std::string_view("kg"));
+    set_unit(mass, "kg");
   }
   h5::write_string_dataset(points, h5md::leaf(h5md::kPointsName), topology.names);
   if (std::any_of(topology.radius.begin(), topology.radius.end(), [](double r) { return r > 0.0; })) {
     h5::Dataset radius = h5::write_fixed_dataset(points, h5md::leaf(h5md::kPointsRadius), H5T_IEEE_F64LE,
                                                  H5T_NATIVE_DOUBLE, {n}, topology.radius.data());
-    h5::set_attribute(radius, "unit", std::string_view("m"));
+    set_unit(radius, "m");
   }
   if (topology.has_charge) {
     h5::Dataset charge = h5::write_fixed_dataset(points, h5md::leaf(h5md::kPointsCharge), H5T_IEEE_F64LE,
                                                  H5T_NATIVE_DOUBLE, {n}, topology.charge.data());
-    h5::set_attribute(charge, "unit", std::string_view("C"));
+    set_unit(charge, "C");
   }
 
   // Springs and triangles as H5MD tuples, referring to the particle group.
@@ -541,12 +555,27 @@ void TrajectoryWriter::write_sample(std::int64_t step, double t, const Matrix3Xd
   });
 }
 
+Vec3 rotation_vector(const Eigen::Vector4d& q) {
+  // The same rotation with w >= 0, so the angle 2 atan2(|v|, w) is in [0, pi].
+  const double sign = q[0] < 0.0 ? -1.0 : 1.0;
+  const double w = sign * q[0];
+  const Vec3 v = sign * q.tail<3>();
+  const double s = v.norm();
+  // Below s = 1e-8 the angle/s = 2 / w (1 - s^2 / (3 w^2) + ...) differs from 2 / w by
+  // under 1e-16 relative: the series' first term is exact in double.
+  if (s < 1e-8) return (2.0 / w) * v;
+  return (2.0 * std::atan2(s, w) / s) * v;
+}
+
 void TrajectoryWriter::write_body_sample(const RigidBodySample& sample) {
   Impl& impl = *impl_;
   PHYSIM_DEMAND(impl.file.valid() && impl.body_count > 0);
   PHYSIM_DEMAND(sample.position.cols() == impl.body_count && sample.orientation.cols() == impl.body_count &&
                 sample.velocity.cols() == impl.body_count && sample.angular_velocity.cols() == impl.body_count);
-  impl.guard("write", [&] { impl.append_rows(Source::kBodySample, {.bodies = &sample}); });
+  impl.rotation_vectors.resize(3, impl.body_count);
+  for (Index k = 0; k < impl.body_count; ++k) impl.rotation_vectors.col(k) = rotation_vector(sample.orientation.col(k));
+  impl.guard("write",
+             [&] { impl.append_rows(Source::kBodySample, {.bodies = &sample, .rotation_vector = &impl.rotation_vectors}); });
 }
 
 void TrajectoryWriter::write_solver_row(const SolverRow& row) {

@@ -38,6 +38,7 @@ struct RunInfo {
   /// [s] --checkpoint-every of the run (0: none), /parameters@checkpoint_every: a
   /// resumed run keeps it unless told otherwise.
   double checkpoint_every = 0.0;
+  std::string author = "physim";  ///< /h5md/author@name
 };
 
 /// Time-independent rigid-body data (/particles/rigid_bodies), written once.
@@ -70,6 +71,11 @@ struct RigidBodySample {
   Matrix3Xd velocity;                             ///< [m/s]
   Matrix3Xd angular_velocity;                     ///< [rad/s] world frame
 };
+
+/// The rotation of unit quaternion `q` (w, x, y, z) as axis times angle [rad],
+/// the angle in [0, pi] (q and -q give the same vector): what the writer stores
+/// as /particles/rigid_bodies/rotation_vector.
+Vec3 rotation_vector(const Eigen::Vector4d& q);
 
 /// Per-sample observables (/observables).
 struct Observables {

@@ -25,6 +25,7 @@ constexpr const char* kBodyPosition = h5md::kBodiesPosition.value;
 constexpr const char* kBodyVelocity = h5md::kBodiesVelocity.value;
 constexpr const char* kBodyOrientation = h5md::kBodiesOrientation.value;
 constexpr const char* kBodyAngularVelocity = h5md::kBodiesAngularVelocity.value;
+constexpr const char* kBodyRotationVector = h5md::kBodiesRotationVector.value;
 constexpr const char* kBodyTime = h5md::kBodiesPosition.time;
 
 /// 17 significant digits: reads back as the same double (XDMF readers parse it with strtod).
@@ -53,10 +54,18 @@ std::string xml_escaped(const std::string& text) {
 }
 
 /// A DataItem selecting sample k of a [T][N][3] series.
+///
+/// Its first child is a comment naming the sample, written without whitespace
+/// before it: VTK's legacy Xdmf reader (ParaView's "Xdmf Reader") keys its
+/// geometry cache on the text of the first child of a grid's first DataItem
+/// once the topology has a DataItem (spring and cloth grids), and with a nested
+/// DataItem first it logs "Cannot find DataItem element in geometry xml" every
+/// step. The comment's text differs per dataset and sample, so the cache never
+/// hands one sample's points to another.
 void slab(std::ostream& out, const std::string& file, const char* dataset, std::int64_t k, std::int64_t t_count,
           std::int64_t n, const char* indent, int components = 3) {
   out << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " << n << ' ' << components
-      << "\" Type=\"HyperSlab\">\n"
+      << "\" Type=\"HyperSlab\"><!-- " << file << ':' << dataset << " sample " << k << " -->\n"
       << indent << "  <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 0 1 1 1 1 " << n << ' '
       << components << "</DataItem>\n"
       << indent << "  <DataItem Dimensions=\"" << t_count << ' ' << n << ' ' << components
@@ -69,6 +78,7 @@ struct Contents {
   std::int64_t springs = 0;
   std::int64_t triangles = 0;  ///< cloth surface (/connectivity/triangles)
   std::int64_t bodies = 0;     ///< rigid bodies, drawn as their centres
+  bool rotation_vector = false;  ///< the bodies' rotation_vector series (absent in older files)
   std::vector<double> times;   ///< the clock: particles' and bodies' samples are the same frames
   std::int64_t sample_count = -1;  ///< the series' rows when not times.size() (a size estimate)
   std::vector<const char*> scalars;  ///< per-particle datasets present
@@ -84,6 +94,7 @@ Contents read_contents(const std::string& h5_path) {
     if (h5::has_link(file, kBodyPosition)) {
       c.bodies = static_cast<std::int64_t>(h5::dataset_dims(file, kBodyPosition).at(1));
       c.times = h5::read_doubles(file, kBodyTime);
+      c.rotation_vector = h5::has_link(file, kBodyRotationVector);
     }
     if (!h5::has_link(file, kPosition)) return c;
     c.particles = static_cast<std::int64_t>(h5::dataset_dims(file, kPosition).at(1));
@@ -162,6 +173,9 @@ void write_collection(std::ostream& out, const Contents& c, const std::string& f
       series_attribute(out, file, "angular_velocity", "Vector", kBodyAngularVelocity, k, t_count, nodes, 3);
       // w, x, y, z per body: ParaView shows it as a 4-component array.
       series_attribute(out, file, "orientation", "Matrix", kBodyOrientation, k, t_count, nodes, 4);
+      if (c.rotation_vector) {
+        series_attribute(out, file, "rotation_vector", "Vector", kBodyRotationVector, k, t_count, nodes, 3);
+      }
     }
     out << "      </Grid>\n";
   }
@@ -192,6 +206,7 @@ double estimate_xdmf_sidecar_bytes(const SidecarShape& shape) {
   c.springs = static_cast<std::int64_t>(std::min(shape.springs, 9.0e15));
   c.triangles = static_cast<std::int64_t>(std::min(shape.triangles, 9.0e15));
   c.sample_count = static_cast<std::int64_t>(std::min(samples, 9.0e15));
+  c.rotation_vector = c.bodies > 0;
   if (c.particles > 0) c.scalars.push_back(h5md::kPointsMass);
   if (shape.radius) c.scalars.push_back(h5md::kPointsRadius);
   if (shape.charge) c.scalars.push_back(h5md::kPointsCharge);

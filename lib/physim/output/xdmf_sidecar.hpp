@@ -16,7 +16,14 @@
 ///       Triangle topology from /connectivity/triangles
 ///     Grid "rigid_bodies" (when there are bodies): Polyvertex of the B body
 ///       centres from /particles/rigid_bodies/position, with velocity,
-///       angular_velocity and orientation (w, x, y, z) as node attributes
+///       angular_velocity, orientation (w, x, y, z) and rotation_vector (axis
+///       times angle, /particles/rigid_bodies/rotation_vector) as node attributes.
+///       The 4-component orientation reads as one tuple of every body's values in
+///       VTK 9.6 and later; the 3-component rotation_vector reads right in every
+///       VTK version.
+///
+/// Every hyperslab's first child is a comment naming its dataset and sample
+/// (xdmf_sidecar.cpp, slab(): VTK's reader keys a geometry cache on it).
 ///
 /// The HDF5 file is referenced by its file name only (XML-escaped: `a&b.h5`), so the pair can be moved
 /// together. Each time step costs about 1 KB of XML per grid (XDMF 2 has no

@@ -45,6 +45,7 @@ struct FramesDesc {
 struct OutputDesc {
   std::string path;    ///< as written in the scene; empty means "<scene stem>.h5"
   double rate = 60.0;  ///< [Hz] samples per simulated second (> 0)
+  std::string author = "physim";  ///< /h5md/author@name: the person responsible (fixed default: same bytes)
   std::optional<FramesDesc> frames;  ///< PNG frames, when the scene asks for them
 };
 

@@ -125,6 +125,9 @@ constexpr KeySpec kOutputSpecs[] = {
      "the HDF5 file to write, a non-empty string, default <scene stem>.h5", "path: out.h5"},
     {"rate", KeyShape::kValue, nullptr, false, true,
      "samples per simulated second [Hz], > 0, default 60", "rate: 60"},
+    {"author", KeyShape::kValue, nullptr, false, true,
+     "the person responsible for the run, written as H5MD's /h5md/author name, a non-empty string, default physim",
+     "author: Ada Lovelace"},
     {"frames", KeyShape::kMapping, &kFramesKeys, false, true,
      "a mapping with dir, fps, size, samples and camera", "frames: {dir: frames, fps: 30}"},
 };

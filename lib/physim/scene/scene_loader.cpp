@@ -458,6 +458,7 @@ void SceneValidator::read_output(const Field& field, const std::string& path) {
   MapReader output(sink_, field.value, path, kOutputKeys);
   output.string("path", desc_.output.path);
   output.number("rate", Bound::kPositive, desc_.output.rate);
+  output.string("author", desc_.output.author);
 
   // A scene's output stays under the working directory (or --output-dir): no
   // absolute path, no ".." segment. A path elsewhere is the command line's (-o).

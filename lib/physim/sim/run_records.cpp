@@ -25,6 +25,7 @@ output::RunInfo run_info(const scene::SceneDesc& scene, const Model& model, cons
   info.dt_max = settings.dt_max;
   info.dt = reported_dt(settings, grid);
   info.rate = settings.rate;
+  info.author = scene.output.author;
   info.duration = settings.duration;
   info.collisions = model.collisions.has_value();
   return info;
