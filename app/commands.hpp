@@ -46,6 +46,15 @@ struct RenderOptions {
   double progress_interval = 10.0;        ///< [s] between progress lines when stderr is not a terminal
 };
 
+/// `physim export`: a trajectory as a USD stage or OBJ/PLY sequences (export_command.cpp).
+struct ExportOptions {
+  std::string trajectory;                 ///< OUT.h5 (or .partial)
+  std::string format;                     ///< usd | obj | ply
+  std::string output;                     ///< -o: the .usda, or the sequence's PATH (PATH.####.obj); empty: beside OUT
+  std::string range;                      ///< --range A-B[:STEP] of sample indices; empty: every sample
+  bool quiet = false;
+};
+
 /// `physim sweep`: write a manifest, or collect the outputs of one (sweep/manifest.hpp).
 struct SweepOptions {
   std::string scene_path;                 ///< empty with --collect
@@ -78,6 +87,7 @@ struct StudyOptions {
 int run_command(const RunOptions& options);
 int study_command(const StudyOptions& options);
 int render_command(const RenderOptions& options);
+int export_command(const ExportOptions& options);
 int sweep_command(const SweepOptions& options);
 /// run --sweep M --index I: fills `options` (overrides, output, resume) from the
 /// manifest's point. Returns 0 or the exit code after printing why.

@@ -106,6 +106,17 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("-q,--quiet", render.quiet, "no progress or notes on stderr (errors still print)");
   render_cmd->add_option("--progress-interval", render.progress_interval, "seconds between progress lines when stderr is not a terminal (10)")
       ->check(lower_bound(true));
+  ExportOptions export_options;
+  auto* export_cmd = app.add_subcommand("export", "a trajectory as geometry caches: a USD stage, OBJ or PLY sequences");
+  export_cmd->add_option("trajectory", export_options.trajectory, "trajectory written by physim run (.h5 or .h5.partial)")
+      ->required();
+  export_cmd->add_option("--format", export_options.format, "usd (one .usda stage), obj or ply (one file per sample)")
+      ->required()
+      ->check(CLI::IsMember({"usd", "obj", "ply"}));
+  export_cmd->add_option("-o,--output", export_options.output,
+                         "the .usda file, or the sequence's PATH for PATH.####.obj (default: beside the trajectory)");
+  export_cmd->add_option("--range", export_options.range, "samples A-B[:STEP] (inclusive, clamped to the file) or A; default: all");
+  export_cmd->add_flag("-q,--quiet", export_options.quiet, "no notes on stderr (errors still print)");
   SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "write a parameter-sweep manifest (runs nothing), or --collect its results");
   sweep_cmd->add_option("scene", sweep.scene_path, "scene file (YAML)");
@@ -137,6 +148,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return run_command(run);
     if (*study_cmd) return study_command(study);
     if (*render_cmd) return render_command(render);
+    if (*export_cmd) return export_command(export_options);
     if (*sweep_cmd) return sweep_command(sweep);
     if (*validate_cmd) return validate_command(validate_scenes, validate_overrides, validate_quiet, validate_max_memory);
     if (*info_cmd) return info_command(info_path, info_json, info_verify);
