@@ -34,7 +34,10 @@ def test_constraint_scenes_record_their_violation_at_every_sample(name, tmp_path
         element = f["observables/constraint_violation"]
         t = f["particles/points/position/time"][:]
         assert element["value"].shape == (len(t), 2)
-        assert element["value"].attrs["unit"] in ("m, m s-1", b"m, m s-1")
+        # Two units in one element: none declared; each column is also its own element.
+        assert "unit" not in element["value"].attrs
+        assert f["observables/constraint_position_violation/value"].attrs["unit"] == b"m"
+        assert f["observables/constraint_velocity_violation/value"].attrs["unit"] == b"m s-1"
         np.testing.assert_array_equal(element["time"][:], t)
         value = element["value"][:]
         assert np.all(np.isfinite(value)) and np.all(value >= 0)

@@ -1,7 +1,7 @@
 """End-to-end: `physim export` (app/export_command.cpp) read back by small parsers here and compared
 with h5py's trajectory: the .usda stage (text USD), OBJ and PLY sequences; ranges, a .partial, byte
 identity and the errors. Outside CI, Pixar's usd-core ($PHYSIM_USD_PYTHON, a side venv) opens the stage,
-reads every time code and runs its compliance checker.
+reads every time code and runs its validators (UsdValidation; ComplianceChecker where present).
 """
 import os
 import pathlib
@@ -69,13 +69,13 @@ def usda_prims(text):
     lines = text.splitlines()
     i = 0
     while i < len(lines):
-        m = re.match(r'\s*def (\w+) "(\w+)"', lines[i])
+        m = re.match(r'(\s*)def (\w+) "(\w+)"', lines[i])
         if m:
-            stack.append([m[2], m[1], []])
+            stack.append([m[3], m[2], [], m[1] + "}"])
             i += 2  # the "{" line
             continue
-        if lines[i].strip() == "}" and stack:
-            name, kind, body = stack.pop()
+        if stack and lines[i] == stack[-1][3]:  # the prim's own "}", at its def's indentation
+            name, kind, body, _ = stack.pop()
             path = "/" + "/".join([s[0] for s in stack] + [name])
             prims[path] = (kind, "\n".join(body))
             if stack:
@@ -142,7 +142,8 @@ def check_usda(path, t, codes):
     for code in codes:
         assert np.array_equal(np.array(loose_points[code], np.float32).reshape(-1, 3),
                               t["x"][code][~in_mesh].astype(np.float32))
-    assert numbers(value(loose, "float[] widths")) == (2 * t["radius"][~in_mesh]).astype(np.float32).tolist()
+    assert np.array_equal(np.array(numbers(value(loose, "float[] widths")), np.float32),
+                          (2 * t["radius"][~in_mesh]).astype(np.float32))
     usd_types = {"box": "Cube", "sphere": "Sphere", "capsule": "Capsule", "cylinder": "Cylinder"}
     for b, (name, shape) in enumerate(zip(t["names"], t["shapes"])):
         kind, body = prims[f"/World/bodies/{name}"]
@@ -304,18 +305,24 @@ for b, name in enumerate(names):
         m = np.array(xf.ComputeLocalToWorldTransform(c))
         worst = max(worst, float(np.abs(m[3, :3] - bx[int(c), b]).max()))
 out["translate_error"] = worst
-checker = UsdUtils.ComplianceChecker()
-checker.CheckCompliance(sys.argv[1])
-out["errors"] = checker.GetErrors()
-out["failed"] = checker.GetFailedChecks()
-out["warnings"] = checker.GetWarnings()
+# USD's validators: UsdValidation (every registered validator; what usdchecker runs now), and the
+# older ComplianceChecker where the wheel still has it (usd-core 26 dropped it).
+from pxr import UsdValidation
+registry = UsdValidation.ValidationRegistry()
+validators = registry.GetOrLoadAllValidators()
+out["validators"] = len(validators)
+out["findings"] = [f"{e.GetName()}: {e.GetMessage()}" for e in UsdValidation.ValidationContext(validators).Validate(stage)]
+if hasattr(UsdUtils, "ComplianceChecker"):
+    checker = UsdUtils.ComplianceChecker()
+    checker.CheckCompliance(sys.argv[1])
+    out["findings"] += checker.GetErrors() + checker.GetFailedChecks() + checker.GetWarnings()
 print(json.dumps(out))
 """
 
 
 def test_usd_core_opens_the_stage_and_finds_nothing_to_report(run, tmp_path):
     """Outside CI: Pixar's usd-core ($PHYSIM_USD_PYTHON) reads the stage as written and its
-    ComplianceChecker reports no error, failed check or warning."""
+    validators report nothing."""
     python = os.environ.get("PHYSIM_USD_PYTHON")
     if not python:
         pytest.skip("$PHYSIM_USD_PYTHON names no Python with usd-core (a side venv, tests/README.md)")
@@ -330,4 +337,4 @@ def test_usd_core_opens_the_stage_and_finds_nothing_to_report(run, tmp_path):
     assert out["codes"] == [0.0, 1.0, 2.0, 3.0, 4.0] and out["points_equal"]
     # The composed transform's translation is the centre, rounded through a 4x4 double product: 1e-15.
     assert out["translate_error"] < 1e-12
-    assert out["errors"] == [] and out["failed"] == [] and out["warnings"] == [], out
+    assert out["validators"] > 0 and out["findings"] == [], out

@@ -94,7 +94,9 @@ def check_spec(path):
                 value, step, time = obj["value"], obj["step"], obj["time"]
                 assert step.dtype.kind == "i" and time.dtype.kind == "f"
                 assert value.shape[0] == step.shape[0] == time.shape[0]
-                assert np.all(np.diff(step[()]) > 0)
+                # Times increase; steps do not decrease (samples interpolated within one adaptive
+                # step share its number).
+                assert np.all(np.diff(time[()]) > 0) and np.all(np.diff(step[()]) >= 0)
                 assert fixed_ascii_scalar(time, "unit") == "s"
 
         f.visititems(visit)
@@ -151,18 +153,18 @@ def test_author_from_the_scene_or_the_command_line_and_a_fixed_default(tmp_path)
         assert fixed_ascii_scalar(f["h5md/author"], "name") == "Grace Hopper"
     # An empty author is refused where it is written.
     scene.write_text("duration: 0.1\noutput: {author: ''}\nparticles:\n  - {name: a, position: [0, 0, 1]}\n")
-    proc = physim("validate", scene, cwd=tmp_path, code=2)
+    proc = physim("validate", scene, cwd=tmp_path, code=3)  # an invalid scene
     assert "authored.yaml:2:" in proc.stderr and "output.author" in proc.stderr
 
 
 PYH5MD_READ = """
-import sys, pyh5md
+import sys, h5py, pyh5md
 with pyh5md.File(sys.argv[1], 'r') as f:
     n = 0
     for group in ('particles/points', 'particles/rigid_bodies', 'observables'):
         if group not in f: continue
         for name, obj in f[group].items():
-            if 'value' in obj:
+            if isinstance(obj, h5py.Group) and 'value' in obj:
                 e = pyh5md.element(f[group], name)
                 assert e.value.shape[0] == e.step.shape[0] == e.time.shape[0]
                 n += 1

@@ -84,7 +84,7 @@ def test_time_independent_datasets_hold_the_mass_properties(physim_bin, tmp_path
         assert [s.decode() if isinstance(s, bytes) else s for s in g["shape"][:]] == ["sphere", "box"]
         m_box = 500 * 1.0 * 0.5 * 0.25
         assert np.allclose(g["mass"][:], [3.0, m_box], rtol=1e-15)
-        assert g["mass"].attrs["unit"] == "kg"
+        assert g["mass"].attrs["unit"] == b"kg"  # H5MD: fixed-length ASCII
         inertia = g["inertia"][:]
         assert inertia.shape == (2, 3, 3)
         assert np.allclose(inertia[0], np.eye(3) * 0.4 * 3.0 * 0.2 ** 2, rtol=1e-15)

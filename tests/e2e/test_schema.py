@@ -134,6 +134,7 @@ solver: {integrator: symplectic_euler, dt: 1.0e-3, adaptive: doubling, rtol: 1.0
 output:
   path: every_key.h5
   rate: 10
+  author: Ada Lovelace
   frames: {dir: frames, fps: 30, size: [64, 48], samples: 2,
            camera: {eye: [4, -6, 3], target: [0, 0, 0.5], up: [0, 0, 1], fov: 40}}
 gravity: [0, 0, -9.81]

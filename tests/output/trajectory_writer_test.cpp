@@ -111,7 +111,7 @@ TEST_CASE("the trajectory holds the H5MD skeleton with values and units", "[outp
     }
     CHECK(file.dims("/observables/linear_momentum/value") == std::vector<hsize_t>{kSamples, 3});
     CHECK(file.attribute_string("/observables/linear_momentum/value", "unit") == "kg m s-1");
-    CHECK(file.attribute_string("/observables/angular_momentum/value", "unit") == "kg m2 s-1");
+    CHECK(file.attribute_string("/observables/angular_momentum/value", "unit") == "kg m+2 s-1");
     const std::vector<double> kinetic = file.doubles("/observables/kinetic_energy/value");
     const std::vector<double> total = file.doubles("/observables/total_energy/value");
     const std::vector<double> angular = file.doubles("/observables/angular_momentum/value");
