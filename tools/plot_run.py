@@ -20,11 +20,6 @@ import sys
 import h5py
 import numpy as np
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
-
 
 def series(f, name):
     """(time, value) of /observables/NAME, cut to the rows both have, or None."""
@@ -113,6 +108,11 @@ def main(argv=None):
                   file=sys.stderr)
             return 4
         drawn = panels(f)
+        # Imported only now: a refused file costs no matplotlib start-up.
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
         status = text(f["physim"].attrs.get("status", "unknown"))
         scene = text(f["parameters"].attrs.get("scene_path", path.name)) if "parameters" in f else path.name
         fig, axes = plt.subplots(len(drawn), 1, figsize=(8, 2.2 * len(drawn) + 0.6), sharex=True, squeeze=False)

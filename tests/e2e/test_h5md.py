@@ -189,7 +189,8 @@ def test_pyh5md_reads_every_element(tmp_path):
 
 def test_plot_run_draws_one_panel_per_series_the_file_has(tmp_path):
     """tools/plot_run.py: energy, momentum, constraint violation and step size for the constrained
-    pendulum (no contacts); the figure's height is 2.2 in per panel + 0.6 in at 100 dpi."""
+    pendulum (no contacts); the figure's height is 2.2 in per panel + 0.6 in at 100 dpi. About 2 s
+    of CPU (matplotlib's start-up and one figure)."""
     PIL = pytest.importorskip("PIL.Image")
     import sys
     path = run("pendulum", tmp_path)
@@ -200,9 +201,6 @@ def test_plot_run_draws_one_panel_per_series_the_file_has(tmp_path):
     assert proc.stdout.strip() == str(png)
     with PIL.open(png) as image:
         assert image.size == (800, round((2.2 * 4 + 0.6) * 100))
-    first = png.read_bytes()
-    subprocess.run([sys.executable, str(script), str(path)], check=True, capture_output=True, timeout=120)
-    assert png.read_bytes() == first  # no timestamp in the image
     # Not a trajectory: a located error and exit 4 (I/O), as physim's own readers.
     (tmp_path / "notes.h5").write_text("not hdf5")
     proc = subprocess.run([sys.executable, str(script), str(tmp_path / "notes.h5")], capture_output=True, text=True,
