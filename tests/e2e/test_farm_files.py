@@ -580,7 +580,7 @@ def test_render_of_a_whole_sequence_replaces_stale_frames_but_a_range_does_not(f
 
 # --- 9. The sidecar is XML ----------------------------------------------------
 
-@pytest.mark.parametrize("name", ["a&b.h5", "<run>.h5"])
+@pytest.mark.parametrize("name", ["a&b.h5", "<run>.h5", "take--2.h5"])  # "--" may not appear in an XML comment
 def test_the_sidecar_escapes_the_file_name(fast, name):
     physim("run", "fast.yaml", "-o", name, "-q", cwd=fast, code=0)
     sidecar = fast / (name[:-3] + ".xmf")

@@ -61,11 +61,12 @@ std::string xml_escaped(const std::string& text) {
 /// once the topology has a DataItem (spring and cloth grids), and with a nested
 /// DataItem first it logs "Cannot find DataItem element in geometry xml" every
 /// step. The comment's text differs per dataset and sample, so the cache never
-/// hands one sample's points to another.
+/// hands one sample's points to another. (The file name stays out of it: a
+/// name with "--" would end an XML comment.)
 void slab(std::ostream& out, const std::string& file, const char* dataset, std::int64_t k, std::int64_t t_count,
           std::int64_t n, const char* indent, int components = 3) {
   out << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " << n << ' ' << components
-      << "\" Type=\"HyperSlab\"><!-- " << file << ':' << dataset << " sample " << k << " -->\n"
+      << "\" Type=\"HyperSlab\"><!-- " << dataset << " sample " << k << " -->\n"
       << indent << "  <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 0 1 1 1 1 " << n << ' '
       << components << "</DataItem>\n"
       << indent << "  <DataItem Dimensions=\"" << t_count << ' ' << n << ' ' << components
