@@ -48,6 +48,7 @@ TEST_CASE("read_trajectory_info summarises a complete file", "[output]") {
   CHECK(info.final_time == final_stats(6, 12).final_time);
   CHECK(info.groups == std::vector<std::string>{
                            "/", "/connectivity", "/h5md", "/h5md/author", "/h5md/creator",
+                           "/h5md/modules", "/h5md/modules/units",
                            "/observables", "/observables/angular_momentum",
                            "/observables/kinetic_energy", "/observables/linear_momentum",
                            "/observables/potential_energy", "/observables/total_energy",
