@@ -74,6 +74,9 @@ void add_solid(scene::SceneDesc& desc, double damping) {
     const double k = static_cast<double>(i);
     Vec3& x = desc.particles[i].position;
     x = spec.corner + 1.05 * (x - spec.corner) + 0.005 * Vec3(std::sin(1.3 * k), std::cos(2.1 * k), std::sin(0.7 * k + 1.0));
+  }
+}
+
 /// Four bending hinges among the random particles (edge, wings), bent away from
 /// their rest: the dihedral ones' rest angle is set to 0.3 rad, and the
 /// isometric energy of a non-flat rest shape is not zero.
