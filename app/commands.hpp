@@ -136,6 +136,8 @@ int load_scene_or_report(const std::string& path, const std::vector<std::string>
 
 /// "A-B" (inclusive, A <= B) or "A" as a frame range; nullopt with `error` set otherwise.
 std::optional<render::FrameRange> parse_frame_range(const std::string& text, std::string& error);
+/// `--range TEXT` into `range` (left whole when TEXT is empty): 0, or exit 2 after printing why.
+int read_frame_range_option(const std::string& text, render::FrameRange& range);
 
 /// Prints "physim: error: MESSAGE" to stderr.
 void print_error(const std::string& message);

@@ -421,15 +421,7 @@ std::string stem_of(const std::string& trajectory) {
 
 int export_command(const ExportOptions& options) {
   render::FrameRange range;
-  if (!options.range.empty()) {
-    std::string error;
-    const auto parsed = parse_frame_range(options.range, error);
-    if (!parsed) {
-      print_error(error);
-      return to_int(ExitCode::kUsage);
-    }
-    range = *parsed;
-  }
+  if (const int code = read_frame_range_option(options.range, range); code != 0) return code;
   try {
     const output::TrajectoryReader trajectory(options.trajectory);
     Exported e;

@@ -57,18 +57,22 @@ std::optional<render::FrameRange> parse_frame_range(const std::string& text, std
   return render::FrameRange{first, last, step};
 }
 
+int read_frame_range_option(const std::string& text, render::FrameRange& range) {
+  if (text.empty()) return 0;
+  std::string error;
+  const auto parsed = parse_frame_range(text, error);
+  if (!parsed) {
+    print_error(error);
+    return to_int(ExitCode::kUsage);
+  }
+  range = *parsed;
+  return 0;
+}
+
 int render_command(const RenderOptions& options) {
   // The range's syntax first: a usage error needs no file.
   render::FrameRange range;
-  if (!options.range.empty()) {
-    std::string error;
-    const auto parsed = parse_frame_range(options.range, error);
-    if (!parsed) {
-      print_error(error);
-      return to_int(ExitCode::kUsage);
-    }
-    range = *parsed;
-  }
+  if (const int code = read_frame_range_option(options.range, range); code != 0) return code;
 
   try {
     const output::TrajectoryReader trajectory(options.trajectory);
