@@ -261,7 +261,8 @@ TEST_CASE("fluid dam break: compression below 1 %, same bits on 1 and 2 threads"
   CHECK(front > 1.2 * 0.18);
   // Mean compression over the particles, at every sample, below 1 % (PBF's
   // contract in the issue; its largest single-particle value is reported).
-  REQUIRE(log1.samples > 5);
+  // Every sample after t = 0 was seen: duration x 40 Hz (12, or 4 under the sanitizers).
+  REQUIRE(log1.samples == static_cast<int>(std::lround(duration * 40.0)));
   CHECK(log1.worst_mean < 0.01);
   INFO("worst max compression " << log1.worst_max);
   CHECK(log1.worst_max < 0.2);
