@@ -127,7 +127,7 @@ endforeach()
 if(PHYSIM_FUZZ)
   file(GLOB_RECURSE PHYSIM_LOADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/physim/*.cpp)
   list(FILTER PHYSIM_LOADER_SOURCES INCLUDE REGEX
-       "/physim/(scene|integrators)/|/physim/core/errors\\.cpp$|/physim/rigid/(mass_properties|shape_table|shape_mesh|[a-z_]+_shape)\\.cpp$|/physim/collision/(body_plane_contact|shape_pairs|contact_primitives)\\.cpp$")
+       "/physim/(scene|integrators)/|/physim/core/errors\\.cpp$|/physim/rigid/(mass_properties|shape_table|shape_mesh|body_dynamics|[a-z_]+_shape)\\.cpp$|/physim/collision/(body_plane_contact|body_narrow_phase|shape_pairs|contact_primitives)\\.cpp$|/physim/forces/bending_force\\.cpp$")
   add_library(physim_loader_lib STATIC ${PHYSIM_LOADER_SOURCES})
   physim_library_settings(physim_loader_lib)
   target_include_directories(physim_loader_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
