@@ -12,8 +12,6 @@
 
 namespace physim::scene {
 
-namespace {
-
 std::string format_vec3(const Vec3& v) {
   std::string out = "[";
   for (int i = 0; i < 3; ++i) {
@@ -23,6 +21,8 @@ std::string format_vec3(const Vec3& v) {
   out += "]";
   return out;
 }
+
+namespace {
 
 /// Reads one constraint item; the checks that need positions run only when
 /// every particle involved has one.

@@ -24,6 +24,9 @@ using ParticleResolver =
     std::function<int(const YAML::Node& ref, const YAML::Mark& mark, const std::string& path)>;
 
 /// Reads `solver.constraint_feedback` and `solver.constraint_projection`.
+/// "[x, y, z]" with 9 significant digits: a point or axis in a diagnostic.
+std::string format_vec3(const Vec3& v);
+
 void read_constraint_solver_keys(DiagnosticSink& sink, MapReader& solver, SolverDesc& out);
 
 /// Reads the `constraints` list at `path` into desc.constraints; particles

@@ -30,16 +30,6 @@ JointType type_of(const std::string& name) {
   return JointType::kCount;
 }
 
-std::string format_vec3(const Vec3& v) {
-  std::string out = "[";
-  for (int i = 0; i < 3; ++i) {
-    if (i > 0) out += ", ";
-    out += format_number(v[i], 9);
-  }
-  out += "]";
-  return out;
-}
-
 /// A unit vector normal to unit n: n x (the world axis least aligned with n), normalised.
 Vec3 any_normal(const Vec3& n) {
   Index least = 0;
