@@ -7,21 +7,11 @@
 
 #include "physim/collision/broad_phase.hpp"
 #include "physim/collision/geometry.hpp"
+#include "support/lcg.hpp"
 
 using namespace physim;
 
-namespace {
-
-/// A deterministic uniform generator in [0, 1) (64-bit LCG, Knuth's constants).
-struct Lcg {
-  std::uint64_t state;
-  double next() {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(state >> 11) * 0x1.0p-53;
-  }
-};
-
-}  // namespace
+using test::Lcg;
 
 TEST_CASE("broad phase finds exactly the overlapping boxes, once each", "[collision]") {
   const int m = GENERATE(2, 50, 700);

@@ -7,21 +7,11 @@
 #include <set>
 
 #include "physim/collision/neighbour_grid.hpp"
+#include "support/lcg.hpp"
 
 using namespace physim;
 
-namespace {
-
-/// A deterministic uniform generator in [0, 1) (64-bit LCG, Knuth's constants).
-struct Lcg {
-  std::uint64_t state;
-  double next() {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(state >> 11) * 0x1.0p-53;
-  }
-};
-
-}  // namespace
+using test::Lcg;
 
 TEST_CASE("neighbour grid lists exactly the pairs within the radius", "[collision][fluids]") {
   const int n = GENERATE(1, 2, 300, 3000);
